@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(otl VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Online transfer learning of a LiDAR object classifier for automotive ECUs")
+
+# Tests, examples and -Werror only when otl is the top-level project (a consumer that
+# add_subdirectory()s us gets the libraries and nothing else).
+set(OTL_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(OTL_TOP_LEVEL ON)
+endif()
+
+set(OTL_BAREMETAL OFF)
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(OTL_BAREMETAL ON)
+endif()
+
+set(_otl_host_default ON)
+if(OTL_BAREMETAL)
+  set(_otl_host_default OFF)
+endif()
+option(OTL_BUILD_TESTS    "Build the Catch2 tests"                         ${OTL_TOP_LEVEL})
+option(OTL_BUILD_EXAMPLES "Build the host examples (KITTI I/O, otl tool)"  ${OTL_TOP_LEVEL})
+option(OTL_WERROR         "Treat warnings as errors"                        OFF)
+option(OTL_SANITIZE       "Build with AddressSanitizer + UBSan"             OFF)
+option(OTL_FUZZ           "Build the libFuzzer targets (clang only)"        OFF)
+set(OTL_CHECK_LEVEL "2" CACHE STRING
+    "OTL_ASSERT policy: 0 = no checks, 1 = cheap checks, 2 = all checks (tests)")
+set_property(CACHE OTL_CHECK_LEVEL PROPERTY STRINGS 0 1 2)
+
+if(NOT OTL_BAREMETAL AND NOT OTL_BUILD_TESTS AND NOT OTL_BUILD_EXAMPLES)
+  # library-only build: nothing host-side is needed
+endif()
+if(OTL_BAREMETAL)
+  set(OTL_BUILD_TESTS OFF)
+  set(OTL_BUILD_EXAMPLES OFF)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Every executable of a build lands in build/<preset>/bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(OTL_CCACHE ccache)
+if(OTL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${OTL_CCACHE})
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(OtlFlags)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_subdirectory(lib)
+add_subdirectory(ports)
+
+if(OTL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(OTL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(OtlInstall)

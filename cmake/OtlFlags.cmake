@@ -1,0 +1,37 @@
+# Compile flags shared by every otl target.
+#
+# otl_apply_flags(<target> [LIB])
+#   Strict warnings on every target; LIB targets (lib/) also build without exceptions
+#   and RTTI, so the library stays freestanding-clean.  -ffp-contract=off keeps float
+#   results bit-identical across x86 and ARM: GCC would otherwise fuse a*b+c into an
+#   FMA on aarch64 but not on x86-64, and replays would diverge.
+
+set(OTL_WARNINGS
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+  -Wdouble-promotion -Wold-style-cast -Wcast-qual -Wundef)
+
+set(OTL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+
+function(otl_apply_flags target)
+  cmake_parse_arguments(ARG "LIB" "" "" ${ARGN})
+  target_compile_options(${target} PRIVATE ${OTL_WARNINGS} -ffp-contract=off)
+  if(OTL_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(ARG_LIB)
+    target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
+  endif()
+  if(OTL_BAREMETAL)
+    target_compile_options(${target} PRIVATE -ffunction-sections -fdata-sections)
+  endif()
+endfunction()
+
+if(OTL_SANITIZE)
+  add_compile_options(${OTL_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The check level changes inline code in public headers, so it is global (one value per
+# build, never per target: that would break the ODR).
+add_compile_definitions(OTL_CHECK_LEVEL=${OTL_CHECK_LEVEL})

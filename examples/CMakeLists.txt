@@ -1,0 +1,1 @@
+# Host-only code: KITTI formats, files, the otl command-line tool.

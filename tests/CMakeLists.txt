@@ -1,0 +1,30 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Where the real KITTI sample lives; tests that need it SKIP when it is absent.
+# $OTL_DATA_DIR overrides this at run time.
+set(OTL_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/kitti" CACHE PATH
+    "Default directory of the real KITTI sample used by tests")
+
+add_library(otl_catch_main OBJECT catch_main.cpp)
+target_link_libraries(otl_catch_main PUBLIC Catch2::Catch2 otl::port_posix)
+
+# otl_add_test(<name> SOURCES ... LIBS ...): one Catch2 binary, every TEST_CASE a ctest.
+function(otl_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE otl_catch_main ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE OTL_DEFAULT_DATA_DIR="${OTL_DEFAULT_DATA_DIR}")
+  otl_apply_flags(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " DISCOVERY_TIMEOUT 120)
+endfunction()
+
+otl_add_test(otl_core_tests
+  SOURCES
+    test_status.cpp test_assert.cpp test_static_vector.cpp test_ring_buffer.cpp
+    test_index_pool.cpp test_arena.cpp test_random.cpp test_det_math.cpp
+    test_crc32.cpp test_byte_io.cpp test_geometry.cpp
+  LIBS otl::core)
+
+otl_add_test(otl_port_posix_tests SOURCES test_posix_file.cpp LIBS otl::port_posix)

@@ -1,0 +1,16 @@
+# Cross build for 32-bit ARM Linux ECUs (ARMv7-A, NEON, hard float).  -mfpu=neon is
+# explicit: Debian's armhf default (vfpv3-d16) leaves Eigen unvectorised.  Tests run
+# under qemu-arm through CMAKE_CROSSCOMPILING_EMULATOR (no binfmt here).
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR arm)
+set(CMAKE_C_COMPILER arm-linux-gnueabihf-gcc)
+set(CMAKE_CXX_COMPILER arm-linux-gnueabihf-g++)
+set(CMAKE_CXX_FLAGS_INIT "-mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard")
+set(CMAKE_C_FLAGS_INIT "-mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard")
+set(CMAKE_FIND_ROOT_PATH /usr/arm-linux-gnueabihf /usr ${OTL_EXTRA_FIND_ROOTS})
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
+find_program(OTL_QEMU qemu-arm REQUIRED NO_CMAKE_FIND_ROOT_PATH)
+set(CMAKE_CROSSCOMPILING_EMULATOR ${OTL_QEMU};-L;/usr/arm-linux-gnueabihf)
