@@ -27,9 +27,6 @@ set(OTL_CHECK_LEVEL "2" CACHE STRING
     "OTL_ASSERT policy: 0 = no checks, 1 = cheap checks, 2 = all checks (tests)")
 set_property(CACHE OTL_CHECK_LEVEL PROPERTY STRINGS 0 1 2)
 
-if(NOT OTL_BAREMETAL AND NOT OTL_BUILD_TESTS AND NOT OTL_BUILD_EXAMPLES)
-  # library-only build: nothing host-side is needed
-endif()
 if(OTL_BAREMETAL)
   set(OTL_BUILD_TESTS OFF)
   set(OTL_BUILD_EXAMPLES OFF)
@@ -61,9 +58,14 @@ if(OTL_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
-if(OTL_BUILD_TESTS)
+if(OTL_BUILD_TESTS OR OTL_FUZZ OR OTL_BAREMETAL)
   enable_testing()
+endif()
+if(OTL_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(OTL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(OtlInstall)

@@ -35,3 +35,12 @@ endif()
 # The check level changes inline code in public headers, so it is global (one value per
 # build, never per target: that would break the ODR).
 add_compile_definitions(OTL_CHECK_LEVEL=${OTL_CHECK_LEVEL})
+
+# libFuzzer builds: every otl object is coverage-instrumented and sanitized; the fuzz
+# executables add -fsanitize=fuzzer themselves (tests/fuzz).
+if(OTL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OTL_FUZZ needs clang (libFuzzer); use the fuzz preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()

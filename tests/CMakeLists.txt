@@ -28,3 +28,7 @@ otl_add_test(otl_core_tests
   LIBS otl::core)
 
 otl_add_test(otl_port_posix_tests SOURCES test_posix_file.cpp LIBS otl::port_posix)
+
+# Test groups owned by their own files (one owner per file).
+include(cmake/alloc_tests.cmake)
+include(cmake/kitti_tests.cmake OPTIONAL)

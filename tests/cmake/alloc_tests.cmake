@@ -1,0 +1,1 @@
+# Allocation-proof harness tests (tests/support): filled in by the harness work.

@@ -1,0 +1,1 @@
+# KITTI reader tests: filled in by the KITTI I/O work.

@@ -1,0 +1,1 @@
+# libFuzzer targets: filled in by the KITTI I/O work.
