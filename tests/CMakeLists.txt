@@ -30,5 +30,19 @@ otl_add_test(otl_core_tests
 otl_add_test(otl_port_posix_tests SOURCES test_posix_file.cpp LIBS otl::port_posix)
 
 # Test groups owned by their own files (one owner per file).
-include(cmake/alloc_tests.cmake)
-include(cmake/kitti_tests.cmake OPTIONAL)
+# Each tests/cmake/<group>_tests.cmake registers that group's binaries.
+file(GLOB OTL_TEST_GROUPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/*_tests.cmake)
+foreach(group ${OTL_TEST_GROUPS})
+  include(${group})
+endforeach()
+
+# Downstream use: install + find_package(otl) + link otl::otl + run.
+if(NOT OTL_SANITIZE)
+  add_test(NAME otl_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE} "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+            -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer.cmake)
+  set_tests_properties(otl_consumer PROPERTIES TIMEOUT 300)
+endif()
+
+add_subdirectory(bench)

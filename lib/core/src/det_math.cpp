@@ -32,8 +32,11 @@ double det_exp(double x) noexcept {
   const double kd = static_cast<double>(k);
   const double r = (x - kd * kLn2Hi) - kd * kLn2Lo;
   // Taylor series of e^r to degree 14, Horner form: the truncation error is < 1e-18.
+  static constexpr double kInverse[15] = {0.0,       1.0,        1.0 / 2,  1.0 / 3,  1.0 / 4,
+                                          1.0 / 5,   1.0 / 6,    1.0 / 7,  1.0 / 8,  1.0 / 9,
+                                          1.0 / 10,  1.0 / 11,   1.0 / 12, 1.0 / 13, 1.0 / 14};
   double sum = 1.0;
-  for (int n = 14; n >= 1; --n) sum = 1.0 + sum * r / static_cast<double>(n);
+  for (int n = 14; n >= 1; --n) sum = 1.0 + sum * r * kInverse[n];
   return sum * pow2(k);
 }
 

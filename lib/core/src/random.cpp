@@ -66,7 +66,11 @@ std::uint32_t Pcg32::poisson(double lambda) noexcept {
   if (!(lambda > 0.0) || lambda > kMaxPoissonLambda) return 0;
   // Inversion: walk the CDF p_k = p_{k-1} * lambda / k until it passes u.
   const double u = uniform_double();
-  double p = det_exp(-lambda);
+  if (lambda != poisson_lambda_) {  // callers draw with one lambda over and over (bagging)
+    poisson_lambda_ = lambda;
+    poisson_exp_ = det_exp(-lambda);
+  }
+  double p = poisson_exp_;
   double cdf = p;
   std::uint32_t k = 0;
   constexpr std::uint32_t kLimit = 1000;  // rounding can leave cdf just below u near 1

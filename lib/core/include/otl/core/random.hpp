@@ -49,6 +49,8 @@ class Pcg32 {
  private:
   std::uint64_t state_ = 0;
   std::uint64_t increment_ = 1;
+  double poisson_lambda_ = 0.0;  // e^-lambda of the last Poisson draw, cached
+  double poisson_exp_ = 1.0;
   bool has_spare_normal_ = false;
   double spare_normal_ = 0.0;
 };

@@ -1,0 +1,21 @@
+# One program per hot path: tests/bench/bench_<name>.cpp -> bin/otl_bench_<name>.
+# ctest runs each once with --smoke so they keep building and running; the numbers in
+# docs/benchmarks.md come from runs by hand (the command is given there).
+file(GLOB OTL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(source ${OTL_BENCH_SOURCES})
+  get_filename_component(stem ${source} NAME_WE)
+  string(REGEX REPLACE "^bench_" "" name ${stem})
+  set(target otl_bench_${name})
+  add_executable(${target} ${source})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE OTL_DEFAULT_DATA_DIR="${OTL_DEFAULT_DATA_DIR}")
+  # Benches may read the real KITTI frames, so they get the host KITTI readers too.
+  set(libs otl::otl otl::port_posix)
+  if(TARGET otl_kitti)
+    list(APPEND libs otl::kitti)
+  endif()
+  target_link_libraries(${target} PRIVATE ${libs})
+  otl_apply_flags(${target})
+  add_test(NAME ${target}_smoke COMMAND ${target} --smoke)
+  set_tests_properties(${target}_smoke PROPERTIES TIMEOUT 300)
+endforeach()
