@@ -1,0 +1,110 @@
+#include "otl/features/symmetric_eigen3.hpp"
+
+#include <cmath>
+
+namespace otl::features::detail {
+namespace {
+
+struct Work {
+  float a[3][3];  // the matrix being diagonalised (kept symmetric)
+  float v[3][3];  // accumulated rotations; column k converges to eigenvector k
+};
+
+Work start(const Sym3& m) noexcept {
+  Work w{{{m.xx, m.xy, m.xz}, {m.xy, m.yy, m.yz}, {m.xz, m.yz, m.zz}},
+         {{1.0F, 0.0F, 0.0F}, {0.0F, 1.0F, 0.0F}, {0.0F, 0.0F, 1.0F}}};
+  return w;
+}
+
+/// tan of the Jacobi angle that zeroes a[p][q] (Numerical Recipes §11.1, the smaller root).
+float jacobi_tangent(float app, float aqq, float apq) noexcept {
+  const float theta = (aqq - app) / (2.0F * apq);
+  const float magnitude = std::fabs(theta);
+  // Beyond 1e6, theta² + 1 == theta² in float and theta² may overflow: use the limit.
+  const float t = magnitude > 1e6F ? 0.5F / magnitude : 1.0F / (magnitude + std::sqrt(theta * theta + 1.0F));
+  return theta < 0.0F ? -t : t;
+}
+
+/// One Jacobi rotation in the (p, q) plane; a no-op when a[p][q] is already 0.
+void rotate(Work& w, int p, int q) noexcept {
+  const float apq = w.a[p][q];
+  const float app = w.a[p][p];
+  const float aqq = w.a[q][q];
+  // Skip (and clear) an element too small to change either diagonal entry: it is already
+  // zero in float, and rotating by it would only churn denormals.
+  const float scaled = 100.0F * std::fabs(apq);
+  if (std::fabs(app) + scaled == std::fabs(app) && std::fabs(aqq) + scaled == std::fabs(aqq)) {
+    w.a[p][q] = 0.0F;
+    w.a[q][p] = 0.0F;
+    return;
+  }
+  const float t = jacobi_tangent(app, aqq, apq);
+  const float c = 1.0F / std::sqrt(t * t + 1.0F);
+  const float s = t * c;
+  const float tau = s / (1.0F + c);
+  w.a[p][p] -= t * apq;
+  w.a[q][q] += t * apq;
+  w.a[p][q] = 0.0F;
+  w.a[q][p] = 0.0F;
+  const int r = 3 - p - q;  // the third index
+  const float arp = w.a[r][p];
+  const float arq = w.a[r][q];
+  w.a[r][p] = w.a[p][r] = arp - s * (arq + tau * arp);
+  w.a[r][q] = w.a[q][r] = arq + s * (arp - tau * arq);
+  for (int row = 0; row < 3; ++row) {
+    const float g = w.v[row][p];
+    const float h = w.v[row][q];
+    w.v[row][p] = g - s * (h + tau * g);
+    w.v[row][q] = h + s * (g - tau * h);
+  }
+}
+
+/// Order of the diagonal entries by decreasing value; ties keep index order.
+void decreasing_order(const Work& w, int order[3]) noexcept {
+  order[0] = 0;
+  order[1] = 1;
+  order[2] = 2;
+  for (int i = 1; i < 3; ++i) {
+    for (int j = i; j > 0 && w.a[order[j]][order[j]] > w.a[order[j - 1]][order[j - 1]]; --j) {
+      const int swap = order[j];
+      order[j] = order[j - 1];
+      order[j - 1] = swap;
+    }
+  }
+}
+
+/// +1 or -1 so that column `column` of v, times it, has its largest-magnitude entry positive.
+float sign_fix(const Work& w, int column) noexcept {
+  int largest = 0;
+  for (int row = 1; row < 3; ++row) {
+    if (std::fabs(w.v[row][column]) > std::fabs(w.v[largest][column])) largest = row;
+  }
+  return w.v[largest][column] < 0.0F ? -1.0F : 1.0F;
+}
+
+}  // namespace
+
+SymmetricEigen3 symmetric_eigen3(const Sym3& m) noexcept {
+  Work w = start(m);
+  for (int sweep = 0; sweep < kJacobiSweeps; ++sweep) {
+    rotate(w, 0, 1);
+    rotate(w, 0, 2);
+    rotate(w, 1, 2);
+  }
+  int order[3];
+  decreasing_order(w, order);
+  float sign[3];
+  for (int k = 0; k < 3; ++k) sign[k] = sign_fix(w, order[k]);
+
+  SymmetricEigen3 out;
+  for (int k = 0; k < 3; ++k) {
+    out.values(k) = w.a[order[k]][order[k]];
+    for (int row = 0; row < 3; ++row) out.vectors(row, k) = sign[k] * w.v[row][order[k]];
+  }
+  // The residual in the sorted, sign-fixed basis: entry (i, j) picks up both signs.
+  const auto residual = [&](int i, int j) { return sign[i] * sign[j] * w.a[order[i]][order[j]]; };
+  out.rotated = Sym3{out.values(0), residual(0, 1), residual(0, 2), out.values(1), residual(1, 2), out.values(2)};
+  return out;
+}
+
+}  // namespace otl::features::detail
