@@ -51,6 +51,12 @@ include(OtlFlags)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# Before any add_subdirectory(): a directory added while testing is still off gets no
+# CTestTestfile, so its add_test()s (ports/baremetal) would silently vanish.
+if(OTL_BUILD_TESTS OR OTL_FUZZ OR OTL_BAREMETAL)
+  enable_testing()
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(ports)
 
@@ -58,9 +64,6 @@ if(OTL_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
-if(OTL_BUILD_TESTS OR OTL_FUZZ OR OTL_BAREMETAL)
-  enable_testing()
-endif()
 if(OTL_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -10,8 +10,10 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(_otl_m7 "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard")
 set(CMAKE_CXX_FLAGS_INIT "${_otl_m7} --specs=picolibcpp.specs -fno-exceptions -fno-rtti -fno-threadsafe-statics")
 set(CMAKE_C_FLAGS_INIT "${_otl_m7} --specs=picolibc.specs")
+# No --specs here: CMake passes CMAKE_CXX_FLAGS to the link too, and a specs file given
+# twice is an error ("attempt to rename spec 'link' to already defined spec").
 set(CMAKE_EXE_LINKER_FLAGS_INIT
-    "--specs=picolibcpp.specs --oslib=semihost --crt0=semihost -Wl,--gc-sections \
+    "--oslib=semihost --crt0=semihost -Wl,--gc-sections \
 -Wl,--defsym=__flash=0x0 -Wl,--defsym=__flash_size=0x400000 \
 -Wl,--defsym=__ram=0x20000000 -Wl,--defsym=__ram_size=0x400000 -Wl,--defsym=__stack_size=0x10000")
 # Header-only host packages (Eigen) are architecture-independent.

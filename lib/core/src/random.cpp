@@ -57,9 +57,11 @@ float Pcg32::uniform_float(float lo, float hi) noexcept {
 }
 
 double Pcg32::uniform_double() noexcept {
-  const std::uint64_t hi = next_u32() >> 5U;  // 27 bits
-  const std::uint64_t lo = next_u32() >> 6U;  // 26 bits
-  return static_cast<double>((hi << 26U) | lo) * (1.0 / 9007199254740992.0);
+  // 27 + 26 random bits; u32 -> double converts in hardware on every FPU target, where a
+  // u64 -> double conversion would pull in a soft-float helper on Cortex-M.  Exact.
+  const std::uint32_t hi = next_u32() >> 5U;
+  const std::uint32_t lo = next_u32() >> 6U;
+  return (static_cast<double>(hi) * 67108864.0 + static_cast<double>(lo)) * (1.0 / 9007199254740992.0);
 }
 
 std::uint32_t Pcg32::poisson(double lambda) noexcept {

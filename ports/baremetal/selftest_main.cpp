@@ -1,0 +1,84 @@
+// otl_m7_selftest: the bare-metal Cortex-M7 image that CI runs under qemu-system-arm.
+//
+// Runs every module's start-up self-test and prints one line per check over semihosting;
+// main()'s return value becomes qemu's exit status (picolibc --crt0=semihost), so ctest
+// sees PASS only when every check passed and no OTL_ASSERT fired on the way.
+//
+// A module adds its self-test with one line in kModuleSelfTests below.
+
+#include <cstdint>
+#include <cstdio>
+
+#include "otl/core/assert.hpp"
+#include "otl/core/self_test.hpp"
+#include "otl/core/span.hpp"
+
+namespace {
+
+/// Name of one failure bit of a module's self-test result.
+struct CheckName {
+  std::uint32_t bit;
+  const char* name;
+};
+
+/// A module's self-test: returns failure bits, 0 = all passed.  checks names the bits it
+/// can report (may be empty: a nonzero result is then printed as raw bits).
+struct ModuleSelfTest {
+  const char* module;
+  std::uint32_t (*run)();
+  otl::Span<const CheckName> checks;
+};
+
+const CheckName kCoreChecks[] = {
+    {otl::kSelfTestPcgReference, "pcg32 reference sequence"},
+    {otl::kSelfTestRandomGolden, "random distributions golden fingerprint"},
+    {otl::kSelfTestCrc, "crc32 check value"},
+    {otl::kSelfTestContainers, "fixed-capacity containers"},
+    {otl::kSelfTestByteIo, "little-endian byte reader/writer"},
+    {otl::kSelfTestDetMath, "deterministic exp/log"},
+};
+
+const ModuleSelfTest kModuleSelfTests[] = {
+    {"core", &otl::core_self_test, kCoreChecks},
+};
+
+int g_assert_failures = 0;
+
+// OTL_ASSERT hook: count and report, then return (the library stays safe after a failed
+// check), so one run reports every broken invariant instead of stopping at the first.
+void count_and_print_assert(const char* file, int line, const char* expression) noexcept {
+  ++g_assert_failures;
+  std::printf("ASSERT %s:%d: %s\n", file, line, expression);
+}
+
+/// Runs one module's self-test and prints a line per named check; returns whether all passed.
+bool run_and_report(const ModuleSelfTest& test) {
+  const std::uint32_t failures = test.run();
+  std::uint32_t named_bits = 0;
+  for (const CheckName& check : test.checks) {
+    named_bits |= check.bit;
+    std::printf("[%s] %-40s %s\n", test.module, check.name, (failures & check.bit) != 0 ? "FAIL" : "ok");
+  }
+  const std::uint32_t unnamed_failures = failures & ~named_bits;
+  if (unnamed_failures != 0) {
+    std::printf("[%s] failure bits without a name: 0x%08lx\n", test.module,
+                static_cast<unsigned long>(unnamed_failures));
+  }
+  return failures == 0;
+}
+
+}  // namespace
+
+int main() {
+  otl::set_assert_handler(&count_and_print_assert);
+  std::printf("otl_m7_selftest: Cortex-M7 self-test (OTL_CHECK_LEVEL=%d)\n", OTL_CHECK_LEVEL);
+
+  int failed_modules = 0;
+  for (const ModuleSelfTest& test : kModuleSelfTests) {
+    if (!run_and_report(test)) ++failed_modules;
+  }
+  std::printf("modules failed: %d, assert failures: %d\n", failed_modules, g_assert_failures);
+  const bool passed = failed_modules == 0 && g_assert_failures == 0;
+  std::printf("RESULT: %s\n", passed ? "PASS" : "FAIL");
+  return passed ? 0 : 1;
+}
