@@ -1,0 +1,35 @@
+# The otl command-line tool (host only).  Commands are registered in commands.cpp.
+add_executable(otl main.cpp commands.cpp cmd_info.cpp cmd_write_sample.cpp)
+target_link_libraries(otl PRIVATE otl::kitti)
+otl_apply_flags(otl)
+
+if(OTL_BUILD_TESTS)
+  # Same default as tests/CMakeLists.txt (which is configured after this directory).
+  set(_otl_data_dir "${PROJECT_SOURCE_DIR}/../shared/data/kitti")
+  if(DEFINED OTL_DEFAULT_DATA_DIR)
+    set(_otl_data_dir "${OTL_DEFAULT_DATA_DIR}")
+  endif()
+
+  add_test(NAME otl_cli_help COMMAND $<TARGET_FILE:otl> --help)
+  add_test(NAME otl_cli_info_help COMMAND $<TARGET_FILE:otl> info --help)
+  add_test(NAME otl_cli_unknown_command COMMAND $<TARGET_FILE:otl> bogus)
+  add_test(NAME otl_cli_unknown_flag COMMAND $<TARGET_FILE:otl> info --bogus .)
+  add_test(NAME otl_cli_info_missing_dir COMMAND $<TARGET_FILE:otl> info /nonexistent)
+  set_tests_properties(otl_cli_unknown_command otl_cli_unknown_flag otl_cli_info_missing_dir
+                       PROPERTIES WILL_FAIL TRUE)
+
+  # write-sample then info on it: the demo fallback when the KITTI data is absent.
+  set(_otl_sample_dir "${CMAKE_CURRENT_BINARY_DIR}/otl-sample")
+  add_test(NAME otl_cli_write_sample COMMAND $<TARGET_FILE:otl> write-sample ${_otl_sample_dir})
+  add_test(NAME otl_cli_info_sample COMMAND $<TARGET_FILE:otl> info ${_otl_sample_dir})
+  set_tests_properties(otl_cli_write_sample PROPERTIES FIXTURES_SETUP otl_sample)
+  set_tests_properties(otl_cli_info_sample PROPERTIES FIXTURES_REQUIRED otl_sample
+                       PASS_REGULAR_EXPRESSION "boxes without points: +0")
+
+  # otl info on the real data; skipped (not failed) when neither $OTL_DATA_DIR nor the
+  # default data directory exists.
+  add_test(NAME otl_cli_info_real_data
+           COMMAND ${CMAKE_COMMAND} -DOTL=$<TARGET_FILE:otl> "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   -DDATA_DIR=${_otl_data_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_info_on_data.cmake)
+  set_tests_properties(otl_cli_info_real_data PROPERTIES SKIP_REGULAR_EXPRESSION "real KITTI data absent: skipped")
+endif()
