@@ -12,6 +12,7 @@
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
+#include "otl/features/self_test.hpp"
 
 namespace {
 
@@ -40,6 +41,7 @@ const CheckName kCoreChecks[] = {
 
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
+    {"features", &otl::features::self_test, {}},
 };
 
 int g_assert_failures = 0;

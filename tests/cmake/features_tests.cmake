@@ -28,6 +28,9 @@ if(TARGET otl::alloc_counter)
   list(APPEND OTL_FEATURES_TEST_LIBS otl::alloc_counter)
 endif()
 otl_add_test(otl_features_tests SOURCES ${OTL_FEATURES_TEST_SOURCES} LIBS ${OTL_FEATURES_TEST_LIBS})
+if(COMMAND otl_report_skips)
+  otl_report_skips(otl_features_tests)
+endif()
 
 if(CMAKE_NM)
   add_test(NAME otl_features_no_heap_symbols
