@@ -1,62 +1,25 @@
-// f1..f4 support: validation, first and second moments, and the two shape-tensor conventions.
+// Pass 1 (validation and first moments) and f3/f4 in the two conventions.
 #include <cmath>
+#include <cstring>
 
 #include "cluster_view.hpp"
-#include "otl/features/feature_layout.hpp"
 
 namespace otl::features::detail {
 namespace {
 
-/// Sums taken relative to the first point (the shifted-data algorithm): the offsets are
-/// object-sized, not range-sized, so float sums keep their precision 100 m away.
-struct ShiftedSums {
-  PointXYZI shift;
-  float dx = 0.0F;
-  float dy = 0.0F;
-  float dz = 0.0F;
-  float di = 0.0F;
-};
-
-/// Pass 1: checks indices and values, sums offsets, tracks extremes and the minimum range.
-Status scan(PointView points, Span<const std::uint32_t> indices, const Vec3f& origin, ClusterMoments& m,
-            ShiftedSums& sums) noexcept {
-  if (indices.data()[0] >= points.size()) return Status::out_of_bounds;
-  sums.shift = points.data()[indices.data()[0]];
-  float min_range_sq = INFINITY;
-  m.z_min_m = m.z_max_m = sums.shift.z;
-  m.intensity_min = m.intensity_max = sums.shift.intensity;
-  for (std::uint32_t index : indices) {
-    if (index >= points.size()) return Status::out_of_bounds;
-    const PointXYZI& p = points.data()[index];
-    if (!is_finite(p)) return Status::non_finite_input;
-    sums.dx += p.x - sums.shift.x;
-    sums.dy += p.y - sums.shift.y;
-    sums.dz += p.z - sums.shift.z;
-    sums.di += p.intensity - sums.shift.intensity;
-    const float rx = p.x - origin.x();
-    const float ry = p.y - origin.y();
-    const float rz = p.z - origin.z();
-    const float range_sq = rx * rx + ry * ry + rz * rz;
-    if (range_sq < min_range_sq) min_range_sq = range_sq;
-    if (p.z < m.z_min_m) m.z_min_m = p.z;
-    if (p.z > m.z_max_m) m.z_max_m = p.z;
-    if (p.intensity < m.intensity_min) m.intensity_min = p.intensity;
-    if (p.intensity > m.intensity_max) m.intensity_max = p.intensity;
-  }
-  m.min_range_m = std::sqrt(min_range_sq);
-  return Status::ok;
+/// NaN and Inf have an all-ones exponent; one mask test per value, no libm call.
+bool is_finite_value(float v) noexcept {
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits & 0x7F800000U) != 0x7F800000U;
 }
 
-/// Pass 2: second moments about the centroid and the mean intensity.
-void second_moments(PointView points, Span<const std::uint32_t> indices, ClusterMoments& m) noexcept {
-  const Vec3f c = m.centroid;
-  for (std::uint32_t index : indices) {
-    const PointXYZI& p = points.data()[index];
-    add_outer(m.scatter, p.x - c.x(), p.y - c.y(), p.z - c.z());
-    const float di = p.intensity - m.intensity_mean;
-    m.intensity_squared_deviation += di * di;
-  }
+bool is_finite_point(const PointXYZI& p) noexcept {
+  return is_finite_value(p.x) && is_finite_value(p.y) && is_finite_value(p.z) && is_finite_value(p.intensity);
 }
+
+float min_of(float a, float b) noexcept { return b < a ? b : a; }
+float max_of(float a, float b) noexcept { return b > a ? b : a; }
 
 void write_sym(const Sym3& s, float* out) noexcept {
   out[0] = s.xx;
@@ -87,31 +50,54 @@ Sym3 reference_covariance(const Sym3& pca_scatter, const Vec3f& c, float inverse
 
 }  // namespace
 
-Status compute_moments(PointView points, Span<const std::uint32_t> indices, const Vec3f& sensor_origin,
-                       ClusterMoments& moments) noexcept {
-  ClusterMoments m;
-  ShiftedSums sums;
-  const Status status = scan(points, indices, sensor_origin, m, sums);
-  if (status != Status::ok) return status;
-  m.count = indices.size();
+Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, FirstMoments& moments) noexcept {
+  if (cluster.indices.data()[0] >= cluster.points.size()) return Status::out_of_bounds;
+  // Sums relative to the first point (the shifted-data algorithm): the offsets are
+  // object-sized, not range-sized, so float sums keep their precision 100 m away.
+  const PointXYZI shift = cluster[0];
+  float dx = 0.0F;
+  float dy = 0.0F;
+  float dz = 0.0F;
+  float di = 0.0F;
+  float min_range_sq = INFINITY;
+  FirstMoments m;
+  m.z_min_m = m.z_max_m = shift.z;
+  m.intensity_min = m.intensity_max = shift.intensity;
+  for (std::uint32_t index : cluster.indices) {
+    if (index >= cluster.points.size()) return Status::out_of_bounds;
+    const PointXYZI& p = cluster.points.data()[index];
+    if (!is_finite_point(p)) return Status::non_finite_input;
+    dx += p.x - shift.x;
+    dy += p.y - shift.y;
+    dz += p.z - shift.z;
+    di += p.intensity - shift.intensity;
+    const float rx = p.x - origin.x();
+    const float ry = p.y - origin.y();
+    const float rz = p.z - origin.z();
+    min_range_sq = min_of(min_range_sq, rx * rx + ry * ry + rz * rz);
+    m.z_min_m = min_of(m.z_min_m, p.z);
+    m.z_max_m = max_of(m.z_max_m, p.z);
+    m.intensity_min = min_of(m.intensity_min, p.intensity);
+    m.intensity_max = max_of(m.intensity_max, p.intensity);
+  }
+  m.count = cluster.size();
   const float inverse_count = 1.0F / static_cast<float>(m.count);
-  m.centroid = Vec3f(sums.shift.x + sums.dx * inverse_count, sums.shift.y + sums.dy * inverse_count,
-                     sums.shift.z + sums.dz * inverse_count);
-  m.intensity_mean = sums.shift.intensity + sums.di * inverse_count;
-  second_moments(points, indices, m);
+  m.centroid = Vec3f(shift.x + dx * inverse_count, shift.y + dy * inverse_count, shift.z + dz * inverse_count);
+  m.intensity_mean = shift.intensity + di * inverse_count;
+  m.min_range_m = std::sqrt(min_range_sq);
   moments = m;
   return Status::ok;
 }
 
-void write_shape_tensors(const ClusterMoments& moments, Convention convention, float* out) noexcept {
-  const float inverse_count = 1.0F / static_cast<float>(moments.count);
+void ShapeAccumulator::write(Convention convention, float* out) const noexcept {
+  const float inverse_count = 1.0F / static_cast<float>(moments_.count);
   if (convention == Convention::paper) {
-    write_sym(scaled(moments.scatter, inverse_count), out);
-    write_sym(scaled(inertia_of_scatter(moments.scatter), inverse_count), out + kSymmetricValues);
+    write_sym(scaled(scatter_, inverse_count), out);
+    write_sym(scaled(inertia_of_scatter(scatter_), inverse_count), out + kSymmetricValues);
     return;
   }
-  const Sym3 pca_scatter = symmetric_eigen3(moments.scatter).rotated;
-  write_sym(reference_covariance(pca_scatter, moments.centroid, inverse_count), out);
+  const Sym3 pca_scatter = symmetric_eigen3(scatter_).rotated;
+  write_sym(reference_covariance(pca_scatter, moments_.centroid, inverse_count), out);
   write_sym(inertia_of_scatter(pca_scatter), out + kSymmetricValues);
 }
 

@@ -1,7 +1,13 @@
 #pragma once
-// Private building blocks of the descriptor: the cluster as a view, its moments, and the
-// per-feature writers (each owns one block of the 61 values).
+// Private building blocks of the descriptor.  extract() makes three passes over a cluster:
+//   1. compute_first_moments: checks every index and value; count, centroid, minimum
+//      range, z range, intensity range and mean;
+//   2. every point goes to the three accumulators below (scatter, intensity histogram,
+//      slice moments), which need the first-pass results;
+//   3. the points of described slices again, for their extents along the slice axes.
+// Each accumulator owns one block of the 61 values and writes it.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -9,6 +15,7 @@
 #include "otl/core/span.hpp"
 #include "otl/core/status.hpp"
 #include "otl/features/feature_config.hpp"
+#include "otl/features/feature_layout.hpp"
 #include "otl/features/symmetric_eigen3.hpp"
 
 namespace otl::features::detail {
@@ -32,8 +39,8 @@ inline void add_outer(Sym3& s, float dx, float dy, float dz) noexcept {
   s.zz += dz * dz;
 }
 
-/// Everything f1, f2, f3, f4 and the f5/f6 ranges need, from two passes over the cluster.
-struct ClusterMoments {
+/// Results of the first pass.
+struct FirstMoments {
   std::size_t count = 0;
   Vec3f centroid = Vec3f::Zero();
   float min_range_m = 0.0F;
@@ -42,23 +49,104 @@ struct ClusterMoments {
   float intensity_min = 0.0F;
   float intensity_max = 0.0F;
   float intensity_mean = 0.0F;
-  float intensity_squared_deviation = 0.0F;  ///< Σ (I − mean)²
-  Sym3 scatter;                              ///< Σ (p − c)(p − c)ᵀ, sensor frame
 };
 
-/// Checks every index and value of the cluster (out_of_bounds, non_finite_input) and, on
-/// ok, fills `moments`.  Needs at least one index.
-Status compute_moments(PointView points, Span<const std::uint32_t> indices, const Vec3f& sensor_origin,
-                       ClusterMoments& moments) noexcept;
+/// Pass 1.  out_of_bounds for an index past the points, non_finite_input for a NaN/Inf
+/// value; on ok fills `moments`.  Needs at least one index.
+Status compute_first_moments(const ClusterView& cluster, const Vec3f& sensor_origin, FirstMoments& moments) noexcept;
 
-/// f3 and f4 (12 values) in the configured convention.
-void write_shape_tensors(const ClusterMoments& moments, Convention convention, float* out) noexcept;
+/// f3, f4: the scatter about the centroid, written in either convention.
+class ShapeAccumulator {
+ public:
+  explicit ShapeAccumulator(const FirstMoments& moments) noexcept : moments_(moments) {}
+  void add(const PointXYZI& p) noexcept {
+    add_outer(scatter_, p.x - moments_.centroid.x(), p.y - moments_.centroid.y(), p.z - moments_.centroid.z());
+  }
+  /// 12 values: f3 then f4.
+  void write(Convention convention, float* out) const noexcept;
 
-/// f5 (20 values): per-slice extents along the slice's first two principal axes.
-void write_slice_extents(const ClusterView& cluster, const ClusterMoments& moments, float* out) noexcept;
+ private:
+  const FirstMoments& moments_;
+  Sym3 scatter_;  // Σ (p − c)(p − c)ᵀ, sensor frame
+};
 
-/// f6 (27 values): histogram (fractions or counts), standard deviation, mean.
-void write_intensity_distribution(const ClusterView& cluster, const ClusterMoments& moments,
-                                  Convention convention, float* out) noexcept;
+/// f6: histogram over [I_min, I_max], standard deviation, mean.
+class IntensityAccumulator {
+ public:
+  explicit IntensityAccumulator(const FirstMoments& moments) noexcept;
+  void add(const PointXYZI& p) noexcept {
+    const float deviation = p.intensity - moments_.intensity_mean;
+    squared_deviation_ += deviation * deviation;
+    if (!(bin_width_ > 0.0F)) return;  // constant intensity: binned in write()
+    // bin(I) = min(24, floor((I − I_min) / ((I_max − I_min) / 25))), the width first as in
+    // the reference, so values on bin edges land where the reference puts them.
+    const float k = (p.intensity - moments_.intensity_min) / bin_width_;  // >= 0
+    ++counts_[k >= kTopBin ? kHistogramBins - 1 : static_cast<std::size_t>(k)];
+  }
+  /// 27 values.
+  void write(Convention convention, float* out) const noexcept;
+
+ private:
+  static constexpr float kTopBin = static_cast<float>(kHistogramBins - 1);
+
+  const FirstMoments& moments_;
+  float bin_width_;
+  float squared_deviation_ = 0.0F;
+  std::uint32_t counts_[kHistogramBins] = {};
+};
+
+/// f5: kSliceCount horizontal slices along the sensor z axis; each slice with at least
+/// 3 points gets its extents along its first two principal axes.
+class SliceAccumulator {
+ public:
+  explicit SliceAccumulator(const FirstMoments& moments) noexcept;
+  /// Pass 2 (its own loop): slice moments.
+  void accumulate(const ClusterView& cluster) noexcept;
+  /// Slice axes; false when no slice has 3 points (pass 3 not needed).
+  bool find_axes() noexcept;
+  /// Pass 3 (its own loop): extents along the axes.
+  void accumulate_extents(const ClusterView& cluster) noexcept;
+  /// 20 values.
+  void write(float* out) const noexcept;
+
+ private:
+  static constexpr std::size_t kMinimumSlicePoints = 3;  // a 3D PCA needs 3 points
+  static constexpr float kTopSlice = static_cast<float>(kSliceCount - 1);
+
+  /// Moments of one slice, shifted by its first point (offsets stay slice-sized, so the
+  /// one-pass scatter loses no more precision than a two-pass one would).
+  struct Moments {
+    std::size_t count = 0;
+    PointXYZI first;
+    float sx = 0.0F;
+    float sy = 0.0F;
+    float sz = 0.0F;
+    Sym3 scatter;  // Σ (p − first)(p − first)ᵀ
+  };
+  struct Extents {
+    float min1 = INFINITY;  // empty until pass 3
+    float max1 = -INFINITY;
+    float min2 = INFINITY;
+    float max2 = -INFINITY;
+  };
+  struct Axes {
+    Vec3f centroid = Vec3f::Zero();
+    Vec3f axis1 = Vec3f::Zero();
+    Vec3f axis2 = Vec3f::Zero();
+  };
+
+  /// Slice k holds z in [z_min + k h, z_min + (k + 1) h); the top point goes to the top slice.
+  std::size_t slice_of(float z) const noexcept {
+    const float k = (z - z_min_m_) / height_m_;  // >= 0 since z >= z_min
+    return k >= kTopSlice ? kSliceCount - 1 : static_cast<std::size_t>(k);
+  }
+  bool described(std::size_t k) const noexcept { return moments_[k].count >= kMinimumSlicePoints; }
+
+  float z_min_m_;
+  float height_m_;
+  Moments moments_[kSliceCount];
+  Axes axes_[kSliceCount];
+  Extents extents_[kSliceCount];
+};
 
 }  // namespace otl::features::detail

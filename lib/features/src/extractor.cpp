@@ -45,15 +45,24 @@ Status describe(const FeatureConfig& config, PointView points, Span<const std::u
   if (config.validate() != Status::ok) return Status::invalid_config;
   if (indices.size() < config.minimum_points) return Status::empty_input;
   if (!is_finite(sensor_origin)) return Status::non_finite_input;
-  detail::ClusterMoments moments;
-  const Status status = detail::compute_moments(points, indices, sensor_origin, moments);
-  if (status != Status::ok) return status;
   const detail::ClusterView cluster{points, indices};
+  detail::FirstMoments moments;
+  const Status status = detail::compute_first_moments(cluster, sensor_origin, moments);
+  if (status != Status::ok) return status;
+  detail::ShapeAccumulator shape(moments);
+  detail::IntensityAccumulator intensity(moments);
+  detail::SliceAccumulator slices(moments);
+  for (std::size_t i = 0; i < cluster.size(); ++i) {
+    shape.add(cluster[i]);
+    intensity.add(cluster[i]);
+  }
+  slices.accumulate(cluster);
+  if (slices.find_axes()) slices.accumulate_extents(cluster);
   out[kIndexNumPoints] = static_cast<float>(moments.count);
   out[kIndexMinRange] = moments.min_range_m;
-  detail::write_shape_tensors(moments, config.convention, out + kIndexCovariance);
-  detail::write_slice_extents(cluster, moments, out + kIndexSlices);
-  detail::write_intensity_distribution(cluster, moments, config.convention, out + kIndexHistogram);
+  shape.write(config.convention, out + kIndexCovariance);
+  slices.write(out + kIndexSlices);
+  intensity.write(config.convention, out + kIndexHistogram);
   if (all_finite(out)) return Status::ok;
   fill_zero(out);
   return Status::numerical_failure;

@@ -1,113 +1,91 @@
 // f5: the cluster cut into kSliceCount horizontal slices along the sensor z axis; each
 // slice with at least 3 points stores its extents along its first two principal axes.
+//
+// Consecutive points of a cluster usually share a slice (a scan ring is one height), so
+// both loops keep the current slice's sums in locals and store them only when the slice
+// changes: accumulating through the slice array would chain every point's additions
+// through store-to-load forwarding.
 #include "cluster_view.hpp"
-#include "otl/features/feature_layout.hpp"
 
 namespace otl::features::detail {
-namespace {
 
-constexpr std::size_t kMinimumSlicePoints = 3;  // a 3D PCA needs 3 points
-constexpr int kTopSlice = static_cast<int>(kSliceCount) - 1;
+SliceAccumulator::SliceAccumulator(const FirstMoments& moments) noexcept
+    : z_min_m_(moments.z_min_m), height_m_((moments.z_max_m - moments.z_min_m) / static_cast<float>(kSliceCount)) {}
 
-/// Slice k holds z in [z_min + k h, z_min + (k + 1) h); the top point goes to the top slice.
-struct Slicing {
-  float z_min_m;
-  float height_m;
-
-  int slice_of(float z) const noexcept {
-    const float k = (z - z_min_m) / height_m;  // >= 0 since z >= z_min
-    return k >= static_cast<float>(kTopSlice) ? kTopSlice : static_cast<int>(k);
-  }
-};
-
-struct Slice {
-  std::size_t count = 0;
-  Vec3f offset_sum = Vec3f::Zero();  // Σ (p − cluster centroid)
-  Vec3f centroid = Vec3f::Zero();
-  Sym3 scatter;
-  Vec3f axis1 = Vec3f::Zero();
-  Vec3f axis2 = Vec3f::Zero();
-  float min1 = 0.0F;
-  float max1 = 0.0F;
-  float min2 = 0.0F;
-  float max2 = 0.0F;
-
-  bool described() const noexcept { return count >= kMinimumSlicePoints; }
-};
-
-Vec3f position(const PointXYZI& p) noexcept { return Vec3f(p.x, p.y, p.z); }
-
-float dot(const Vec3f& a, const Vec3f& b) noexcept { return a.x() * b.x() + a.y() * b.y() + a.z() * b.z(); }
-
-void find_centroids(const ClusterView& cluster, const Slicing& slicing, const Vec3f& cluster_centroid,
-                    Slice* slices) noexcept {
+void SliceAccumulator::accumulate(const ClusterView& cluster) noexcept {
+  if (!(height_m_ > 0.0F)) return;  // flat cluster: f5 is all zeros
+  std::size_t current = slice_of(cluster[0].z);
+  Moments run = moments_[current];
   for (std::size_t i = 0; i < cluster.size(); ++i) {
     const PointXYZI& p = cluster[i];
-    Slice& slice = slices[slicing.slice_of(p.z)];
-    ++slice.count;
-    slice.offset_sum += position(p) - cluster_centroid;
-  }
-  for (std::size_t k = 0; k < kSliceCount; ++k) {
-    Slice& slice = slices[k];
-    if (slice.count == 0) continue;
-    const float inverse_count = 1.0F / static_cast<float>(slice.count);
-    slice.centroid = cluster_centroid + slice.offset_sum * inverse_count;
-  }
-}
-
-void find_axes(const ClusterView& cluster, const Slicing& slicing, Slice* slices) noexcept {
-  for (std::size_t i = 0; i < cluster.size(); ++i) {
-    const PointXYZI& p = cluster[i];
-    Slice& slice = slices[slicing.slice_of(p.z)];
-    if (!slice.described()) continue;
-    add_outer(slice.scatter, p.x - slice.centroid.x(), p.y - slice.centroid.y(), p.z - slice.centroid.z());
-  }
-  for (std::size_t k = 0; k < kSliceCount; ++k) {
-    Slice& slice = slices[k];
-    if (!slice.described()) continue;
-    const SymmetricEigen3 eigen = symmetric_eigen3(slice.scatter);
-    slice.axis1 = eigen.vectors.col(0);
-    slice.axis2 = eigen.vectors.col(1);
-  }
-}
-
-void find_extents(const ClusterView& cluster, const Slicing& slicing, Slice* slices) noexcept {
-  bool seen[kSliceCount] = {};
-  for (std::size_t i = 0; i < cluster.size(); ++i) {
-    const PointXYZI& p = cluster[i];
-    const int k = slicing.slice_of(p.z);
-    Slice& slice = slices[k];
-    if (!slice.described()) continue;
-    const Vec3f d = position(p) - slice.centroid;
-    const float u = dot(slice.axis1, d);
-    const float v = dot(slice.axis2, d);
-    if (!seen[k]) {
-      seen[k] = true;
-      slice.min1 = slice.max1 = u;
-      slice.min2 = slice.max2 = v;
-      continue;
+    const std::size_t k = slice_of(p.z);
+    if (k != current) {
+      moments_[current] = run;
+      current = k;
+      run = moments_[k];
     }
-    if (u < slice.min1) slice.min1 = u;
-    if (u > slice.max1) slice.max1 = u;
-    if (v < slice.min2) slice.min2 = v;
-    if (v > slice.max2) slice.max2 = v;
+    if (run.count++ == 0) run.first = p;
+    const float dx = p.x - run.first.x;
+    const float dy = p.y - run.first.y;
+    const float dz = p.z - run.first.z;
+    run.sx += dx;
+    run.sy += dy;
+    run.sz += dz;
+    add_outer(run.scatter, dx, dy, dz);
   }
+  moments_[current] = run;
 }
 
-}  // namespace
-
-void write_slice_extents(const ClusterView& cluster, const ClusterMoments& moments, float* out) noexcept {
-  for (std::size_t i = 0; i < 2 * kSliceCount; ++i) out[i] = 0.0F;
-  const Slicing slicing{moments.z_min_m, (moments.z_max_m - moments.z_min_m) / static_cast<float>(kSliceCount)};
-  if (!(slicing.height_m > 0.0F)) return;  // flat cluster: every slice is empty but one
-  Slice slices[kSliceCount];
-  find_centroids(cluster, slicing, moments.centroid, slices);
-  find_axes(cluster, slicing, slices);
-  find_extents(cluster, slicing, slices);
+bool SliceAccumulator::find_axes() noexcept {
+  bool any = false;
   for (std::size_t k = 0; k < kSliceCount; ++k) {
-    if (!slices[k].described()) continue;
-    out[2 * k] = slices[k].max1 - slices[k].min1;
-    out[2 * k + 1] = slices[k].max2 - slices[k].min2;
+    if (!described(k)) continue;
+    any = true;
+    const Moments& m = moments_[k];
+    // Σ (p − mean)(p − mean)ᵀ = Σ d dᵀ − n d̄ d̄ᵀ with d = p − first.
+    const float n = static_cast<float>(m.count);
+    const float mx = m.sx / n;
+    const float my = m.sy / n;
+    const float mz = m.sz / n;
+    const Sym3 scatter{m.scatter.xx - n * mx * mx, m.scatter.xy - n * mx * my, m.scatter.xz - n * mx * mz,
+                       m.scatter.yy - n * my * my, m.scatter.yz - n * my * mz, m.scatter.zz - n * mz * mz};
+    const SymmetricEigen3 eigen = symmetric_eigen3(scatter);
+    axes_[k] = Axes{Vec3f(m.first.x + mx, m.first.y + my, m.first.z + mz), eigen.vectors.col(0), eigen.vectors.col(1)};
+  }
+  return any;
+}
+
+void SliceAccumulator::accumulate_extents(const ClusterView& cluster) noexcept {
+  if (!(height_m_ > 0.0F)) return;
+  std::size_t current = slice_of(cluster[0].z);
+  Extents run = extents_[current];
+  for (std::size_t i = 0; i < cluster.size(); ++i) {
+    const PointXYZI& p = cluster[i];
+    const std::size_t k = slice_of(p.z);
+    if (k != current) {
+      extents_[current] = run;
+      current = k;
+      run = extents_[k];
+    }
+    // Slices below 3 points are projected too (their axes are zero); write() ignores them.
+    const Axes& a = axes_[k];
+    const float dx = p.x - a.centroid.x();
+    const float dy = p.y - a.centroid.y();
+    const float dz = p.z - a.centroid.z();
+    const float u = a.axis1.x() * dx + a.axis1.y() * dy + a.axis1.z() * dz;
+    const float v = a.axis2.x() * dx + a.axis2.y() * dy + a.axis2.z() * dz;
+    run.min1 = u < run.min1 ? u : run.min1;
+    run.max1 = u > run.max1 ? u : run.max1;
+    run.min2 = v < run.min2 ? v : run.min2;
+    run.max2 = v > run.max2 ? v : run.max2;
+  }
+  extents_[current] = run;
+}
+
+void SliceAccumulator::write(float* out) const noexcept {
+  for (std::size_t k = 0; k < kSliceCount; ++k) {
+    out[2 * k] = described(k) ? extents_[k].max1 - extents_[k].min1 : 0.0F;
+    out[2 * k + 1] = described(k) ? extents_[k].max2 - extents_[k].min2 : 0.0F;
   }
 }
 

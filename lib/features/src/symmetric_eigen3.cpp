@@ -5,6 +5,8 @@
 namespace otl::features::detail {
 namespace {
 
+constexpr float kNegligible = 1e-7F;  // about float epsilon
+
 struct Work {
   float a[3][3];  // the matrix being diagonalised (kept symmetric)
   float v[3][3];  // accumulated rotations; column k converges to eigenvector k
@@ -30,10 +32,10 @@ void rotate(Work& w, int p, int q) noexcept {
   const float apq = w.a[p][q];
   const float app = w.a[p][p];
   const float aqq = w.a[q][q];
-  // Skip (and clear) an element too small to change either diagonal entry: it is already
-  // zero in float, and rotating by it would only churn denormals.
-  const float scaled = 100.0F * std::fabs(apq);
-  if (std::fabs(app) + scaled == std::fabs(app) && std::fabs(aqq) + scaled == std::fabs(aqq)) {
+  // Clear (without rotating) an element at float round-off level of its diagonal pair:
+  // dropping it moves the eigenvalues by at most |apq|, no more than float rounding
+  // already does, and saves the sweeps that would only polish noise.
+  if (std::fabs(apq) <= kNegligible * (std::fabs(app) + std::fabs(aqq))) {
     w.a[p][q] = 0.0F;
     w.a[q][p] = 0.0F;
     return;
@@ -57,6 +59,10 @@ void rotate(Work& w, int p, int q) noexcept {
     w.v[row][p] = g - s * (h + tau * g);
     w.v[row][q] = h + s * (g - tau * h);
   }
+}
+
+bool diagonal(const Work& w) noexcept {
+  return w.a[0][1] == 0.0F && w.a[0][2] == 0.0F && w.a[1][2] == 0.0F;
 }
 
 /// Order of the diagonal entries by decreasing value; ties keep index order.
@@ -86,7 +92,9 @@ float sign_fix(const Work& w, int column) noexcept {
 
 SymmetricEigen3 symmetric_eigen3(const Sym3& m) noexcept {
   Work w = start(m);
-  for (int sweep = 0; sweep < kJacobiSweeps; ++sweep) {
+  // Once every off-diagonal entry is exactly 0 the remaining sweeps are no-ops, so
+  // stopping there returns the same bits as running all kJacobiSweeps.
+  for (int sweep = 0; sweep < kJacobiSweeps && !diagonal(w); ++sweep) {
     rotate(w, 0, 1);
     rotate(w, 0, 2);
     rotate(w, 1, 2);

@@ -1,0 +1,94 @@
+// Features hot path: the 61-value descriptor of every cluster of a real KITTI frame.
+// Clusters come from the TEST-ONLY grouping of tests/test_features_frames.hpp (0.1 m voxel
+// average, 0.5 m grid flood fill), not the otl segmentor.  Baselines, timed in the same run:
+//   - one pass summing every clustered point (the memory-traffic floor);
+//   - the double-precision Eigen oracle of the tests (straightforward implementation).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "../test_features_frames.hpp"
+#include "../test_features_support.hpp"
+#include "bench.hpp"
+
+namespace {
+
+using namespace otl::features;
+
+volatile float g_sink = 0.0F;
+
+struct Frame {
+  std::string name;
+  std::vector<otl::PointXYZI> points;
+  test::Clusters clusters;
+  std::size_t clustered_points = 0;
+};
+
+float sum_pass(const Frame& frame) {
+  float s = 0.0F;
+  for (std::uint32_t i : frame.clusters.indices) s += frame.points[i].x + frame.points[i].z;
+  return s;
+}
+
+float oracle_pass(const Frame& frame, Convention convention) {
+  float s = 0.0F;
+  std::vector<otl::PointXYZI> cluster;
+  for (std::size_t k = 0; k < frame.clusters.count(); ++k) {
+    cluster.clear();
+    for (std::uint32_t i = frame.clusters.offsets[k]; i < frame.clusters.offsets[k + 1]; ++i) {
+      cluster.push_back(frame.points[frame.clusters.indices[i]]);
+    }
+    if (cluster.size() < 5) continue;
+    s += static_cast<float>(test::oracle_features(cluster, convention)[kIndexCovariance]);
+  }
+  return s;
+}
+
+void bench_frame(const Frame& frame, const otl::bench::Options& options) {
+  std::printf("%s: %zu points after crop + voxel, %zu clusters, %zu clustered points\n", frame.name.c_str(),
+              frame.points.size(), frame.clusters.count(), frame.clustered_points);
+  std::vector<float> rows(frame.clusters.count() * kFeatureCount);
+  std::vector<otl::Status> status(frame.clusters.count());
+  const otl::PointView view(frame.points.data(), frame.points.size());
+  const otl::Span<const std::uint32_t> indices(frame.clusters.indices.data(), frame.clusters.indices.size());
+  const otl::Span<const std::uint32_t> offsets(frame.clusters.offsets.data(), frame.clusters.offsets.size());
+
+  const auto floor_time = otl::bench::time_runs(options.repeat, [&] { g_sink = sum_pass(frame); });
+  otl::bench::report("  one pass over clustered points (baseline)", floor_time);
+  for (Convention convention : {Convention::paper, Convention::reference}) {
+    FeatureConfig config;
+    config.convention = convention;
+    const auto oracle_time = otl::bench::time_runs(options.smoke ? 1 : 5, [&] { g_sink = oracle_pass(frame, convention); });
+    const auto batch_time = otl::bench::time_runs(options.repeat, [&] {
+      extract_batch(config, view, indices, offsets, otl::Vec3f::Zero(), otl::Span<float>(rows.data(), rows.size()),
+                    otl::Span<otl::Status>(status.data(), status.size()));
+      g_sink = rows[0];
+    });
+    const std::string name = std::string("  ") + to_string(convention);
+    otl::bench::report(name + ": double Eigen oracle (baseline)", oracle_time);
+    otl::bench::report(name + ": extract_batch, whole frame", batch_time, &oracle_time);
+    otl::bench::report(name + ": extract_batch vs one pass", batch_time, &floor_time);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const otl::bench::Options options = otl::bench::parse_options(argc, argv);
+  const std::string dir = test::data_dir();
+  if (dir.empty()) {
+    std::printf("SKIP: KITTI sample not found (set OTL_DATA_DIR)\n");
+    return 0;
+  }
+  const auto paths = test::frame_paths(dir);
+  for (std::size_t f : {std::size_t{0}, std::size_t{15}, std::size_t{30}}) {
+    Frame frame;
+    frame.name = paths[f].substr(dir.size() + 1);
+    frame.points = test::crop_and_voxelize(test::read_velodyne(paths[f]));
+    frame.clusters = test::group_cells(frame.points);
+    frame.clustered_points = frame.clusters.indices.size();
+    bench_frame(frame, options);
+    if (options.smoke) break;
+  }
+  return 0;
+}
