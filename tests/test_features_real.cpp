@@ -80,14 +80,18 @@ int check_against_oracle(const std::vector<otl::PointXYZI>& cluster, const float
   return compared;
 }
 
+/// The data directory, or "" after a WARN saying the test is skipped.
+std::string data_dir_or_warn() {
+  const std::string dir = test::data_dir();
+  if (dir.empty()) WARN("SKIP: KITTI sample not found (set OTL_DATA_DIR)");
+  return dir;
+}
+
 }  // namespace
 
 TEST_CASE("real frames: every value of every cluster is finite, in both conventions") {
-  const std::string dir = test::data_dir();
-  if (dir.empty()) {
-    WARN("SKIP: KITTI sample not found (set OTL_DATA_DIR)");
-    return;
-  }
+  const std::string dir = data_dir_or_warn();
+  if (dir.empty()) return;
   std::size_t described = 0;
   for (const std::string& path : test::frame_paths(dir)) {
     for (Convention convention : {Convention::paper, Convention::reference}) {
@@ -112,11 +116,8 @@ TEST_CASE("real frames: every value of every cluster is finite, in both conventi
 }
 
 TEST_CASE("real frames: descriptors agree with the double oracle") {
-  const std::string dir = test::data_dir();
-  if (dir.empty()) {
-    WARN("SKIP: KITTI sample not found (set OTL_DATA_DIR)");
-    return;
-  }
+  const std::string dir = data_dir_or_warn();
+  if (dir.empty()) return;
   const auto paths = test::frame_paths(dir);
   int compared = 0;
   for (const std::string& path : {paths[0], paths[30], paths.back()}) {
@@ -133,11 +134,8 @@ TEST_CASE("real frames: descriptors agree with the double oracle") {
 }
 
 TEST_CASE("real frames: the same frame twice gives the same bits") {
-  const std::string dir = test::data_dir();
-  if (dir.empty()) {
-    WARN("SKIP: KITTI sample not found (set OTL_DATA_DIR)");
-    return;
-  }
+  const std::string dir = data_dir_or_warn();
+  if (dir.empty()) return;
   const std::string path = test::frame_paths(dir)[5];
   for (Convention convention : {Convention::paper, Convention::reference}) {
     const FrameRun first = describe_frame(path, convention);

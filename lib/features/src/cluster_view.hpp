@@ -141,6 +141,10 @@ class SliceAccumulator {
     return k >= kTopSlice ? kSliceCount - 1 : static_cast<std::size_t>(k);
   }
   bool described(std::size_t k) const noexcept { return moments_[k].count >= kMinimumSlicePoints; }
+  /// Calls add_point(run, p, slice) for every point, with run = runs[slice] held in a
+  /// local while consecutive points stay in one slice.
+  template <class Run, class AddPoint>
+  void for_each_point(const ClusterView& cluster, Run* runs, AddPoint add_point) const noexcept;
 
   float z_min_m_;
   float height_m_;

@@ -12,18 +12,26 @@ namespace otl::features::detail {
 SliceAccumulator::SliceAccumulator(const FirstMoments& moments) noexcept
     : z_min_m_(moments.z_min_m), height_m_((moments.z_max_m - moments.z_min_m) / static_cast<float>(kSliceCount)) {}
 
-void SliceAccumulator::accumulate(const ClusterView& cluster) noexcept {
-  if (!(height_m_ > 0.0F)) return;  // flat cluster: f5 is all zeros
+template <class Run, class AddPoint>
+void SliceAccumulator::for_each_point(const ClusterView& cluster, Run* runs, AddPoint add_point) const noexcept {
   std::size_t current = slice_of(cluster[0].z);
-  Moments run = moments_[current];
+  Run run = runs[current];
   for (std::size_t i = 0; i < cluster.size(); ++i) {
     const PointXYZI& p = cluster[i];
     const std::size_t k = slice_of(p.z);
     if (k != current) {
-      moments_[current] = run;
+      runs[current] = run;
       current = k;
-      run = moments_[k];
+      run = runs[k];
     }
+    add_point(run, p, k);
+  }
+  runs[current] = run;
+}
+
+void SliceAccumulator::accumulate(const ClusterView& cluster) noexcept {
+  if (!(height_m_ > 0.0F)) return;  // flat cluster: f5 is all zeros
+  for_each_point(cluster, moments_, [](Moments& run, const PointXYZI& p, std::size_t) {
     if (run.count++ == 0) run.first = p;
     const float dx = p.x - run.first.x;
     const float dy = p.y - run.first.y;
@@ -32,8 +40,7 @@ void SliceAccumulator::accumulate(const ClusterView& cluster) noexcept {
     run.sy += dy;
     run.sz += dz;
     add_outer(run.scatter, dx, dy, dz);
-  }
-  moments_[current] = run;
+  });
 }
 
 bool SliceAccumulator::find_axes() noexcept {
@@ -57,17 +64,8 @@ bool SliceAccumulator::find_axes() noexcept {
 
 void SliceAccumulator::accumulate_extents(const ClusterView& cluster) noexcept {
   if (!(height_m_ > 0.0F)) return;
-  std::size_t current = slice_of(cluster[0].z);
-  Extents run = extents_[current];
-  for (std::size_t i = 0; i < cluster.size(); ++i) {
-    const PointXYZI& p = cluster[i];
-    const std::size_t k = slice_of(p.z);
-    if (k != current) {
-      extents_[current] = run;
-      current = k;
-      run = extents_[k];
-    }
-    // Slices below 3 points are projected too (their axes are zero); write() ignores them.
+  // Slices below 3 points are projected too (their axes are zero); write() ignores them.
+  for_each_point(cluster, extents_, [this](Extents& run, const PointXYZI& p, std::size_t k) {
     const Axes& a = axes_[k];
     const float dx = p.x - a.centroid.x();
     const float dy = p.y - a.centroid.y();
@@ -78,8 +76,7 @@ void SliceAccumulator::accumulate_extents(const ClusterView& cluster) noexcept {
     run.max1 = u > run.max1 ? u : run.max1;
     run.min2 = v < run.min2 ? v : run.min2;
     run.max2 = v > run.max2 ? v : run.max2;
-  }
-  extents_[current] = run;
+  });
 }
 
 void SliceAccumulator::write(float* out) const noexcept {
