@@ -152,11 +152,25 @@ TEST_CASE("bad input: NaN/Inf values, bad indices, a bad origin, a wrong output 
   CHECK(std::string(to_string(Convention::reference)) == "reference");
 }
 
-TEST_CASE("overflow: coordinates whose squares overflow float give numerical_failure, not Inf") {
-  auto cluster = staircase(8);
-  for (PointXYZI& p : cluster) p.x *= 1e37F;
+TEST_CASE("overflow: coordinates beyond the bound are refused, an overflowing intensity is caught") {
   test::Features f;
-  CHECK(extract_all(cluster, iota(8), f) == Status::numerical_failure);
+  for (float far : {kMaxAbsCoordinateM * 1.001F, -kMaxAbsCoordinateM * 1.001F, 1e37F}) {
+    for (int axis = 0; axis < 3; ++axis) {
+      auto cluster = staircase(8);
+      float* values[] = {&cluster[2].x, &cluster[2].y, &cluster[2].z};
+      *values[axis] = far;
+      f.fill(7.0F);
+      CHECK(extract_all(cluster, iota(8), f) == Status::invalid_argument);
+      CHECK(f[0] == 0.0F);
+    }
+  }
+  auto at_bound = staircase(8);
+  at_bound[0].x = kMaxAbsCoordinateM;
+  at_bound[1].y = -kMaxAbsCoordinateM;
+  CHECK(extract_all(at_bound, iota(8), f) == Status::ok);
+  auto bright = staircase(8);
+  bright[4].intensity = 3e19F;  // its squared deviation overflows float
+  CHECK(extract_all(bright, iota(8), f) == Status::numerical_failure);
   for (float v : f) CHECK(v == 0.0F);
 }
 

@@ -3,6 +3,7 @@
 // average, 0.5 m grid flood fill), not the otl segmentor.  Baselines, timed in the same run:
 //   - one pass summing every clustered point (the memory-traffic floor);
 //   - the double-precision Eigen oracle of the tests (straightforward implementation).
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -58,7 +59,8 @@ void bench_frame(const Frame& frame, const otl::bench::Options& options) {
   for (Convention convention : {Convention::paper, Convention::reference}) {
     FeatureConfig config;
     config.convention = convention;
-    const auto oracle_time = otl::bench::time_runs(options.smoke ? 1 : 5, [&] { g_sink = oracle_pass(frame, convention); });
+    const int oracle_repeat = options.smoke ? 1 : std::max(5, options.repeat / 4);  // slow: fewer runs
+    const auto oracle_time = otl::bench::time_runs(oracle_repeat, [&] { g_sink = oracle_pass(frame, convention); });
     const auto batch_time = otl::bench::time_runs(options.repeat, [&] {
       extract_batch(config, view, indices, offsets, otl::Vec3f::Zero(), otl::Span<float>(rows.data(), rows.size()),
                     otl::Span<otl::Status>(status.data(), status.size()));

@@ -3,19 +3,28 @@
 #include <cstring>
 
 #include "cluster_view.hpp"
+#include "otl/features/extractor.hpp"
 
 namespace otl::features::detail {
 namespace {
 
-/// NaN and Inf have an all-ones exponent; one mask test per value, no libm call.
+/// NaN and Inf have an all-ones exponent; one mask test, no libm call.
 bool is_finite_value(float v) noexcept {
   std::uint32_t bits = 0;
   std::memcpy(&bits, &v, sizeof bits);
   return (bits & 0x7F800000U) != 0x7F800000U;
 }
 
-bool is_finite_point(const PointXYZI& p) noexcept {
-  return is_finite_value(p.x) && is_finite_value(p.y) && is_finite_value(p.z) && is_finite_value(p.intensity);
+bool within_bound(float v) noexcept { return v <= kMaxAbsCoordinateM && v >= -kMaxAbsCoordinateM; }
+
+/// ok, non_finite_input (NaN/Inf anywhere) or invalid_argument (a coordinate beyond the bound).
+Status check_point(const PointXYZI& p) noexcept {
+  // One combined test on the common path; NaN fails every comparison, so it lands here too.
+  if (within_bound(p.x) && within_bound(p.y) && within_bound(p.z) && is_finite_value(p.intensity)) return Status::ok;
+  if (!is_finite_value(p.x) || !is_finite_value(p.y) || !is_finite_value(p.z) || !is_finite_value(p.intensity)) {
+    return Status::non_finite_input;
+  }
+  return Status::invalid_argument;
 }
 
 float min_of(float a, float b) noexcept { return b < a ? b : a; }
@@ -66,7 +75,8 @@ Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, Fi
   for (std::uint32_t index : cluster.indices) {
     if (index >= cluster.points.size()) return Status::out_of_bounds;
     const PointXYZI& p = cluster.points.data()[index];
-    if (!is_finite_point(p)) return Status::non_finite_input;
+    const Status point_status = check_point(p);
+    if (point_status != Status::ok) return point_status;
     dx += p.x - shift.x;
     dy += p.y - shift.y;
     dz += p.z - shift.z;

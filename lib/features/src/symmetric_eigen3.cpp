@@ -18,13 +18,14 @@ Work start(const Sym3& m) noexcept {
   return w;
 }
 
-/// tan of the Jacobi angle that zeroes a[p][q] (Numerical Recipes §11.1, the smaller root).
+/// tan of the Jacobi angle that zeroes a[p][q], the root of magnitude <= 1 (Numerical
+/// Recipes §11.1): t = sgn(θ) / (|θ| + sqrt(θ² + 1)) with θ = d / a_pq, d = (a_qq − a_pp) / 2,
+/// multiplied through by |a_pq| to save the division for θ.  Needs |d|, |a_pq| < 1e19
+/// (squares stay finite); the extractor's coordinate bound keeps scatters far below.
 float jacobi_tangent(float app, float aqq, float apq) noexcept {
-  const float theta = (aqq - app) / (2.0F * apq);
-  const float magnitude = std::fabs(theta);
-  // Beyond 1e6, theta² + 1 == theta² in float and theta² may overflow: use the limit.
-  const float t = magnitude > 1e6F ? 0.5F / magnitude : 1.0F / (magnitude + std::sqrt(theta * theta + 1.0F));
-  return theta < 0.0F ? -t : t;
+  const float d = 0.5F * (aqq - app);
+  const float t = apq / (std::fabs(d) + std::sqrt(d * d + apq * apq));
+  return d < 0.0F ? -t : t;
 }
 
 /// One Jacobi rotation in the (p, q) plane; a no-op when a[p][q] is already 0.
@@ -43,7 +44,6 @@ void rotate(Work& w, int p, int q) noexcept {
   const float t = jacobi_tangent(app, aqq, apq);
   const float c = 1.0F / std::sqrt(t * t + 1.0F);
   const float s = t * c;
-  const float tau = s / (1.0F + c);
   w.a[p][p] -= t * apq;
   w.a[q][q] += t * apq;
   w.a[p][q] = 0.0F;
@@ -51,13 +51,13 @@ void rotate(Work& w, int p, int q) noexcept {
   const int r = 3 - p - q;  // the third index
   const float arp = w.a[r][p];
   const float arq = w.a[r][q];
-  w.a[r][p] = w.a[p][r] = arp - s * (arq + tau * arp);
-  w.a[r][q] = w.a[q][r] = arq + s * (arp - tau * arq);
+  w.a[r][p] = w.a[p][r] = c * arp - s * arq;
+  w.a[r][q] = w.a[q][r] = s * arp + c * arq;
   for (int row = 0; row < 3; ++row) {
     const float g = w.v[row][p];
     const float h = w.v[row][q];
-    w.v[row][p] = g - s * (h + tau * g);
-    w.v[row][q] = h + s * (g - tau * h);
+    w.v[row][p] = c * g - s * h;
+    w.v[row][q] = s * g + c * h;
   }
 }
 

@@ -17,17 +17,22 @@
 
 namespace otl::features {
 
+/// Coordinates beyond ±100 km are refused (invalid_argument): no sensor sees that far, and
+/// the bound keeps every squared term of the float computation finite.
+constexpr float kMaxAbsCoordinateM = 1.0e5F;
+
 /// Writes the descriptor of the cluster points[indices[i]] into out (kFeatureCount floats).
 /// sensor_origin is the sensor position in the points' frame (f2 is measured from it).
 /// Returns
 ///   ok                 out holds the descriptor (every value finite)
 ///   invalid_config     config.validate() failed
-///   invalid_argument   out.size() != kFeatureCount (out is left untouched)
+///   invalid_argument   out.size() != kFeatureCount (out is left untouched), or see below
 ///   empty_input        fewer than config.minimum_points indices
 ///   out_of_bounds      an index >= points.size()
 ///   non_finite_input   a referenced point has a NaN/Inf coordinate or intensity, or
 ///                      sensor_origin is not finite
-///   numerical_failure  a value overflowed to Inf (coordinates beyond ~1e18 m)
+///   invalid_argument   a referenced point has |x|, |y| or |z| > kMaxAbsCoordinateM
+///   numerical_failure  a value overflowed to Inf (an intensity beyond ~1e19)
 /// On every status but invalid_argument, out is written: the descriptor on ok, zeros otherwise.
 Status extract(const FeatureConfig& config, PointView points, Span<const std::uint32_t> indices,
                const Vec3f& sensor_origin, Span<float> out) noexcept;
