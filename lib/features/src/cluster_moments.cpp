@@ -99,15 +99,16 @@ Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, Fi
   return Status::ok;
 }
 
-void ShapeAccumulator::write(Convention convention, float* out) const noexcept {
-  const float inverse_count = 1.0F / static_cast<float>(moments_.count);
+void write_shape_tensors(const FirstMoments& moments, const Sym3& scatter, Convention convention,
+                         float* out) noexcept {
+  const float inverse_count = 1.0F / static_cast<float>(moments.count);
   if (convention == Convention::paper) {
-    write_sym(scaled(scatter_, inverse_count), out);
-    write_sym(scaled(inertia_of_scatter(scatter_), inverse_count), out + kSymmetricValues);
+    write_sym(scaled(scatter, inverse_count), out);
+    write_sym(scaled(inertia_of_scatter(scatter), inverse_count), out + kSymmetricValues);
     return;
   }
-  const Sym3 pca_scatter = symmetric_eigen3(scatter_).rotated;
-  write_sym(reference_covariance(pca_scatter, moments_.centroid, inverse_count), out);
+  const Sym3 pca_scatter = symmetric_eigen3(scatter).rotated;
+  write_sym(reference_covariance(pca_scatter, moments.centroid, inverse_count), out);
   write_sym(inertia_of_scatter(pca_scatter), out + kSymmetricValues);
 }
 

@@ -1,11 +1,11 @@
 #pragma once
-// Private building blocks of the descriptor.  extract() makes three passes over a cluster:
+// Private building blocks of the descriptor.  extract() makes these passes over a cluster:
 //   1. compute_first_moments: checks every index and value; count, centroid, minimum
 //      range, z range, intensity range and mean;
-//   2. every point goes to the three accumulators below (scatter, intensity histogram,
-//      slice moments), which need the first-pass results;
-//   3. the points of described slices again, for their extents along the slice axes.
-// Each accumulator owns one block of the 61 values and writes it.
+//   2. IntensityAccumulator (histogram, deviation) and SliceAccumulator (per-slice
+//      moments, from which the cluster scatter follows by the parallel-axis theorem);
+//   3. SliceAccumulator again, for the slice extents along the slice axes.
+// Each part owns one block of the 61 values and writes it.
 
 #include <cmath>
 #include <cstddef>
@@ -55,20 +55,9 @@ struct FirstMoments {
 /// value; on ok fills `moments`.  Needs at least one index.
 Status compute_first_moments(const ClusterView& cluster, const Vec3f& sensor_origin, FirstMoments& moments) noexcept;
 
-/// f3, f4: the scatter about the centroid, written in either convention.
-class ShapeAccumulator {
- public:
-  explicit ShapeAccumulator(const FirstMoments& moments) noexcept : moments_(moments) {}
-  void add(const PointXYZI& p) noexcept {
-    add_outer(scatter_, p.x - moments_.centroid.x(), p.y - moments_.centroid.y(), p.z - moments_.centroid.z());
-  }
-  /// 12 values: f3 then f4.
-  void write(Convention convention, float* out) const noexcept;
-
- private:
-  const FirstMoments& moments_;
-  Sym3 scatter_;  // Σ (p − c)(p − c)ᵀ, sensor frame
-};
+/// f3 and f4 (12 values) in either convention, from the scatter S = Σ (p − c)(p − c)ᵀ.
+void write_shape_tensors(const FirstMoments& moments, const Sym3& scatter, Convention convention,
+                         float* out) noexcept;
 
 /// f6: histogram over [I_min, I_max], standard deviation, mean.
 class IntensityAccumulator {
@@ -102,7 +91,10 @@ class SliceAccumulator {
   explicit SliceAccumulator(const FirstMoments& moments) noexcept;
   /// Pass 2 (its own loop): slice moments.
   void accumulate(const ClusterView& cluster) noexcept;
-  /// Slice axes; false when no slice has 3 points (pass 3 not needed).
+  /// The whole cluster's scatter about `centroid`: each slice's own scatter plus
+  /// n_k (μ_k − c)(μ_k − c)ᵀ (parallel-axis theorem), so no separate pass is needed.
+  Sym3 cluster_scatter(const Vec3f& centroid) const noexcept;
+  /// Slice axes; false when no slice has 3 points or the cluster is flat (no pass 3).
   bool find_axes() noexcept;
   /// Pass 3 (its own loop): extents along the axes.
   void accumulate_extents(const ClusterView& cluster) noexcept;
@@ -129,6 +121,13 @@ class SliceAccumulator {
     float min2 = INFINITY;
     float max2 = -INFINITY;
   };
+  /// A slice's centroid and its scatter about it.
+  struct Centred {
+    Vec3f centroid;
+    Sym3 scatter;
+  };
+  static Centred centred(const Moments& m) noexcept;
+
   struct Axes {
     Vec3f centroid = Vec3f::Zero();
     Vec3f axis1 = Vec3f::Zero();
@@ -148,6 +147,7 @@ class SliceAccumulator {
 
   float z_min_m_;
   float height_m_;
+  bool flat_;  // z_max == z_min: every point in slice 0 (for the moments), f5 all zeros
   Moments moments_[kSliceCount];
   Axes axes_[kSliceCount];
   Extents extents_[kSliceCount];

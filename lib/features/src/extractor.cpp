@@ -49,18 +49,15 @@ Status describe(const FeatureConfig& config, PointView points, Span<const std::u
   detail::FirstMoments moments;
   const Status status = detail::compute_first_moments(cluster, sensor_origin, moments);
   if (status != Status::ok) return status;
-  detail::ShapeAccumulator shape(moments);
   detail::IntensityAccumulator intensity(moments);
+  for (std::size_t i = 0; i < cluster.size(); ++i) intensity.add(cluster[i]);
   detail::SliceAccumulator slices(moments);
-  for (std::size_t i = 0; i < cluster.size(); ++i) {
-    shape.add(cluster[i]);
-    intensity.add(cluster[i]);
-  }
   slices.accumulate(cluster);
   if (slices.find_axes()) slices.accumulate_extents(cluster);
   out[kIndexNumPoints] = static_cast<float>(moments.count);
   out[kIndexMinRange] = moments.min_range_m;
-  shape.write(config.convention, out + kIndexCovariance);
+  detail::write_shape_tensors(moments, slices.cluster_scatter(moments.centroid), config.convention,
+                              out + kIndexCovariance);
   slices.write(out + kIndexSlices);
   intensity.write(config.convention, out + kIndexHistogram);
   if (all_finite(out)) return Status::ok;
