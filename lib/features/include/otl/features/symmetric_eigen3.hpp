@@ -1,7 +1,8 @@
 #pragma once
 // Eigen-decomposition of a symmetric 3x3 float matrix: fixed size, no heap, deterministic.
-// Cyclic Jacobi with a fixed number of sweeps, using only + - * / and sqrt (IEEE exact),
-// so with -ffp-contract=off every platform computes the same bits.
+// Cyclic Jacobi, kJacobiSweeps sweeps (it stops earlier only once the matrix is exactly
+// diagonal, when the remaining sweeps would change nothing), using only + - * / and sqrt
+// (IEEE exact), so with -ffp-contract=off every platform computes the same bits.
 //   - eigenvalues sorted decreasing (ties keep the solver's order, itself deterministic);
 //   - each eigenvector has unit length and its largest-magnitude component positive (the
 //     first such component on a tie), so the sign is fixed.
@@ -31,7 +32,7 @@ struct SymmetricEigen3 {
   Sym3 rotated;
 };
 
-/// Number of cyclic Jacobi sweeps (3 rotations each); enough for float convergence.
+/// Number of cyclic Jacobi sweeps (3 rotations each); float converges in 3 to 5.
 constexpr int kJacobiSweeps = 8;
 
 SymmetricEigen3 symmetric_eigen3(const Sym3& a) noexcept;
