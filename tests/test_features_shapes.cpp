@@ -171,6 +171,15 @@ TEST_CASE("shapes: horizontal plane and line are flat (20 zero slice values); a 
     REQUIRE(d.status == otl::Status::ok);
     for (std::size_t i = 0; i < 2 * kSliceCount; ++i) CHECK(d.f[kIndexSlices + i] == 0.0F);
     CHECK(d.f[kIndexCovariance + 5] == 0.0F);  // no spread in z
+    // f3 and f4 still describe the flat shape (its moments come from the one "slice").
+    for (Convention convention : {Convention::paper, Convention::reference}) {
+      const auto got = test::describe(flat, convention);
+      const test::Oracle want = test::oracle_features(flat, convention);
+      for (std::size_t i = kIndexCovariance; i < kIndexSlices; ++i) {
+        INFO(kFeatureNames[i] << " (" << to_string(convention) << ")");
+        CHECK(near(got.f[i], want[i], std::fabs(want[kIndexCovariance]) + std::fabs(want[kIndexInertia + 5])));
+      }
+    }
   }
   // An x-z plane with 11 levels 0.25 m apart: h = 0.25 m, one level per slice, two in slice 9.
   const auto vertical = box_grid(6, 1, 11, 0.25F, Vec3f(8.0F, 1.0F, -1.0F));
