@@ -1,0 +1,236 @@
+#pragma once
+// IMM-UKF-PDA multi-target tracker (Autoware imm_ukf_pda_track as used by Yang et al.,
+// ITSC 2021), fixed-size, allocation-free after init().  docs/design/track.md.
+//
+//   Tracker tracker;
+//   std::vector<unsigned char> buffer(Tracker::required_bytes(config));   // host; a static array on the ECU
+//   otl::Arena arena(buffer.data(), buffer.size());
+//   tracker.init(config, arena);
+//   per frame: FrameInput in{t_s, frame, measurements, &sensor_to_world /* or nullptr */};
+//              FrameReport report; tracker.step(in, report);
+//              for (i < tracker.slot_count()) if (tracker.slot_alive(i)) read tracker.track(i)
+
+#include <cstddef>
+#include <cstdint>
+
+#include "otl/core/arena.hpp"
+#include "otl/core/geometry.hpp"
+#include "otl/core/index_pool.hpp"
+#include "otl/core/ring_buffer.hpp"
+#include "otl/core/span.hpp"
+#include "otl/core/static_vector.hpp"
+#include "otl/core/status.hpp"
+#include "otl/track/tracker_config.hpp"
+#include "otl/track/ukf.hpp"
+
+namespace otl::track {
+
+constexpr std::int32_t kUnknownClass = -1;
+
+/// One detection of the frame, as the pipeline hands a cluster over: its centroid (the
+/// measurement), its box and what the annotator said, plus an opaque index for the caller.
+/// Sensor frame.  Only x_m, y_m (and z_m when an ego pose is given) must be finite.
+struct Measurement {
+  float x_m = 0.0F;
+  float y_m = 0.0F;
+  float z_m = 0.0F;
+  Box3 box;                                     ///< carried along, never used by the filter
+  std::int32_t annotator_class = kUnknownClass; ///< 0 car, 1 pedestrian, 2 cyclist, kUnknownClass
+  float annotator_score = 1.0F;                 ///< the annotator's score (IoU), 1.0 for unknown
+  std::uint32_t index = 0;                      ///< caller's id (cluster index); echoed in the history
+};
+
+/// One frame of input.  timestamp_s must increase by at most config.max_dt_s.
+struct FrameInput {
+  double timestamp_s = 0.0;
+  std::uint32_t frame = 0;                          ///< caller's frame number, echoed in the history
+  Span<const Measurement> measurements;
+  /// Sensor -> fixed tracking frame (ego pose); nullptr tracks in the sensor frame (reference).
+  const RigidTransform* sensor_to_world = nullptr;
+};
+
+/// Lifecycle phase; the numeric stage follows the reference (Die 0, Init 1, 2..3 tentative,
+/// Stable 4, Occlusion 5, coasting 6..9, Lost 10 with the default counts).
+enum class TrackPhase : std::uint8_t { dead, initialised, tentative, confirmed, occluded, lost };
+
+/// One association remembered by a track.
+struct HistoryEntry {
+  std::uint32_t frame = 0;              ///< FrameInput::frame
+  std::uint32_t measurement_index = 0;  ///< Measurement::index
+  std::int32_t annotator_class = kUnknownClass;
+  float annotator_score = 0.0F;
+};
+
+/// Mean and covariance of one IMM mode.
+struct ModelState {
+  StateVec x = StateVec::Zero();
+  StateCov p = StateCov::Identity();
+};
+
+struct Track {
+  std::uint32_t id = 0;        ///< unique within a run, never reused (even after reset())
+  std::uint8_t stage = 0;      ///< reference tracking_num, see TrackPhase
+  TrackPhase phase = TrackPhase::dead;
+  StateVec x = StateVec::Zero();   ///< merged IMM state, tracking frame
+  StateCov p = StateCov::Identity();
+  ModelState models[kModelCount];
+  float mode_probability[kModelCount] = {0.0F, 0.0F, 0.0F};
+  float predicted_mode_probability[kModelCount] = {0.0F, 0.0F, 0.0F};  ///< c_j of the last mixing
+  std::uint32_t lifetime = 0;  ///< frames spent at stage >= 2
+  std::uint32_t misses = 0;    ///< consecutive frames without a gated measurement
+  float last_nis = 0.0F;       ///< NIS of the associated measurement (0 when none)
+
+  bool is_static = false;      ///< reference static test (stable, old, slow)
+  bool is_output = false;      ///< part of this frame's output set
+  Vec2f output_position = Vec2f::Zero();  ///< filtered (stable, moving) or carried measurement position
+  float output_yaw_rad = 0.0F;
+
+  std::int32_t label = kUnknownClass;  ///< sticky: latest known annotator class
+  float label_score = 0.0F;
+  Measurement carried;                  ///< the last associated measurement (sensor frame, as given)
+  Vec2f carried_position = Vec2f::Zero();  ///< its centroid in the tracking frame
+  float carried_yaw_rad = 0.0F;            ///< its box heading in the tracking frame
+  StaticRingBuffer<HistoryEntry, kMaxHistory> history;  ///< associations, oldest first
+
+  MotionModel dominant_model() const noexcept;
+
+  // Internal bookkeeping (read-only for users).
+  Vec2f first_position = Vec2f::Zero();  ///< spawn measurement, for the second initialisation
+  float frozen_noise_dt_s = 0.0F;        ///< reference_process_noise: the dt Q was frozen at (0 = not yet)
+  StaticRingBuffer<float, kMaxSpeedHistory> speeds;  ///< |v| history for the static test
+};
+
+/// Health bits of one step (stable positions).
+enum TrackFault : std::uint32_t {
+  kFaultTimeNotIncreasing = 1U << 0,  ///< dt <= 0: frame refused
+  kFaultTimeGap = 1U << 1,            ///< dt > max_dt_s: frame refused
+  kFaultNonFiniteTime = 1U << 2,      ///< timestamp or pose not finite: frame refused
+  kFaultNonFiniteMeasurement = 1U << 3,  ///< some measurements skipped
+  kFaultMeasurementCap = 1U << 4,     ///< more than max_measurements: the rest dropped
+  kFaultTrackCap = 1U << 5,           ///< spawns refused: track table full
+  kFaultGatedCap = 1U << 6,           ///< some gate held more than max_gated_per_track
+  kFaultNumerical = 1U << 7,          ///< a track dropped: Cholesky failure or non-finite state
+  kFaultExplosion = 1U << 8,          ///< a track dropped: covariance above explosion_threshold
+};
+
+/// What one step did.  Counters are for this frame only.
+struct FrameReport {
+  Status status = Status::ok;
+  std::uint32_t faults = 0;           ///< TrackFault bits
+  std::size_t measurements_used = 0;  ///< accepted into this frame
+  std::size_t measurements_dropped = 0;     ///< beyond max_measurements
+  std::size_t measurements_non_finite = 0;  ///< skipped
+  std::size_t tracks_spawned = 0;
+  std::size_t spawns_refused = 0;     ///< track table full
+  std::size_t gated_overflow = 0;     ///< gated measurements beyond the per-track cap (not used)
+  std::size_t tracks_died = 0;        ///< lifecycle deaths (failed second init, misses, lost)
+  std::size_t tracks_exploded = 0;
+  std::size_t tracks_numerical = 0;
+  std::size_t tracks_redundant = 0;   ///< removed by redundancy removal
+  std::size_t live_tracks = 0;        ///< after the step
+  std::size_t output_tracks = 0;
+};
+
+/// One output object (tracks with is_output), tracking frame.
+struct TrackOutput {
+  std::uint32_t id = 0;
+  TrackPhase phase = TrackPhase::dead;
+  Vec2f position = Vec2f::Zero();
+  float yaw_rad = 0.0F;
+  float speed_mps = 0.0F;
+  float yaw_rate_radps = 0.0F;
+  bool is_static = false;
+  std::int32_t label = kUnknownClass;
+  float label_score = 0.0F;
+  MotionModel model = MotionModel::cv;
+  const Track* track = nullptr;  ///< valid until the next step()/reset()
+};
+
+class Tracker {
+ public:
+  Tracker() noexcept = default;
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+
+  /// Arena bytes init() takes for config.
+  static std::size_t required_bytes(const TrackerConfig& config) noexcept;
+
+  /// Validates config and takes all storage from arena; invalid_config or
+  /// capacity_exceeded (arena too small), the tracker then stays uninitialised.
+  Status init(const TrackerConfig& config, Arena& arena) noexcept;
+
+  /// Forgets every track and the last timestamp; ids keep counting (never reused).
+  void reset() noexcept;
+
+  /// Runs one frame.  Refused frames (nothing updated): not_initialized,
+  /// time_not_increasing (dt <= 0), invalid_argument (dt > max_dt_s), non_finite_input
+  /// (timestamp or pose).  Otherwise the frame is processed and the status is the most
+  /// severe condition met: numerical_failure (a track was dropped), non_finite_input (a
+  /// measurement was skipped), capacity_exceeded (a cap was hit, what fitted was kept), ok.
+  /// Details and counters in report.
+  Status step(const FrameInput& input, FrameReport& report) noexcept;
+
+  /// Copies the output set of the last step (tracks in slot order); capacity_exceeded when
+  /// out is too small (what fits is kept).
+  Status collect_output(VectorRef<TrackOutput>& out) const noexcept;
+
+  std::size_t slot_count() const noexcept { return tracks_.size(); }
+  bool slot_alive(std::size_t slot) const noexcept { return slot < tracks_.size() && tracks_[slot].stage != 0; }
+  const Track& track(std::size_t slot) const noexcept { return tracks_[slot]; }
+  std::size_t live_tracks() const noexcept { return slots_.used(); }
+  /// Ids handed out so far (the next track gets id next_id()).
+  std::uint32_t next_id() const noexcept { return next_id_; }
+  const TrackerConfig& config() const noexcept { return config_; }
+  bool initialized() const noexcept { return initialized_; }
+
+ private:
+  struct Gated {
+    std::uint32_t measurement = 0;  ///< index into the frame's accepted measurements
+    float nis = 0.0F;
+  };
+  struct Innovations {
+    PositionInnovation model[kModelCount];
+    int widest = 0;  ///< model whose S has the largest determinant (gating)
+  };
+
+  Status check_time(const FrameInput& input, FrameReport& report) const noexcept;
+  void accept_measurements(const FrameInput& input, FrameReport& report) noexcept;
+  void update_track(Track& track, float dt, const FrameInput& input, FrameReport& report) noexcept;
+  bool predict_track(Track& track, float dt, FrameReport& report) noexcept;
+  bool innovations_for(Track& track, Innovations& inn, FrameReport& report) noexcept;
+  void gate(const PositionInnovation& inn, StaticVector<Gated, kMaxGated>& gated, FrameReport& report) noexcept;
+  void second_initialisation(Track& track, const Gated& best, float dt) noexcept;
+  void filter_update(Track& track, const Innovations& inn, const StaticVector<Gated, kMaxGated>& gated) noexcept;
+  void associate(Track& track, const Gated& best, const FrameInput& input) noexcept;
+  void advance_stage(Track& track, bool detected) noexcept;
+  void update_static_and_output(Track& track) noexcept;
+  void spawn_tracks(const FrameInput& input, FrameReport& report) noexcept;
+  void spawn(const FrameInput& input, std::uint32_t measurement) noexcept;
+  void remove_redundant(FrameReport& report) noexcept;
+  void kill(Track& track) noexcept;
+  void release_dead() noexcept;
+
+  TrackerConfig config_{};
+  UnscentedWeights weights_{};
+  MeasCov r_ = MeasCov::Identity();
+  StateCov p0_ = StateCov::Identity();
+  BoundedVector<Track> tracks_;
+  BoundedIndexPool slots_;
+  // Per-frame measurement scratch (accepted measurements only).
+  BoundedVector<Vec2f> positions_;           ///< tracking frame
+  BoundedVector<std::uint32_t> source_;      ///< index into FrameInput::measurements
+  BoundedVector<std::uint8_t> used_;         ///< gated by some track: does not spawn
+  BoundedVector<std::uint32_t> output_slots_;  ///< redundancy removal: slots of the output set
+  BoundedVector<Vec2f> unique_positions_;      ///< redundancy removal: position pool
+  BoundedVector<std::uint8_t> redundant_;      ///< redundancy removal: per output, loses a group
+  double last_time_s_ = 0.0;
+  bool has_time_ = false;
+  bool initialized_ = false;
+  std::uint32_t next_id_ = 1;
+};
+
+/// Embedded self-test: one UKF step and one Kalman update against hand-computed numbers,
+/// plus a three-frame tracker run.  0 on success, otherwise a bit per failed check.
+std::uint32_t self_test() noexcept;
+
+}  // namespace otl::track

@@ -1,0 +1,514 @@
+#include "otl/track/tracker.hpp"
+
+#include <cmath>
+
+#include "imm_pda.hpp"
+
+namespace otl::track {
+namespace {
+
+constexpr std::uint8_t kStageDead = 0;
+constexpr std::uint8_t kStageInit = 1;
+constexpr std::uint8_t kStageTentative = 2;
+
+TrackPhase phase_of(std::uint8_t stage, const TrackerConfig& c) noexcept {
+  if (stage == kStageDead) return TrackPhase::dead;
+  if (stage == kStageInit) return TrackPhase::initialised;
+  if (stage < c.stable_stage) return TrackPhase::tentative;
+  if (stage == c.stable_stage) return TrackPhase::confirmed;
+  if (stage < c.lost_stage) return TrackPhase::occluded;
+  return TrackPhase::lost;
+}
+
+/// det of a symmetric positive definite matrix via its Cholesky factor; false when not SPD.
+bool spd_determinant(const StateCov& p, double& det) noexcept {
+  StateCovT<double> l;
+  if (!cholesky_lower(StateCovT<double>(p.cast<double>()), l)) return false;
+  det = 1.0;
+  for (int i = 0; i < kStateDim; ++i) det *= l(i, i) * l(i, i);
+  return true;
+}
+
+bool finite_pose(const RigidTransform& pose) noexcept {
+  return all_finite(pose.rotation) && all_finite(pose.translation);
+}
+
+detail::PdaParams pda_params(const TrackerConfig& c) noexcept {
+  detail::PdaParams params;
+  params.gate_threshold = c.gate_threshold;
+  params.gate_probability = c.gate_probability;
+  params.detection_probability = c.detection_probability;
+  params.reference_missed_covariance = c.reference_missed_covariance;
+  params.reference_likelihood = c.reference_pda_likelihood;
+  return params;
+}
+
+Status severity(const FrameReport& r) noexcept {
+  if ((r.faults & kFaultNumerical) != 0U) return Status::numerical_failure;
+  if ((r.faults & kFaultNonFiniteMeasurement) != 0U) return Status::non_finite_input;
+  if ((r.faults & (kFaultMeasurementCap | kFaultTrackCap | kFaultGatedCap)) != 0U) return Status::capacity_exceeded;
+  return Status::ok;
+}
+
+}  // namespace
+
+MotionModel Track::dominant_model() const noexcept {
+  return static_cast<MotionModel>(detail::most_probable(mode_probability));
+}
+
+std::size_t Tracker::required_bytes(const TrackerConfig& c) noexcept {
+  return Arena::bytes_for<Track>(c.max_tracks) + Arena::bytes_for<IndexPoolRef::Index>(c.max_tracks) +
+         Arena::bytes_for<Vec2f>(c.max_measurements) + Arena::bytes_for<std::uint32_t>(c.max_measurements) +
+         Arena::bytes_for<std::uint8_t>(c.max_measurements) + Arena::bytes_for<std::uint32_t>(c.max_tracks) +
+         Arena::bytes_for<Vec2f>(c.max_tracks) + Arena::bytes_for<std::uint8_t>(c.max_tracks);
+}
+
+Status Tracker::init(const TrackerConfig& config, Arena& arena) noexcept {
+  initialized_ = false;
+  if (config.validate() != Status::ok) return Status::invalid_config;
+  if (UnscentedWeights::make(static_cast<double>(config.ukf_alpha), static_cast<double>(config.ukf_beta),
+                             static_cast<double>(config.ukf_kappa), weights_) != Status::ok) {
+    return Status::invalid_config;
+  }
+  config_ = config;
+  const bool storage_ok = tracks_.init(arena, config.max_tracks) == Status::ok &&
+                          tracks_.resize(config.max_tracks) == Status::ok &&
+                          slots_.init(arena, config.max_tracks) == Status::ok &&
+                          positions_.init(arena, config.max_measurements) == Status::ok &&
+                          source_.init(arena, config.max_measurements) == Status::ok &&
+                          used_.init(arena, config.max_measurements) == Status::ok &&
+                          output_slots_.init(arena, config.max_tracks) == Status::ok &&
+                          unique_positions_.init(arena, config.max_tracks) == Status::ok &&
+                          redundant_.init(arena, config.max_tracks) == Status::ok;
+  if (!storage_ok) return Status::capacity_exceeded;
+  const float var_z = config.measurement_sigma_m * config.measurement_sigma_m;
+  r_ = MeasCov::Identity() * var_z;
+  p0_ = StateCov::Zero();
+  p0_(kPx, kPx) = config.initial_position_var_m2;
+  p0_(kPy, kPy) = config.initial_position_var_m2;
+  p0_(kSpeed, kSpeed) = config.initial_speed_var_m2ps2;
+  p0_(kYaw, kYaw) = config.initial_yaw_var_rad2;
+  p0_(kYawRate, kYawRate) = config.initial_yaw_rate_var_rad2ps2;
+  initialized_ = true;
+  reset();
+  return Status::ok;
+}
+
+void Tracker::reset() noexcept {
+  for (Track& t : tracks_) kill(t);
+  slots_.reset();
+  has_time_ = false;
+  last_time_s_ = 0.0;
+}
+
+Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
+  report = FrameReport{};
+  if (!initialized_) {
+    report.status = Status::not_initialized;
+    return report.status;
+  }
+  const Status time_status = check_time(input, report);
+  if (time_status != Status::ok) {
+    report.status = time_status;
+    report.live_tracks = slots_.used();
+    return time_status;
+  }
+  accept_measurements(input, report);
+  if (has_time_) {
+    const float dt = static_cast<float>(input.timestamp_s - last_time_s_);
+    for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
+      if (slot_alive(slot)) update_track(tracks_[slot], dt, input, report);
+    }
+  }
+  spawn_tracks(input, report);
+  if (config_.redundancy_removal) remove_redundant(report);
+  release_dead();
+  last_time_s_ = input.timestamp_s;
+  has_time_ = true;
+  report.live_tracks = slots_.used();
+  for (const Track& t : tracks_) report.output_tracks += (t.stage != kStageDead && t.is_output) ? 1U : 0U;
+  report.status = severity(report);
+  return report.status;
+}
+
+Status Tracker::check_time(const FrameInput& input, FrameReport& report) const noexcept {
+  if (!std::isfinite(input.timestamp_s) || (input.sensor_to_world != nullptr && !finite_pose(*input.sensor_to_world))) {
+    report.faults |= kFaultNonFiniteTime;
+    return Status::non_finite_input;
+  }
+  if (!has_time_) return Status::ok;
+  const double dt = input.timestamp_s - last_time_s_;
+  if (!(dt > 0.0)) {
+    report.faults |= kFaultTimeNotIncreasing;
+    return Status::time_not_increasing;
+  }
+  if (dt > static_cast<double>(config_.max_dt_s)) {
+    report.faults |= kFaultTimeGap;
+    return Status::invalid_argument;
+  }
+  return Status::ok;
+}
+
+void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) noexcept {
+  positions_.clear();
+  source_.clear();
+  used_.clear();
+  const RigidTransform* pose = input.sensor_to_world;
+  for (std::size_t i = 0; i < input.measurements.size(); ++i) {
+    const Measurement& m = input.measurements[i];
+    if (!std::isfinite(m.x_m) || !std::isfinite(m.y_m) || !std::isfinite(m.annotator_score) ||
+        (pose != nullptr && !std::isfinite(m.z_m))) {
+      ++report.measurements_non_finite;
+      report.faults |= kFaultNonFiniteMeasurement;
+      continue;
+    }
+    if (positions_.full()) {
+      ++report.measurements_dropped;
+      report.faults |= kFaultMeasurementCap;
+      continue;
+    }
+    Vec2f position(m.x_m, m.y_m);
+    if (pose != nullptr) position = pose->apply(Vec3f(m.x_m, m.y_m, m.z_m)).head<2>();
+    positions_.push_back(position);
+    source_.push_back(static_cast<std::uint32_t>(i));
+    used_.push_back(0U);
+  }
+  report.measurements_used = positions_.size();
+}
+
+void Tracker::update_track(Track& track, float dt, const FrameInput& input, FrameReport& report) noexcept {
+  double det_p = 0.0;
+  const float threshold = config_.explosion_threshold;
+  if (!spd_determinant(track.p, det_p) || !(det_p <= static_cast<double>(threshold)) ||
+      !(track.p(kYawRate, kYawRate) <= threshold)) {
+    kill(track);
+    ++report.tracks_exploded;
+    report.faults |= kFaultExplosion;
+    return;
+  }
+  if (!predict_track(track, dt, report)) return;
+  Innovations inn;
+  if (!innovations_for(track, inn, report)) return;
+  StaticVector<Gated, kMaxGated> gated;
+  gate(inn.model[inn.widest], gated, report);
+  const bool detected = !gated.empty();
+  if (config_.association == Association::all_gated) {
+    for (const Gated& g : gated) used_[g.measurement] = 1U;
+  } else if (detected) {
+    used_[gated[0].measurement] = 1U;
+  }
+  if (track.stage == kStageInit) {
+    if (!detected) {
+      kill(track);
+      ++report.tracks_died;
+      return;
+    }
+    second_initialisation(track, gated[0], dt);
+    associate(track, gated[0], input);
+    update_static_and_output(track);
+    return;
+  }
+  advance_stage(track, detected);
+  if (track.stage == kStageDead) {
+    ++report.tracks_died;
+    return;
+  }
+  filter_update(track, inn, gated);
+  if (!all_finite(track.x) || !all_finite(track.p)) {
+    kill(track);
+    ++report.tracks_numerical;
+    report.faults |= kFaultNumerical;
+    return;
+  }
+  if (detected) {
+    associate(track, gated[0], input);
+  } else {
+    ++track.misses;
+    track.last_nis = 0.0F;
+  }
+  ++track.lifetime;
+  update_static_and_output(track);
+}
+
+bool Tracker::predict_track(Track& track, float dt, FrameReport& report) noexcept {
+  ModelState mixed[kModelCount];
+  detail::imm_mix(config_.mode_transition, track.mode_probability, track.models, mixed,
+                  track.predicted_mode_probability);
+  if (config_.reference_process_noise && !(track.frozen_noise_dt_s > 0.0F)) track.frozen_noise_dt_s = dt;
+  for (int j = 0; j < kModelCount; ++j) {
+    const float noise_yaw = config_.reference_process_noise ? 0.0F : mixed[j].x(kYaw);
+    const float noise_dt = config_.reference_process_noise ? track.frozen_noise_dt_s : dt;
+    const StateCov q = process_noise(config_.accel_sigma_mps2[j], config_.yaw_accel_sigma_radps2[j], noise_yaw, noise_dt);
+    if (ukf_predict(weights_, static_cast<MotionModel>(j), dt, q, mixed[j].x, mixed[j].p) != Status::ok) {
+      kill(track);
+      ++report.tracks_numerical;
+      report.faults |= kFaultNumerical;
+      return false;
+    }
+  }
+  for (int j = 0; j < kModelCount; ++j) track.models[j] = mixed[j];
+  return true;
+}
+
+bool Tracker::innovations_for(Track& track, Innovations& inn, FrameReport& report) noexcept {
+  for (int j = 0; j < kModelCount; ++j) {
+    if (position_innovation(track.models[j].x, track.models[j].p, r_, inn.model[j]) != Status::ok) {
+      kill(track);
+      ++report.tracks_numerical;
+      report.faults |= kFaultNumerical;
+      return false;
+    }
+    if (inn.model[j].determinant > inn.model[inn.widest].determinant) inn.widest = j;
+  }
+  if (!(inn.model[inn.widest].determinant <= config_.explosion_threshold)) {
+    kill(track);
+    ++report.tracks_exploded;
+    report.faults |= kFaultExplosion;
+    return false;
+  }
+  return true;
+}
+
+void Tracker::gate(const PositionInnovation& inn, StaticVector<Gated, kMaxGated>& gated, FrameReport& report) noexcept {
+  const std::size_t cap = config_.max_gated_per_track;
+  std::size_t overflow = 0;
+  for (std::size_t i = 0; i < positions_.size(); ++i) {
+    const float nis = inn.nis(positions_[i]);
+    if (!(nis < config_.gate_threshold)) continue;
+    if (gated.size() == cap) {
+      ++overflow;
+      if (!(nis < gated.back().nis)) continue;
+      gated.pop_back();
+    }
+    // Sorted insertion, smallest NIS first; equal NIS keeps the lower measurement index first.
+    gated.push_back(Gated{static_cast<std::uint32_t>(i), nis});
+    for (std::size_t k = gated.size() - 1; k > 0 && gated[k].nis < gated[k - 1].nis; --k) {
+      const Gated tmp = gated[k];
+      gated[k] = gated[k - 1];
+      gated[k - 1] = tmp;
+    }
+  }
+  if (overflow > 0) {
+    report.gated_overflow += overflow;
+    report.faults |= kFaultGatedCap;
+  }
+}
+
+void Tracker::second_initialisation(Track& track, const Gated& best, float dt) noexcept {
+  const Vec2f z = positions_[best.measurement];
+  const Vec2f travelled = z - track.first_position;
+  const float speed = travelled.norm() / dt;
+  const float yaw = wrap_angle(std::atan2(travelled.y(), travelled.x()));
+  const auto overwrite = [&](StateVec& x) {
+    x(kPx) = z.x();
+    x(kPy) = z.y();
+    x(kSpeed) = speed;
+    x(kYaw) = yaw;
+  };
+  for (ModelState& m : track.models) overwrite(m.x);
+  overwrite(track.x);
+  track.stage = kStageTentative;
+}
+
+void Tracker::advance_stage(Track& track, bool detected) noexcept {
+  const std::uint8_t stage = track.stage;
+  const bool dies = stage == config_.lost_stage || (!detected && stage < config_.stable_stage);
+  if (dies) {
+    kill(track);
+  } else if (detected) {
+    track.stage = stage < config_.stable_stage ? static_cast<std::uint8_t>(stage + 1) : config_.stable_stage;
+  } else {
+    track.stage = static_cast<std::uint8_t>(stage + 1);
+  }
+}
+
+void Tracker::filter_update(Track& track, const Innovations& inn, const StaticVector<Gated, kMaxGated>& gated) noexcept {
+  MeasVec z[kMaxGated];
+  std::size_t count = config_.association == Association::all_gated ? gated.size() : (gated.empty() ? 0U : 1U);
+  for (std::size_t i = 0; i < count; ++i) z[i] = positions_[gated[i].measurement];
+  const detail::PdaParams params = pda_params(config_);
+  const float volume = detail::gate_volume(inn.model[inn.widest].determinant, params);
+  float likelihood[kModelCount];
+  for (int j = 0; j < kModelCount; ++j) {
+    likelihood[j] = detail::pda_update(track.models[j], inn.model[j], z, count, volume, params);
+  }
+  const float* prior = config_.reference_mode_update ? track.mode_probability : track.predicted_mode_probability;
+  detail::update_mode_probabilities(track.mode_probability, prior, likelihood, config_.mode_probability_floor);
+  detail::imm_merge(track.models, track.mode_probability, track.x, track.p);
+}
+
+void Tracker::associate(Track& track, const Gated& best, const FrameInput& input) noexcept {
+  const Measurement& m = input.measurements[source_[best.measurement]];
+  track.carried = m;
+  track.carried_position = positions_[best.measurement];
+  track.carried_yaw_rad = m.box.yaw_rad;
+  if (input.sensor_to_world != nullptr) {
+    const Mat3f& rot = input.sensor_to_world->rotation;
+    track.carried_yaw_rad = wrap_angle(m.box.yaw_rad + std::atan2(rot(1, 0), rot(0, 0)));
+  }
+  track.last_nis = best.nis;
+  track.misses = 0;
+  if (m.annotator_class != kUnknownClass) {
+    track.label = m.annotator_class;
+    track.label_score = m.annotator_score;
+  }
+  if (track.history.size() >= config_.history_length) {
+    HistoryEntry oldest;
+    track.history.pop(oldest);
+  }
+  track.history.push(HistoryEntry{input.frame, m.index, m.annotator_class, m.annotator_score});
+}
+
+void Tracker::update_static_and_output(Track& track) noexcept {
+  const float speed = std::fabs(track.x(kSpeed));
+  if (track.speeds.size() >= config_.static_speed_history) {
+    float oldest = 0.0F;
+    track.speeds.pop(oldest);
+  }
+  track.speeds.push(speed);
+  float mean_speed = 0.0F;
+  for (std::size_t i = 0; i < track.speeds.size(); ++i) mean_speed += track.speeds[i];
+  mean_speed /= static_cast<float>(track.speeds.size());
+  const bool stable = track.stage == config_.stable_stage;
+  track.is_static = stable && track.lifetime > config_.static_min_lifetime && mean_speed < config_.static_speed_mps &&
+                    speed < config_.static_speed_mps;
+  const bool confirmed_now = track.stage == config_.stable_stage || track.stage == config_.stable_stage + 1;
+  track.is_output = track.stage != kStageDead && (track.stage < config_.stable_stage || confirmed_now);
+  if (confirmed_now && !track.is_static) {
+    track.output_position = track.x.head<2>();
+    track.output_yaw_rad = track.x(kYaw);
+  } else {
+    track.output_position = track.carried_position;
+    track.output_yaw_rad = track.carried_yaw_rad;
+  }
+  track.phase = phase_of(track.stage, config_);
+}
+
+void Tracker::spawn_tracks(const FrameInput& input, FrameReport& report) noexcept {
+  for (std::size_t i = 0; i < positions_.size(); ++i) {
+    if (used_[i] != 0U) continue;
+    if (slots_.available() == 0) {
+      ++report.spawns_refused;
+      report.faults |= kFaultTrackCap;
+      continue;
+    }
+    spawn(input, static_cast<std::uint32_t>(i));
+    ++report.tracks_spawned;
+  }
+}
+
+void Tracker::spawn(const FrameInput& input, std::uint32_t measurement) noexcept {
+  const IndexPoolRef::Index slot = slots_.acquire();
+  Track& t = tracks_[slot];
+  const Vec2f z = positions_[measurement];
+  StateVec x0 = StateVec::Zero();
+  x0(kPx) = z.x();
+  x0(kPy) = z.y();
+  x0(kYawRate) = config_.initial_yaw_rate_radps;
+  t.id = next_id_++;
+  t.stage = kStageInit;
+  t.x = x0;
+  t.p = p0_;
+  for (int j = 0; j < kModelCount; ++j) {
+    t.models[j].x = x0;
+    t.models[j].p = p0_;
+    t.mode_probability[j] = config_.initial_mode_probability[j];
+  }
+  t.lifetime = 0;
+  t.misses = 0;
+  t.last_nis = 0.0F;
+  t.label = kUnknownClass;
+  t.label_score = 0.0F;
+  t.history.clear();
+  t.speeds.clear();
+  t.first_position = z;
+  t.frozen_noise_dt_s = 0.0F;
+  associate(t, Gated{measurement, 0.0F}, input);
+  update_static_and_output(t);
+}
+
+void Tracker::remove_redundant(FrameReport& report) noexcept {
+  output_slots_.clear();
+  unique_positions_.clear();
+  redundant_.clear();
+  for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
+    if (!slot_alive(slot) || !tracks_[slot].is_output) continue;
+    output_slots_.push_back(static_cast<std::uint32_t>(slot));
+    redundant_.push_back(0U);
+  }
+  const auto within = [](const Vec2f& a, const Vec2f& b, float d) {
+    return std::fabs(a.x() - b.x()) <= d && std::fabs(a.y() - b.y()) <= d;
+  };
+  for (const std::uint32_t slot : output_slots_) {
+    const Vec2f& p = tracks_[slot].output_position;
+    bool known = false;
+    for (const Vec2f& q : unique_positions_) known = known || within(p, q, config_.same_position_m);
+    if (!known) unique_positions_.push_back(p);
+  }
+  for (const Vec2f& q : unique_positions_) {
+    std::size_t keep = output_slots_.size();
+    std::int32_t label = kUnknownClass;
+    float label_score = 0.0F;
+    for (std::size_t k = 0; k < output_slots_.size(); ++k) {
+      const Track& t = tracks_[output_slots_[k]];
+      if (!within(t.output_position, q, config_.merge_distance_m)) continue;
+      if (keep == output_slots_.size() || t.lifetime > tracks_[output_slots_[keep]].lifetime) keep = k;
+      if (t.label != kUnknownClass) {
+        label = t.label;
+        label_score = t.label_score;
+      }
+    }
+    for (std::size_t k = 0; k < output_slots_.size(); ++k) {
+      if (k != keep && within(tracks_[output_slots_[k]].output_position, q, config_.merge_distance_m)) {
+        redundant_[k] = 1U;
+      }
+    }
+    if (keep < output_slots_.size() && label != kUnknownClass) {
+      tracks_[output_slots_[keep]].label = label;
+      tracks_[output_slots_[keep]].label_score = label_score;
+    }
+  }
+  for (std::size_t k = 0; k < output_slots_.size(); ++k) {
+    if (redundant_[k] == 0U) continue;
+    kill(tracks_[output_slots_[k]]);
+    ++report.tracks_redundant;
+  }
+}
+
+void Tracker::kill(Track& track) noexcept {
+  track.stage = kStageDead;
+  track.phase = TrackPhase::dead;
+  track.is_output = false;
+}
+
+void Tracker::release_dead() noexcept {
+  for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
+    const auto index = static_cast<IndexPoolRef::Index>(slot);
+    if (tracks_[slot].stage == kStageDead && slots_.in_use(index)) slots_.release(index);
+  }
+}
+
+Status Tracker::collect_output(VectorRef<TrackOutput>& out) const noexcept {
+  out.clear();
+  Status status = Status::ok;
+  for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
+    const Track& t = tracks_[slot];
+    if (t.stage == kStageDead || !t.is_output) continue;
+    TrackOutput o;
+    o.id = t.id;
+    o.phase = t.phase;
+    o.position = t.output_position;
+    o.yaw_rad = t.output_yaw_rad;
+    o.speed_mps = t.x(kSpeed);
+    o.yaw_rate_radps = t.x(kYawRate);
+    o.is_static = t.is_static;
+    o.label = t.label;
+    o.label_score = t.label_score;
+    o.model = t.dominant_model();
+    o.track = &t;
+    if (out.push_back(o) != Status::ok) status = Status::capacity_exceeded;
+  }
+  return status;
+}
+
+}  // namespace otl::track

@@ -1,0 +1,8 @@
+# Tracker (lib/track) tests.  Included from tests/CMakeLists.txt (paths relative to tests/).
+otl_add_test(otl_track_tests
+  SOURCES
+    test_track_models.cpp test_track_filter.cpp test_track_tracker.cpp test_track_scenarios.cpp
+    test_track_kitti.cpp
+  LIBS otl::track otl::alloc_counter)
+target_include_directories(otl_track_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/track/src)
+otl_report_skips(otl_track_tests)
