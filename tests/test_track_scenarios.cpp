@@ -150,7 +150,7 @@ TEST_CASE("scenario with 20 % missed detections: tracks coast through the gaps",
   std::vector<TargetTruth> truths;
   for (int i = 0; i < 5; ++i) {
     truths.push_back(integrate_target(0, 100, 0.1, Vec2f(0.0F, 8.0F * static_cast<float>(i)), constant(3.0 + 2.0 * i),
-                                      [i](double t) { return 0.1 * i * t; }));
+                                      [i](double t) { return 0.05 * i * t; }));
   }
   ScenarioOptions o;
   o.miss_probability = 0.2F;
@@ -160,6 +160,6 @@ TEST_CASE("scenario with 20 % missed detections: tracks coast through the gaps",
   for (const TargetScore& s : r.targets) {
     CHECK(s.id_switches == 0);
     CHECK(s.majority_fraction() >= 0.8);
-    CHECK(s.rmse_m <= 0.5);  // includes coasting frames on turns of up to 0.4 rad/s
+    CHECK(s.rmse_m <= 0.4);  // includes coasting frames on turns of up to 0.2 rad/s
   }
 }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "otl/test/alloc_counter.hpp"
@@ -423,4 +425,28 @@ TEST_CASE("zero heap allocations per frame after init", "[track][alloc]") {
   }
   CHECK(allocations == 0);
   CHECK(h.tracker.live_tracks() == 30);
+}
+
+TEST_CASE("second initialisation covariance: a 20 m/s target (fixed) vs the reference P", "[track][quirks]") {
+  const auto run = [](bool reference) {
+    TrackerConfig c;
+    c.reference_second_init_covariance = reference;
+    auto h = std::make_unique<TrackerHarness>(c);
+    std::size_t exploded = 0;
+    for (std::uint32_t k = 0; k < 6; ++k) {
+      h->step(k * kDt, k, {measurement(2.0F * static_cast<float>(k), 3.0F, 0)});
+      exploded += h->report.tracks_exploded;
+    }
+    return std::make_pair(std::move(h), exploded);
+  };
+  const auto fixed = run(false);
+  REQUIRE(fixed.first->find(1) != nullptr);
+  CHECK(fixed.first->find(1)->stage == 4);
+  CHECK(fixed.first->find(1)->x(kSpeed) == Approx(20.0F).margin(0.5));
+  CHECK(fixed.second == 0);
+  // Reference: yaw variance 10 survives the second initialisation; the next prediction's
+  // det S exceeds 1000 and the track is killed (and respawned) every third frame.
+  const auto reference = run(true);
+  CHECK(reference.second >= 1);
+  CHECK(reference.first->find(1) == nullptr);
 }

@@ -307,6 +307,20 @@ void Tracker::second_initialisation(Track& track, const Gated& best, float dt) n
   };
   for (ModelState& m : track.models) overwrite(m.x);
   overwrite(track.x);
+  if (!config_.reference_second_init_covariance) {
+    const float var_z = r_(kMx, kMx);
+    const float distance2 = travelled.squaredNorm();
+    const float yaw_var = 2.0F * var_z < config_.initial_yaw_var_rad2 * distance2 ? 2.0F * var_z / distance2
+                                                                                  : config_.initial_yaw_var_rad2;
+    StateCov p = StateCov::Zero();
+    p(kPx, kPx) = var_z;
+    p(kPy, kPy) = var_z;
+    p(kSpeed, kSpeed) = 2.0F * var_z / (dt * dt);
+    p(kYaw, kYaw) = yaw_var;
+    p(kYawRate, kYawRate) = config_.initial_yaw_rate_var_rad2ps2;
+    for (ModelState& m : track.models) m.p = p;
+    track.p = p;
+  }
   track.stage = kStageTentative;
 }
 

@@ -82,6 +82,11 @@ struct TrackerConfig {
   /// predicted c_j = sum_i Pi_ij mu_i of the textbook IMM.  Default fixed: with the
   /// reference update RM locks in on walking pedestrians (docs/design/track.md).
   bool reference_mode_update = false;
+  /// Keep P at the second initialisation (reference: yaw variance 10 stays, and the next
+  /// unscented prediction of a target faster than ~13 m/s gets det S > explosion_threshold,
+  /// so it is killed and respawned forever).  Default fixed: P is set to the covariance of the
+  /// two-point estimate (position R, speed 2 R / dt^2, heading min(P0, 2 R / |dz|^2)).
+  bool reference_second_init_covariance = false;
 
   Status validate() const noexcept;
 };
