@@ -12,6 +12,7 @@
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
+#include "otl/track/tracker.hpp"
 
 namespace {
 
@@ -38,8 +39,17 @@ const CheckName kCoreChecks[] = {
     {otl::kSelfTestDetMath, "deterministic exp/log"},
 };
 
+const CheckName kTrackChecks[] = {
+    {otl::track::kTrackSelfTestWeights, "unscented weights"},
+    {otl::track::kTrackSelfTestUkfStatus, "UKF step status"},
+    {otl::track::kTrackSelfTestUkfValues, "UKF step vs hand-computed"},
+    {otl::track::kTrackSelfTestKalman, "Kalman update vs hand-computed"},
+    {otl::track::kTrackSelfTestTracker, "five-frame tracker run"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
+    {"track", &otl::track::self_test, kTrackChecks},
 };
 
 int g_assert_failures = 0;

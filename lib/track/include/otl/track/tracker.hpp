@@ -229,8 +229,17 @@ class Tracker {
   std::uint32_t next_id_ = 1;
 };
 
+/// Bits of self_test()'s result; 0 means every check passed.
+enum TrackSelfTestFailure : std::uint32_t {
+  kTrackSelfTestWeights = 1U << 0,     ///< unscented weights rejected
+  kTrackSelfTestUkfStatus = 1U << 1,   ///< UKF prediction reported a failure
+  kTrackSelfTestUkfValues = 1U << 2,   ///< UKF step off its hand-computed mean/covariance
+  kTrackSelfTestKalman = 1U << 3,      ///< Kalman update off its hand-computed values
+  kTrackSelfTestTracker = 1U << 4,     ///< five-frame tracker run did not confirm one track
+};
+
 /// Embedded self-test: one UKF step and one Kalman update against hand-computed numbers,
-/// plus a three-frame tracker run.  0 on success, otherwise a bit per failed check.
+/// plus a five-frame tracker run on a static 8 KiB buffer.  Returns TrackSelfTestFailure bits.
 std::uint32_t self_test() noexcept;
 
 }  // namespace otl::track
