@@ -73,14 +73,15 @@ struct TrackerConfig {
   /// prediction with the current dt and the model's heading (issue 6).
   bool reference_process_noise = false;
   /// Without a gated measurement P_j <- P_j - K S K^T (Q9), instead of keeping P_j.
-  /// Default fixed: the shrinking gate loses targets that coast (docs/design/track.md).
+  /// Default fixed: the shrinking gate loses turning targets that coast (docs/design/track.md).
   bool reference_missed_covariance = false;
   /// Gate volume pi sqrt(gamma det S) and Gaussian normaliser sqrt(2 pi det S) (Q10),
   /// instead of pi gamma sqrt(det S) and 2 pi sqrt(det S).
   bool reference_pda_likelihood = true;
   /// Mode probabilities updated from the previous posterior mu_j (Q11) instead of the
-  /// predicted c_j = sum_i Pi_ij mu_i of the textbook IMM.  Default fixed: with the
-  /// reference update RM locks in on walking pedestrians (docs/design/track.md).
+  /// predicted c_j = sum_i Pi_ij mu_i of the textbook IMM.  Default fixed: with the reference
+  /// update RM locks in while a target stands and the track is lost when it drives off
+  /// (docs/design/track.md).
   bool reference_mode_update = false;
   /// Keep P at the second initialisation (reference: yaw variance 10 stays, and the next
   /// unscented prediction of a target faster than ~13 m/s gets det S > explosion_threshold,
