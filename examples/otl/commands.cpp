@@ -24,6 +24,17 @@ const std::vector<Command>& commands() {
        "(a ground plane and one box-shaped car, fixed seed), calib/0000.txt, label_02/0000.txt\n"
        "and oxts/0000.txt, so `otl info DIR` has something to read without the KITTI data.\n",
        run_write_sample, true},
+      {"track", "IMM-UKF-PDA tracking of a KITTI sequence; KITTI results file, CLEAR-MOT counts",
+       "usage: otl track --kitti-tracking DIR [--sequence 0000] [--measurements gt-centres|detections]\n"
+       "                 [--detections FILE --format pointrcnn] [--ego oxts] [--out results.txt]\n"
+       "\n"
+       "Runs otl::track (default config) over the sequence.  gt-centres: the label_02 box centres in the\n"
+       "velodyne frame are the measurements; detections: the 3D boxes of a PointRCNN file.  --ego oxts\n"
+       "tracks in a world frame from the oxts poses (default: the sensor frame, like the reference).\n"
+       "--out writes the KITTI tracking results format (frame id type -1 -1 alpha x1 y1 x2 y2 h w l x y z\n"
+       "ry score).  With labels present prints CLEAR-MOT counts: matching by bird's-eye centre distance\n"
+       "<= 2 m (previous pairs kept first, then greedy), misses, false positives, ID switches, MOTA.\n",
+       run_track, false},
   };
   return table;
 }

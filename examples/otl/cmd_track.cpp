@@ -1,0 +1,388 @@
+// otl track: runs otl::track over a KITTI tracking sequence and writes the KITTI tracking
+// results format; with ground truth present it prints CLEAR-MOT counts.
+//
+// Measurements: `gt-centres` (label_02 box centres in the velodyne frame, so the tracker is
+// judged on real motion alone) or `detections` (3D boxes of a PointRCNN file).  Matching for
+// the CLEAR-MOT counts: per frame, ground-truth objects (every non-DontCare label) and output
+// tracks are paired by bird's-eye centre distance <= 2 m in the velodyne frame; a pair that was
+// matched in the previous frame and is still within 2 m is kept first (CLEAR-MOT), the rest is
+// paired greedily by increasing distance.  MOTA = 1 - (misses + false positives + ID switches)
+// / ground-truth objects; MOTP = mean distance of the matched pairs.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "otl/kitti/calibration.hpp"
+#include "otl/kitti/labels.hpp"
+#include "otl/kitti/sequence.hpp"
+#include "otl/track/tracker.hpp"
+
+namespace otl::cli {
+namespace {
+
+constexpr const char* kName = "track";
+constexpr double kMatchDistanceM = 2.0;
+
+struct Options {
+  std::string dir;
+  std::string sequence = "0000";
+  std::string measurements = "gt-centres";
+  std::string detections;
+  std::string format = "pointrcnn";
+  bool ego = false;
+  std::string out;
+};
+
+bool parse_options(const Args& args, Options& o, int& exit_code) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&](std::string& into) {
+      if (i + 1 >= args.size()) return false;
+      into = args[++i];
+      return true;
+    };
+    std::string ego;
+    bool ok = true;
+    if (a == "--kitti-tracking") ok = value(o.dir);
+    else if (a == "--sequence") ok = value(o.sequence);
+    else if (a == "--measurements") ok = value(o.measurements);
+    else if (a == "--detections") ok = value(o.detections);
+    else if (a == "--format") ok = value(o.format);
+    else if (a == "--out") ok = value(o.out);
+    else if (a == "--ego") {
+      ok = value(ego) && ego == "oxts";
+      o.ego = true;
+    } else {
+      exit_code = usage_error(kName, "unknown argument " + a);
+      return false;
+    }
+    if (!ok) {
+      exit_code = usage_error(kName, "bad or missing value for " + a);
+      return false;
+    }
+  }
+  if (o.dir.empty()) {
+    exit_code = usage_error(kName, "--kitti-tracking DIR is required");
+    return false;
+  }
+  if (o.measurements != "gt-centres" && o.measurements != "detections") {
+    exit_code = usage_error(kName, "--measurements must be gt-centres or detections");
+    return false;
+  }
+  if (o.measurements == "detections" && (o.detections.empty() || o.format != "pointrcnn")) {
+    exit_code = usage_error(kName, "--measurements detections needs --detections FILE --format pointrcnn");
+    return false;
+  }
+  return true;
+}
+
+std::int32_t annotator_class(kitti::ObjectType type) {
+  switch (type) {
+    case kitti::ObjectType::car:
+    case kitti::ObjectType::van:
+      return 0;
+    case kitti::ObjectType::pedestrian:
+    case kitti::ObjectType::person_sitting:
+      return 1;
+    case kitti::ObjectType::cyclist:
+      return 2;
+    default:
+      return track::kUnknownClass;
+  }
+}
+
+const char* kitti_type(std::int32_t cls) {
+  switch (cls) {
+    case 0: return "Car";
+    case 1: return "Pedestrian";
+    case 2: return "Cyclist";
+    default: return "Misc";
+  }
+}
+
+track::Measurement measurement_from_box(const otl::Box3& box, std::int32_t cls, float score, std::uint32_t index) {
+  track::Measurement m;
+  m.x_m = box.center.x();
+  m.y_m = box.center.y();
+  m.z_m = box.center.z();
+  m.box = box;
+  m.annotator_class = cls;
+  m.annotator_score = score;
+  m.index = index;
+  return m;
+}
+
+/// PointRCNN "frame,class,x1,y1,x2,y2,score,h,w,l,x,y,z,ry,alpha" 3D boxes (class 1 pedestrian,
+/// 2 car, 3 cyclist; location = bottom centre in the rectified camera frame, like labels).
+bool read_pointrcnn_boxes(const std::string& path, const kitti::Calibration& calib,
+                          std::map<int, std::vector<track::Measurement>>& out, std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = path + ": cannot open";
+    return false;
+  }
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ss(line);
+    double v[15];
+    for (double& x : v) {
+      if (!(ss >> x) || !std::isfinite(x)) {
+        error = path + ":" + std::to_string(line_no) + ": expected 15 numeric fields";
+        return false;
+      }
+    }
+    kitti::Label label;
+    label.dimensions = Eigen::Vector3d(v[7], v[8], v[9]);
+    label.location = Eigen::Vector3d(v[10], v[11], v[12]);
+    label.rotation_y = v[13];
+    const int cls_code = static_cast<int>(v[1]);
+    const std::int32_t cls = cls_code == 2 ? 0 : cls_code == 1 ? 1 : cls_code == 3 ? 2 : track::kUnknownClass;
+    auto& frame = out[static_cast<int>(v[0])];
+    frame.push_back(measurement_from_box(kitti::label_box_velodyne(label, calib), cls, static_cast<float>(v[6]),
+                                         static_cast<std::uint32_t>(frame.size())));
+  }
+  return true;
+}
+
+/// Velodyne -> world poses from the oxts records (KITTI devkit: Mercator at the first record's
+/// latitude, roll/pitch/yaw), relative to the first frame's pose.
+std::vector<otl::RigidTransform> oxts_poses(const kitti::Sequence& seq, const kitti::Calibration& calib) {
+  const double deg = 3.14159265358979323846 / 180.0;
+  const double earth_radius_m = 6378137.0;
+  const kitti::Mat4d imu_from_velo = calib.imu_to_velo.inverse();
+  std::vector<kitti::Mat4d> velo_world;
+  const double scale = seq.oxts.empty() ? 1.0 : std::cos(seq.oxts.front().latitude_deg() * deg);
+  for (const kitti::OxtsRecord& r : seq.oxts) {
+    kitti::Mat4d imu = kitti::Mat4d::Identity();
+    imu(0, 3) = scale * r.longitude_deg() * deg * earth_radius_m;
+    imu(1, 3) = scale * earth_radius_m * std::log(std::tan((90.0 + r.latitude_deg()) * deg / 2.0));
+    imu(2, 3) = r.altitude_m();
+    imu.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(r.yaw_rad(), Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(r.pitch_rad(), Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(r.roll_rad(), Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+    velo_world.push_back(imu * imu_from_velo);
+  }
+  std::vector<otl::RigidTransform> poses;
+  const int first = seq.frames.empty() ? 0 : seq.frames.front().index;
+  if (static_cast<int>(velo_world.size()) <= first) return poses;
+  const kitti::Mat4d origin = velo_world[static_cast<std::size_t>(first)].inverse();
+  for (const kitti::Mat4d& t : velo_world) {
+    const kitti::Mat4d rel = origin * t;
+    otl::RigidTransform pose;
+    pose.rotation = rel.topLeftCorner<3, 3>().cast<float>();
+    pose.translation = rel.topRightCorner<3, 1>().cast<float>();
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+struct OutputObject {
+  std::uint32_t id = 0;
+  otl::Box3 box;  ///< velodyne frame
+  std::int32_t cls = track::kUnknownClass;
+  float score = 1.0F;
+};
+
+/// The tracker's outputs of this frame, back in the velodyne frame.
+std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl::RigidTransform* pose) {
+  otl::StaticVector<track::TrackOutput, track::kMaxTracks> out;
+  tracker.collect_output(out);
+  const otl::RigidTransform to_sensor = pose != nullptr ? pose->inverse() : otl::RigidTransform{};
+  const float pose_yaw = pose != nullptr ? std::atan2(pose->rotation(1, 0), pose->rotation(0, 0)) : 0.0F;
+  std::vector<OutputObject> objects;
+  for (const track::TrackOutput& o : out) {
+    OutputObject obj;
+    obj.id = o.id;
+    obj.box = o.track->carried.box;
+    const otl::Vec3f world(o.position.x(), o.position.y(), 0.0F);
+    const otl::Vec3f sensor = to_sensor.apply(world);
+    obj.box.center.x() = sensor.x();
+    obj.box.center.y() = sensor.y();
+    obj.box.yaw_rad = track::wrap_angle(o.yaw_rad - pose_yaw);
+    obj.cls = o.label;
+    obj.score = o.label == track::kUnknownClass ? 1.0F : o.label_score;
+    objects.push_back(obj);
+  }
+  return objects;
+}
+
+/// One KITTI tracking results line: frame id type trunc occl alpha x1 y1 x2 y2 h w l x y z ry score.
+void write_result(std::FILE* f, int frame, const OutputObject& obj, const kitti::Calibration& calib) {
+  kitti::Label label;
+  kitti::set_label_box_from_velodyne(obj.box, calib, label);
+  otl::Vec3f corners[8];
+  obj.box.corners(corners);
+  const otl::Projection projection = calib.velo_to_image();
+  otl::Box2 b{1e9F, 1e9F, -1e9F, -1e9F};
+  for (const otl::Vec3f& c : corners) {
+    otl::Vec2f px;
+    if (!projection.project(c, px)) continue;
+    b.x1 = std::min(b.x1, px.x());
+    b.y1 = std::min(b.y1, px.y());
+    b.x2 = std::max(b.x2, px.x());
+    b.y2 = std::max(b.y2, px.y());
+  }
+  if (b.x1 > b.x2) b = otl::Box2{-1.0F, -1.0F, -1.0F, -1.0F};
+  const double alpha = track::wrap_angle(label.rotation_y - std::atan2(label.location.x(), label.location.z()));
+  std::fprintf(f, "%d %u %s -1 -1 %.6f %.2f %.2f %.2f %.2f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", frame, obj.id,
+               kitti_type(obj.cls), alpha, static_cast<double>(b.x1), static_cast<double>(b.y1),
+               static_cast<double>(b.x2), static_cast<double>(b.y2), label.dimensions.x(), label.dimensions.y(),
+               label.dimensions.z(), label.location.x(), label.location.y(), label.location.z(), label.rotation_y,
+               static_cast<double>(obj.score));
+}
+
+/// CLEAR-MOT counting (see the file comment).
+struct ClearMot {
+  std::size_t gt = 0, matches = 0, misses = 0, false_positives = 0, id_switches = 0;
+  double distance_sum = 0.0;
+  std::map<int, std::uint32_t> last_match;  ///< GT track id -> tracker id it was last matched to
+  std::map<int, std::uint32_t> previous;    ///< matches of the previous frame
+
+  void frame(const std::vector<std::pair<int, otl::Vec2f>>& truth, const std::vector<OutputObject>& outputs) {
+    std::map<int, std::uint32_t> now;
+    std::set<std::size_t> used_outputs;
+    std::set<std::size_t> used_truth;
+    const auto distance = [&](std::size_t t, std::size_t o) {
+      return static_cast<double>((truth[t].second - outputs[o].box.center.head<2>()).norm());
+    };
+    const auto match = [&](std::size_t t, std::size_t o) {
+      used_truth.insert(t);
+      used_outputs.insert(o);
+      now[truth[t].first] = outputs[o].id;
+      distance_sum += distance(t, o);
+      ++matches;
+    };
+    for (std::size_t t = 0; t < truth.size(); ++t) {  // keep last frame's pairs that still fit
+      const auto prev = previous.find(truth[t].first);
+      if (prev == previous.end()) continue;
+      for (std::size_t o = 0; o < outputs.size(); ++o) {
+        if (outputs[o].id == prev->second && !used_outputs.count(o) && distance(t, o) <= kMatchDistanceM) match(t, o);
+      }
+    }
+    std::vector<std::pair<double, std::pair<std::size_t, std::size_t>>> pairs;
+    for (std::size_t t = 0; t < truth.size(); ++t) {
+      for (std::size_t o = 0; o < outputs.size(); ++o) {
+        if (!used_truth.count(t) && !used_outputs.count(o) && distance(t, o) <= kMatchDistanceM) {
+          pairs.push_back({distance(t, o), {t, o}});
+        }
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& p : pairs) {
+      if (!used_truth.count(p.second.first) && !used_outputs.count(p.second.second)) match(p.second.first, p.second.second);
+    }
+    for (const auto& kv : now) {
+      const auto last = last_match.find(kv.first);
+      if (last != last_match.end() && last->second != kv.second) ++id_switches;
+      last_match[kv.first] = kv.second;
+    }
+    gt += truth.size();
+    misses += truth.size() - used_truth.size();
+    false_positives += outputs.size() - used_outputs.size();
+    previous = now;
+  }
+};
+
+}  // namespace
+
+int run_track(const Args& args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options(args, o, exit_code)) return exit_code;
+  auto opened = kitti::open_tracking_sequence(o.dir, o.sequence);
+  if (!opened) {
+    std::fprintf(stderr, "%s\n", opened.error().message.c_str());
+    return kExitFailure;
+  }
+  const kitti::Sequence& seq = opened.value();
+  if (seq.frames.empty()) {
+    std::fprintf(stderr, "%s: no frames in sequence %s\n", o.dir.c_str(), o.sequence.c_str());
+    return kExitFailure;
+  }
+  const kitti::Calibration& calib = *seq.frames.front().calibration;
+  std::map<int, std::vector<track::Measurement>> detections;
+  std::string error;
+  if (o.measurements == "detections" && !read_pointrcnn_boxes(o.detections, calib, detections, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return kExitFailure;
+  }
+  const std::vector<otl::RigidTransform> poses = o.ego ? oxts_poses(seq, calib) : std::vector<otl::RigidTransform>{};
+  if (o.ego && poses.size() <= static_cast<std::size_t>(seq.frames.back().index)) {
+    std::fprintf(stderr, "%s: --ego oxts needs an oxts record for every frame\n", o.dir.c_str());
+    return kExitFailure;
+  }
+  std::FILE* out = o.out.empty() ? nullptr : std::fopen(o.out.c_str(), "w");
+  if (!o.out.empty() && out == nullptr) {
+    std::fprintf(stderr, "%s: cannot write\n", o.out.c_str());
+    return kExitFailure;
+  }
+  track::TrackerConfig config;
+  std::vector<unsigned char> buffer(track::Tracker::required_bytes(config));
+  otl::Arena arena(buffer.data(), buffer.size());
+  track::Tracker tracker;
+  if (tracker.init(config, arena) != Status::ok) {
+    std::fprintf(stderr, "otl track: tracker init failed\n");
+    return kExitFailure;
+  }
+  ClearMot mot;
+  bool has_truth = false;
+  std::set<std::uint32_t> ids;
+  for (const kitti::Frame& frame : seq.frames) {
+    std::vector<track::Measurement> meas;
+    std::vector<std::pair<int, otl::Vec2f>> truth;
+    for (const kitti::Label& label : frame.labels) {
+      if (label.dont_care() || label.track_id < 0) continue;
+      const otl::Box3 box = kitti::label_box_velodyne(label, *frame.calibration);
+      truth.push_back({label.track_id, box.center.head<2>()});
+      if (o.measurements == "gt-centres") {
+        meas.push_back(measurement_from_box(box, annotator_class(label.type), 1.0F,
+                                            static_cast<std::uint32_t>(label.track_id)));
+      }
+    }
+    if (o.measurements == "detections") meas = detections[frame.index];
+    has_truth = has_truth || frame.has_labels;
+    const otl::RigidTransform* pose = o.ego ? &poses[static_cast<std::size_t>(frame.index)] : nullptr;
+    track::FrameInput in;
+    in.timestamp_s = frame.timestamp_s;
+    in.frame = static_cast<std::uint32_t>(frame.index);
+    in.measurements = otl::Span<const track::Measurement>(meas.data(), meas.size());
+    in.sensor_to_world = pose;
+    track::FrameReport report;
+    const Status status = tracker.step(in, report);
+    if (status != Status::ok) {
+      std::fprintf(stderr, "frame %d: %s (faults 0x%x)\n", frame.index, otl::to_string(status), report.faults);
+    }
+    const std::vector<OutputObject> outputs = frame_outputs(tracker, pose);
+    for (const OutputObject& obj : outputs) {
+      ids.insert(obj.id);
+      if (out != nullptr) write_result(out, frame.index, obj, *frame.calibration);
+    }
+    if (frame.has_labels) mot.frame(truth, outputs);
+  }
+  if (out != nullptr) std::fclose(out);
+  std::printf("frames %zu, output tracks %zu\n", seq.frames.size(), ids.size());
+  if (has_truth && mot.gt > 0) {
+    const double mota =
+        1.0 - static_cast<double>(mot.misses + mot.false_positives + mot.id_switches) / static_cast<double>(mot.gt);
+    std::printf("CLEAR-MOT (bird's-eye centre distance <= %.1f m): GT objects %zu, matches %zu, misses %zu, "
+                "false positives %zu, ID switches %zu, MOTA %.4f, MOTP %.3f m\n",
+                kMatchDistanceM, mot.gt, mot.matches, mot.misses, mot.false_positives, mot.id_switches, mota,
+                mot.matches > 0 ? mot.distance_sum / static_cast<double>(mot.matches) : 0.0);
+  }
+  return kExitOk;
+}
+
+}  // namespace otl::cli
