@@ -14,11 +14,15 @@ namespace {
 
 const auto constant = [](double value) { return [value](double) { return value; }; };
 
-void print(const char* name, const ScenarioResult& r) {
+/// Prints every target's score and checks the thresholds on each.
+void check_targets(const char* name, const ScenarioResult& r, double max_rmse_m, double min_majority) {
   for (std::size_t i = 0; i < r.targets.size(); ++i) {
     const TargetScore& s = r.targets[i];
     WARN(name << " target " << i << ": rmse " << s.rmse_m << " m, switches " << s.id_switches << ", majority "
               << s.majority_fraction() << ", tracked " << s.frames_tracked << "/" << s.frames_present);
+    CHECK(s.rmse_m <= max_rmse_m);
+    CHECK(s.id_switches == 0);
+    CHECK(s.majority_fraction() >= min_majority);
   }
 }
 
@@ -30,12 +34,7 @@ TEST_CASE("scenario straight line: RMSE <= 0.3 m, one id", "[track][scenario]") 
       integrate_target(0, 100, 0.1, Vec2f(-20.0F, 15.0F), constant(1.4), constant(-2.0)),  // pedestrian
   };
   const ScenarioResult r = run_scenario(TrackerConfig{}, truths, ScenarioOptions{});
-  print("straight", r);
-  for (const TargetScore& s : r.targets) {
-    CHECK(s.rmse_m <= 0.3);
-    CHECK(s.id_switches == 0);
-    CHECK(s.majority_fraction() >= 0.9);
-  }
+  check_targets("straight", r, 0.3, 0.9);
 }
 
 TEST_CASE("scenario constant turn: RMSE <= 0.3 m, one id", "[track][scenario]") {
@@ -44,12 +43,7 @@ TEST_CASE("scenario constant turn: RMSE <= 0.3 m, one id", "[track][scenario]") 
       integrate_target(0, 100, 0.1, Vec2f(30.0F, 0.0F), constant(5.0), [](double t) { return 1.0 - 0.5 * t; }),
   };
   const ScenarioResult r = run_scenario(TrackerConfig{}, truths, ScenarioOptions{});
-  print("turn", r);
-  for (const TargetScore& s : r.targets) {
-    CHECK(s.rmse_m <= 0.3);
-    CHECK(s.id_switches == 0);
-    CHECK(s.majority_fraction() >= 0.95);
-  }
+  check_targets("turn", r, 0.3, 0.95);
 }
 
 TEST_CASE("scenario stop-and-go: one id through the stop", "[track][scenario]") {
@@ -66,10 +60,7 @@ TEST_CASE("scenario stop-and-go: one id through the stop", "[track][scenario]") 
   ScenarioOptions o;
   o.frames = 120;
   const ScenarioResult r = run_scenario(TrackerConfig{}, truths, o);
-  print("stop-and-go", r);
-  CHECK(r.targets[0].id_switches == 0);
-  CHECK(r.targets[0].majority_fraction() >= 0.95);
-  CHECK(r.targets[0].rmse_m <= 0.3);
+  check_targets("stop-and-go", r, 0.3, 0.95);
 }
 
 TEST_CASE("scenario two targets crossing at 2 m separation: no id switch", "[track][scenario]") {
@@ -79,11 +70,7 @@ TEST_CASE("scenario two targets crossing at 2 m separation: no id switch", "[tra
         integrate_target(0, 100, 0.1, Vec2f(40.0F, 2.0F), constant(8.0), constant(kPi)),
     };
     const ScenarioResult r = run_scenario(TrackerConfig{}, truths, ScenarioOptions{});
-    print("passing", r);
-    for (const TargetScore& s : r.targets) {
-      CHECK(s.id_switches == 0);
-      CHECK(s.majority_fraction() >= 0.95);
-    }
+    check_targets("passing", r, 0.3, 0.95);
     CHECK(r.targets[0].majority_id != r.targets[1].majority_id);
   }
   SECTION("X crossing at 90 degrees, closest approach 2 m") {
@@ -99,11 +86,7 @@ TEST_CASE("scenario two targets crossing at 2 m separation: no id switch", "[tra
     for (int f = 0; f < 100; ++f) min_distance = std::min(min_distance, double((truths[0].at(f) - truths[1].at(f)).norm()));
     CHECK(min_distance == Approx(2.0).margin(0.1));
     const ScenarioResult r = run_scenario(TrackerConfig{}, truths, ScenarioOptions{});
-    print("crossing", r);
-    for (const TargetScore& s : r.targets) {
-      CHECK(s.id_switches == 0);
-      CHECK(s.majority_fraction() >= 0.95);
-    }
+    check_targets("crossing", r, 0.3, 0.95);
     CHECK(r.targets[0].majority_id != r.targets[1].majority_id);
   }
 }
@@ -115,12 +98,7 @@ TEST_CASE("scenario births and deaths: each target one id, dead targets' tracks 
       integrate_target(50, 30, 0.1, Vec2f(-10.0F, -15.0F), constant(1.2), constant(1.2)),
   };
   const ScenarioResult r = run_scenario(TrackerConfig{}, truths, ScenarioOptions{});
-  print("births/deaths", r);
-  for (const TargetScore& s : r.targets) {
-    CHECK(s.id_switches == 0);
-    CHECK(s.majority_fraction() >= 0.9);
-    CHECK(s.rmse_m <= 0.3);
-  }
+  check_targets("births/deaths", r, 0.3, 0.9);
   CHECK(r.targets[0].majority_id != r.targets[1].majority_id);
   CHECK(r.targets[1].majority_id != r.targets[2].majority_id);
   CHECK(r.max_live_tracks <= 4);
@@ -137,12 +115,7 @@ TEST_CASE("scenario with 10 % clutter: targets keep their ids, clutter tracks di
   o.clutter_fraction = 0.1F;
   o.seed = 11;
   const ScenarioResult r = run_scenario(TrackerConfig{}, truths, o);
-  print("clutter", r);
-  for (const TargetScore& s : r.targets) {
-    CHECK(s.id_switches == 0);
-    CHECK(s.majority_fraction() >= 0.9);
-    CHECK(s.rmse_m <= 0.3);
-  }
+  check_targets("clutter", r, 0.3, 0.9);
   CHECK(r.final_live_tracks <= 12);
 }
 
@@ -156,10 +129,5 @@ TEST_CASE("scenario with 20 % missed detections: tracks coast through the gaps",
   o.miss_probability = 0.2F;
   o.seed = 5;
   const ScenarioResult r = run_scenario(TrackerConfig{}, truths, o);
-  print("misses", r);
-  for (const TargetScore& s : r.targets) {
-    CHECK(s.id_switches == 0);
-    CHECK(s.majority_fraction() >= 0.8);
-    CHECK(s.rmse_m <= 0.4);  // includes coasting frames on turns of up to 0.2 rad/s
-  }
+  check_targets("misses", r, 0.4, 0.8);  // RMSE includes coasting frames on turns up to 0.2 rad/s
 }

@@ -22,6 +22,13 @@ namespace {
 
 constexpr double kDt = 0.1;
 
+/// count measurements 10 m apart on the x axis (each spawns its own track).
+std::vector<Measurement> row_of(std::uint32_t count) {
+  std::vector<Measurement> m;
+  for (std::uint32_t i = 0; i < count; ++i) m.push_back(measurement(10.0F * static_cast<float>(i), 0.0F, i));
+  return m;
+}
+
 /// Drives one stationary target at (10, 5): hit[k] says whether frame k has its measurement.
 /// Returns the stage of the (single) track after each frame, 0 when there is none.
 std::vector<int> stages_for(const std::vector<bool>& hit, TrackerHarness& h) {
@@ -249,8 +256,7 @@ TEST_CASE("cap: max_tracks refuses spawns and keeps what fits", "[track][caps]")
   TrackerConfig c;
   c.max_tracks = 4;
   TrackerHarness h(c);
-  std::vector<Measurement> m;
-  for (std::uint32_t i = 0; i < 6; ++i) m.push_back(measurement(10.0F * static_cast<float>(i), 0.0F, i));
+  const std::vector<Measurement> m = row_of(6);
   CHECK(h.step(0.0, 0, m) == Status::capacity_exceeded);
   CHECK(h.report.tracks_spawned == 4);
   CHECK(h.report.spawns_refused == 2);
@@ -265,9 +271,7 @@ TEST_CASE("cap: max_measurements drops the rest and counts it", "[track][caps]")
   TrackerConfig c;
   c.max_measurements = 3;
   TrackerHarness h(c);
-  std::vector<Measurement> m;
-  for (std::uint32_t i = 0; i < 5; ++i) m.push_back(measurement(10.0F * static_cast<float>(i), 0.0F, i));
-  CHECK(h.step(0.0, 0, m) == Status::capacity_exceeded);
+  CHECK(h.step(0.0, 0, row_of(5)) == Status::capacity_exceeded);
   CHECK(h.report.measurements_used == 3);
   CHECK(h.report.measurements_dropped == 2);
   CHECK((h.report.faults & kFaultMeasurementCap) != 0U);
