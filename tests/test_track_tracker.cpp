@@ -323,6 +323,12 @@ TEST_CASE("bad input: non-finite measurements are skipped and counted", "[track]
   CHECK((h.report.faults & kFaultNonFiniteMeasurement) != 0U);
   CHECK(h.tracker.live_tracks() == 1);
   for (const Track* t : h.alive()) CHECK(all_finite(t->x));
+  SECTION("a finite measurement that overflows in the ego transform is skipped too") {
+    otl::RigidTransform pose;
+    pose.translation = Vec3f(3e38F, 0.0F, 0.0F);
+    CHECK(h.step(0.1, 1, {measurement(3e38F, 0.0F, 7)}, &pose) == Status::non_finite_input);
+    CHECK(h.report.measurements_non_finite == 1);
+  }
 }
 
 TEST_CASE("bad input: dt <= 0, dt > max, non-finite time or pose refuse the frame", "[track][input]") {

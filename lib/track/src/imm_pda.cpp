@@ -87,6 +87,7 @@ float pda_update(ModelState& mode, const PositionInnovation& inn, const MeasVec*
     if (params.reference_missed_covariance) mode.p = symmetrized<float, kStateDim>(shrunk);
     return 1.0F - pd_pg;
   }
+  if (count > kMaxGated) count = kMaxGated;  // callers pass at most max_gated_per_track <= kMaxGated
   const float m = static_cast<float>(count);
   const float clutter = 2.0F * m * (1.0F - pd_pg) / (params.gate_threshold * params.detection_probability);
   float evidence[kMaxGated];

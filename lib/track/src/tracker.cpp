@@ -156,8 +156,11 @@ void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) 
   const RigidTransform* pose = input.sensor_to_world;
   for (std::size_t i = 0; i < input.measurements.size(); ++i) {
     const Measurement& m = input.measurements[i];
+    Vec2f position(m.x_m, m.y_m);
+    if (pose != nullptr) position = pose->apply(Vec3f(m.x_m, m.y_m, m.z_m)).head<2>();
+    // Checked after the transform too: a finite point far out can overflow in it.
     if (!std::isfinite(m.x_m) || !std::isfinite(m.y_m) || !std::isfinite(m.annotator_score) ||
-        (pose != nullptr && !std::isfinite(m.z_m))) {
+        (pose != nullptr && !std::isfinite(m.z_m)) || !all_finite(position)) {
       ++report.measurements_non_finite;
       report.faults |= kFaultNonFiniteMeasurement;
       continue;
@@ -167,8 +170,6 @@ void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) 
       report.faults |= kFaultMeasurementCap;
       continue;
     }
-    Vec2f position(m.x_m, m.y_m);
-    if (pose != nullptr) position = pose->apply(Vec3f(m.x_m, m.y_m, m.z_m)).head<2>();
     positions_.push_back(position);
     source_.push_back(static_cast<std::uint32_t>(i));
     used_.push_back(0U);
