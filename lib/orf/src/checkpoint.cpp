@@ -1,0 +1,368 @@
+// Full checkpoint: every bit of learning state, so training resumes exactly where it
+// stopped (docs/model-format.md, "Checkpoint").  Restoring runs the decoder twice over the
+// bytes: a first pass only validates, the second writes; so a rejected checkpoint leaves
+// the forest untouched.
+#include <cmath>
+#include <initializer_list>
+
+#include "little_endian.hpp"
+#include "otl/core/byte_io.hpp"
+#include "otl/core/crc32.hpp"
+#include "otl/orf/forest.hpp"
+#include "tree.hpp"
+
+namespace otl::orf {
+namespace {
+
+constexpr std::uint32_t kCheckpointMagic = 0x434C544FU;  // "OTLC" in file order
+constexpr std::uint16_t kCheckpointVersion = 1;
+constexpr std::size_t kFramingBytes = 16;  // magic, version, reserved, total size
+constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8;
+constexpr std::uint8_t kNodeReferenced = 1U;
+constexpr std::uint8_t kSlotUsed = 2U;
+
+std::size_t node_record_bytes(const ForestConfig& c) noexcept { return 8U + 3U * c.num_projection_features; }
+std::size_t test_record_bytes(const ForestConfig& c) noexcept { return 3U * c.num_projection_features + 2U; }
+std::size_t leaf_record_bytes(const ForestConfig& c) noexcept {
+  return 8U + 4U * c.num_classes + c.num_random_tests * (test_record_bytes(c) + 8U * c.num_classes);
+}
+
+void write_config(ByteWriter& w, const ForestConfig& c) noexcept {
+  for (std::uint32_t v : {c.num_classes, c.num_features, c.num_trees, c.max_depth, c.num_random_tests,
+                          c.num_projection_features, c.counter_threshold, c.num_epochs, c.max_nodes_per_tree}) {
+    w.write_u32(v);
+  }
+  w.write_f32(c.min_gain);
+  w.write_u8(static_cast<std::uint8_t>(c.score_formula));
+  w.write_u8(static_cast<std::uint8_t>(c.feature_scaling));
+  w.write_u16(0);
+  w.write_u64(c.seed);
+}
+
+void read_config(ByteReader& r, ForestConfig& c) noexcept {
+  for (std::uint32_t* v : {&c.num_classes, &c.num_features, &c.num_trees, &c.max_depth, &c.num_random_tests,
+                           &c.num_projection_features, &c.counter_threshold, &c.num_epochs, &c.max_nodes_per_tree}) {
+    r.read_u32(*v);
+  }
+  r.read_f32(c.min_gain);
+  std::uint8_t formula = 0;
+  std::uint8_t scaling = 0;
+  std::uint16_t reserved = 0;
+  r.read_u8(formula);
+  r.read_u8(scaling);
+  r.read_u16(reserved);
+  r.read_u64(c.seed);
+  c.score_formula = static_cast<ScoreFormula>(formula);
+  c.feature_scaling = static_cast<FeatureScaling>(scaling);
+  if (reserved != 0) c.num_classes = 0;  // fails validate(): reserved bits must be zero
+}
+
+void write_rng(ByteWriter& w, const Pcg32& rng) noexcept {
+  w.write_u64(rng.state());
+  w.write_u64(rng.increment());
+}
+
+void write_test(ByteWriter& w, const detail::RandomTest& test, std::uint32_t projection) noexcept {
+  for (std::uint32_t j = 0; j < projection; ++j) {
+    w.write_u16(test.feature[j]);
+    w.write_u8(static_cast<std::uint8_t>(test.weight[j]));
+  }
+  w.write_u16(static_cast<std::uint16_t>(test.threshold));
+}
+
+/// Framing (size, magic, version, CRC) of a whole checkpoint.
+Status check_framing(ConstByteSpan bytes) noexcept {
+  if (bytes.size() < kFramingBytes + kConfigBytes + 4U) return Status::truncated;
+  const std::uint8_t* p = bytes.data();
+  if (detail::load_u32(p) != kCheckpointMagic) return Status::bad_magic;
+  if (detail::load_u16(p + 4) != kCheckpointVersion) return Status::unsupported_version;
+  const std::uint64_t declared = detail::load_u32(p + 8) | (static_cast<std::uint64_t>(detail::load_u32(p + 12)) << 32);
+  if (declared > bytes.size()) return Status::truncated;
+  if (declared < bytes.size() || detail::load_u16(p + 6) != 0) return Status::corrupt_data;
+  const std::size_t crc_at = bytes.size() - 4U;
+  return crc32(bytes.first(crc_at)) == detail::load_u32(p + crc_at) ? Status::ok : Status::checksum_mismatch;
+}
+
+bool test_valid(const detail::RandomTest& test, const ForestConfig& c) noexcept {
+  for (std::uint32_t j = 0; j < c.num_projection_features; ++j) {
+    if (test.feature[j] >= c.num_features || test.weight[j] == 0 || test.weight[j] < -detail::kWeightMax) return false;
+    for (std::uint32_t i = 0; i < j; ++i) {
+      if (test.feature[i] == test.feature[j]) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+namespace detail {
+
+struct CheckpointCodec {
+  static std::size_t size(const Forest& f) noexcept {
+    const ForestConfig& c = f.config_;
+    std::size_t n = kFramingBytes + kConfigBytes + 16U + 8U * 8U + 8U * c.num_features + 4U;
+    for (std::size_t t = 0; t < c.num_trees; ++t) {
+      const Tree& tree = f.trees_[t];
+      n += 16U + 24U + 8U + tree.node_count * node_record_bytes(c) + tree.leaf_count * leaf_record_bytes(c);
+    }
+    return n;
+  }
+
+  static void write_stats(ByteWriter& w, const ForestStats& s) noexcept {
+    for (std::uint64_t v : {s.samples_learned, s.rejected_non_finite, s.rejected_bad_label, s.rejected_bad_size,
+                            s.splits, s.splits_refused_pool_full, s.oob_samples, s.oob_errors}) {
+      w.write_u64(v);
+    }
+  }
+
+  static void write_tree(ByteWriter& w, const Tree& tree, const ForestConfig& c) noexcept {
+    write_rng(w, tree.rng);
+    w.write_u64(tree.oob_samples);
+    w.write_u64(tree.oob_errors);
+    w.write_u64(tree.splits_refused_pool_full);
+    w.write_u32(tree.node_count);
+    w.write_u32(tree.leaf_count);
+    for (std::uint32_t i = 0; i < tree.node_count; ++i) {
+      const Node& n = tree.nodes[i];
+      w.write_u32(n.child);
+      w.write_u8(n.depth);
+      w.write_u8(n.is_leaf);
+      w.write_u16(0);
+      write_test(w, n.test, c.num_projection_features);
+    }
+    const std::uint32_t k = c.num_classes;
+    const std::uint32_t tests = c.num_random_tests;
+    for (std::uint32_t s = 0; s < tree.leaf_count; ++s) {
+      w.write_u32(tree.leaves[s].counter);
+      w.write_u32(tree.leaves[s].parent_counter);
+      for (std::uint32_t i = 0; i < k; ++i) w.write_u32(tree.label_counts[static_cast<std::size_t>(s) * k + i]);
+      for (std::uint32_t i = 0; i < tests; ++i) {
+        write_test(w, tree.tests[static_cast<std::size_t>(s) * tests + i], c.num_projection_features);
+        const std::uint32_t* counts = tree.test_counts + (static_cast<std::size_t>(s) * tests + i) * 2U * k;
+        for (std::uint32_t j = 0; j < 2U * k; ++j) w.write_u32(counts[j]);
+      }
+    }
+  }
+
+  static Status write(const Forest& f, ByteSpan out, std::size_t& written) noexcept {
+    written = 0;
+    if (!f.initialized_) return Status::not_initialized;
+    const std::size_t total = size(f);
+    if (out.size() < total) return Status::out_of_bounds;
+    ByteWriter w(out.first(total));
+    w.write_u32(kCheckpointMagic);
+    w.write_u16(kCheckpointVersion);
+    w.write_u16(0);
+    w.write_u64(total);
+    write_config(w, f.config_);
+    write_rng(w, f.rng_);
+    write_stats(w, f.stats_);
+    for (std::size_t i = 0; i < f.config_.num_features; ++i) w.write_f32(f.feature_min_[i]);
+    for (std::size_t i = 0; i < f.config_.num_features; ++i) w.write_f32(f.feature_max_[i]);
+    for (std::size_t t = 0; t < f.config_.num_trees; ++t) write_tree(w, f.trees_[t], f.config_);
+    w.write_u32(crc32(w.written()));
+    if (w.status() != Status::ok) return w.status();
+    written = w.size();
+    return Status::ok;
+  }
+
+  // ---- decoding: every read goes through `apply`; with apply == false nothing changes ----
+
+  static bool read_rng(ByteReader& r, Pcg32& rng, bool apply) noexcept {
+    std::uint64_t state = 0;
+    std::uint64_t increment = 0;
+    r.read_u64(state);
+    r.read_u64(increment);
+    if (apply) rng.set_state(state, increment);
+    return (increment & 1U) != 0U;  // PCG increments are odd
+  }
+
+  static void read_test(ByteReader& r, RandomTest& test, std::uint32_t projection) noexcept {
+    test = RandomTest{};
+    for (std::uint32_t j = 0; j < projection; ++j) {
+      std::uint8_t weight = 0;
+      r.read_u16(test.feature[j]);
+      r.read_u8(weight);
+      test.weight[j] = static_cast<std::int8_t>(weight);
+    }
+    std::uint16_t threshold = 0;
+    r.read_u16(threshold);
+    test.threshold = static_cast<std::int16_t>(threshold);
+  }
+
+  /// Marks the children of split node i (and checks their index and depth); false on a
+  /// structural defect.
+  static bool check_split(const Node& n, std::uint32_t i, const std::uint8_t* nodes_at, std::size_t record,
+                          std::uint32_t node_count, std::uint8_t* visit, const ForestConfig& c) noexcept {
+    const std::uint32_t child = n.child;
+    if (child <= i || (child & 1U) == 0U || child + 1U >= node_count || n.depth >= c.max_depth) return false;
+    if ((visit[child] & kNodeReferenced) != 0U || (visit[child + 1U] & kNodeReferenced) != 0U) return false;
+    visit[child] |= kNodeReferenced;
+    visit[child + 1U] |= kNodeReferenced;
+    const std::uint32_t depth_left = nodes_at[record * child + 4U];
+    const std::uint32_t depth_right = nodes_at[record * (child + 1U) + 4U];
+    return depth_left == n.depth + 1U && depth_right == n.depth + 1U && test_valid(n.test, c);
+  }
+
+  static bool read_nodes(ByteReader& r, ConstByteSpan bytes, Tree& tree, std::uint32_t node_count,
+                         std::uint32_t leaf_count, std::uint8_t* visit, const ForestConfig& c, bool apply) noexcept {
+    const std::size_t record = node_record_bytes(c);
+    if (r.remaining() < record * node_count) return false;
+    const std::uint8_t* nodes_at = bytes.data() + r.position();
+    for (std::uint32_t i = 0; i < node_count; ++i) visit[i] = 0;
+    bool ok = true;
+    for (std::uint32_t i = 0; i < node_count; ++i) {
+      Node n{};
+      std::uint16_t reserved = 0;
+      r.read_u32(n.child);
+      r.read_u8(n.depth);
+      r.read_u8(n.is_leaf);
+      r.read_u16(reserved);
+      read_test(r, n.test, c.num_projection_features);
+      ok = ok && reserved == 0 && n.is_leaf <= 1U && (i != 0 || n.depth == 0);
+      if (ok && n.is_leaf != 0U) {
+        ok = n.child < leaf_count && (visit[n.child] & kSlotUsed) == 0U;
+        if (ok) visit[n.child] |= kSlotUsed;
+      } else if (ok) {
+        ok = check_split(n, i, nodes_at, record, node_count, visit, c);
+      }
+      if (apply) tree.nodes[i] = n;
+    }
+    for (std::uint32_t i = 1; ok && i < node_count; ++i) ok = (visit[i] & kNodeReferenced) != 0U;
+    for (std::uint32_t s = 0; ok && s < leaf_count; ++s) ok = (visit[s] & kSlotUsed) != 0U;
+    return ok;
+  }
+
+  static bool read_leaf(ByteReader& r, Tree& tree, std::uint32_t s, const ForestConfig& c, bool apply) noexcept {
+    const std::uint32_t k = c.num_classes;
+    const std::uint32_t tests = c.num_random_tests;
+    LeafHead head{};
+    r.read_u32(head.counter);
+    r.read_u32(head.parent_counter);
+    std::uint64_t label_total = 0;
+    for (std::uint32_t i = 0; i < k; ++i) {
+      std::uint32_t v = 0;
+      r.read_u32(v);
+      label_total += v;
+      if (apply) tree.label_counts[static_cast<std::size_t>(s) * k + i] = v;
+    }
+    bool ok = label_total == static_cast<std::uint64_t>(head.counter) + head.parent_counter;
+    for (std::uint32_t i = 0; i < tests; ++i) {
+      RandomTest test{};
+      read_test(r, test, c.num_projection_features);
+      ok = ok && test_valid(test, c);
+      std::uint64_t visits = 0;
+      std::uint32_t* counts = tree.test_counts + (static_cast<std::size_t>(s) * tests + i) * 2U * k;
+      for (std::uint32_t j = 0; j < 2U * k; ++j) {
+        std::uint32_t v = 0;
+        r.read_u32(v);
+        visits += v;
+        if (apply) counts[j] = v;
+      }
+      ok = ok && visits == head.counter;  // every visit since creation went to one side
+      if (apply) tree.tests[static_cast<std::size_t>(s) * tests + i] = test;
+    }
+    if (apply) tree.leaves[s] = head;
+    return ok;
+  }
+
+  static bool read_tree(ByteReader& r, ConstByteSpan bytes, Forest& f, Tree& tree, bool apply) noexcept {
+    const ForestConfig& c = f.config_;
+    bool ok = read_rng(r, tree.rng, apply);
+    std::uint64_t counters[3] = {};
+    for (std::uint64_t& v : counters) r.read_u64(v);
+    std::uint32_t node_count = 0;
+    std::uint32_t leaf_count = 0;
+    r.read_u32(node_count);
+    r.read_u32(leaf_count);
+    ok = ok && r.status() == Status::ok && node_count >= 1 && node_count <= c.max_nodes_per_tree &&
+         (node_count & 1U) == 1U && leaf_count == (node_count + 1U) / 2U && counters[1] <= counters[0];
+    if (!ok || !read_nodes(r, bytes, tree, node_count, leaf_count, f.visit_scratch_, c, apply)) return false;
+    if (r.remaining() < leaf_count * leaf_record_bytes(c)) return false;
+    for (std::uint32_t s = 0; ok && s < leaf_count; ++s) ok = read_leaf(r, tree, s, c, apply);
+    if (apply) {
+      tree.oob_samples = counters[0];
+      tree.oob_errors = counters[1];
+      tree.splits_refused_pool_full = counters[2];
+      tree.node_count = node_count;
+      tree.leaf_count = leaf_count;
+    }
+    return ok;
+  }
+
+  static bool read_forest_state(ByteReader& r, Forest& f, bool apply) noexcept {
+    bool ok = read_rng(r, f.rng_, apply);
+    ForestStats s{};
+    for (std::uint64_t* v : {&s.samples_learned, &s.rejected_non_finite, &s.rejected_bad_label, &s.rejected_bad_size,
+                             &s.splits, &s.splits_refused_pool_full, &s.oob_samples, &s.oob_errors}) {
+      r.read_u64(*v);
+    }
+    ok = ok && s.oob_errors <= s.oob_samples && s.oob_samples <= s.samples_learned;
+    const std::size_t features = f.config_.num_features;
+    float minimum[kMaxFeatures];
+    for (std::size_t i = 0; i < features; ++i) r.read_f32(minimum[i]);
+    for (std::size_t i = 0; i < features; ++i) {
+      float maximum = 0.0F;
+      r.read_f32(maximum);
+      ok = ok && std::isfinite(minimum[i]) && std::isfinite(maximum) && minimum[i] <= maximum;
+      if (apply) {
+        f.feature_min_[i] = minimum[i];
+        f.feature_max_[i] = maximum;
+      }
+    }
+    if (apply) f.stats_ = s;
+    return ok;
+  }
+
+  static Status decode(Forest& f, ConstByteSpan bytes, bool apply) noexcept {
+    ByteReader r(bytes.first(bytes.size() - 4U));
+    (void)r.skip(kFramingBytes);
+    ForestConfig stored{};
+    read_config(r, stored);
+    if (stored.validate() != Status::ok) return Status::corrupt_data;
+    if (stored != f.config_) return Status::invalid_argument;
+    bool ok = read_forest_state(r, f, apply);
+    for (std::size_t t = 0; ok && t < f.config_.num_trees; ++t) ok = read_tree(r, bytes, f, f.trees_[t], apply);
+    if (r.status() != Status::ok || r.remaining() != 0U) return Status::corrupt_data;
+    return ok ? Status::ok : Status::corrupt_data;
+  }
+
+  static Status restore(Forest& f, ConstByteSpan bytes) noexcept {
+    if (!f.initialized_) return Status::not_initialized;
+    const Status framing = check_framing(bytes);
+    if (framing != Status::ok) return framing;
+    const Status checked = decode(f, bytes, false);
+    if (checked != Status::ok) return checked;
+    const Status applied = decode(f, bytes, true);
+    f.refresh_scaling();
+    return applied;
+  }
+};
+
+}  // namespace detail
+
+std::size_t Forest::checkpoint_bytes() const noexcept {
+  return initialized_ ? detail::CheckpointCodec::size(*this) : 0U;
+}
+
+Status Forest::write_checkpoint(ByteSpan out, std::size_t& written) const noexcept {
+  return detail::CheckpointCodec::write(*this, out, written);
+}
+
+Status Forest::read_checkpoint_config(ConstByteSpan checkpoint, ForestConfig& config) noexcept {
+  const Status framing = check_framing(checkpoint);
+  if (framing != Status::ok) return framing;
+  ByteReader r(checkpoint);
+  (void)r.skip(kFramingBytes);
+  ForestConfig stored{};
+  read_config(r, stored);
+  if (r.status() != Status::ok || stored.validate() != Status::ok) return Status::corrupt_data;
+  config = stored;
+  return Status::ok;
+}
+
+Status Forest::restore_checkpoint(ConstByteSpan checkpoint) noexcept {
+  return detail::CheckpointCodec::restore(*this, checkpoint);
+}
+
+}  // namespace otl::orf
