@@ -21,7 +21,7 @@ constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8;
 constexpr std::uint8_t kNodeReferenced = 1U;
 constexpr std::uint8_t kSlotUsed = 2U;
 
-std::size_t node_record_bytes(const ForestConfig& c) noexcept { return 8U + 3U * c.num_projection_features; }
+std::size_t node_record_bytes(const ForestConfig& c) noexcept { return 10U + 3U * c.num_projection_features; }
 std::size_t test_record_bytes(const ForestConfig& c) noexcept { return 3U * c.num_projection_features + 2U; }
 std::size_t leaf_record_bytes(const ForestConfig& c) noexcept {
   return 8U + 4U * c.num_classes + c.num_random_tests * (test_record_bytes(c) + 8U * c.num_classes);
@@ -71,7 +71,7 @@ void write_test(ByteWriter& w, const detail::RandomTest& test, std::uint32_t pro
 }
 
 /// Framing (size, magic, version, CRC) of a whole checkpoint.
-Status check_framing(ConstByteSpan bytes) noexcept {
+Status check_framing(ConstByteSpan bytes, bool verify_checksum) noexcept {
   if (bytes.size() < kFramingBytes + kConfigBytes + 4U) return Status::truncated;
   const std::uint8_t* p = bytes.data();
   if (detail::load_u32(p) != kCheckpointMagic) return Status::bad_magic;
@@ -80,6 +80,7 @@ Status check_framing(ConstByteSpan bytes) noexcept {
   if (declared > bytes.size()) return Status::truncated;
   if (declared < bytes.size() || detail::load_u16(p + 6) != 0) return Status::corrupt_data;
   const std::size_t crc_at = bytes.size() - 4U;
+  if (!verify_checksum) return Status::ok;
   return crc32(bytes.first(crc_at)) == detail::load_u32(p + crc_at) ? Status::ok : Status::checksum_mismatch;
 }
 
@@ -327,9 +328,9 @@ struct CheckpointCodec {
     return ok ? Status::ok : Status::corrupt_data;
   }
 
-  static Status restore(Forest& f, ConstByteSpan bytes) noexcept {
+  static Status restore(Forest& f, ConstByteSpan bytes, bool verify_checksum) noexcept {
     if (!f.initialized_) return Status::not_initialized;
-    const Status framing = check_framing(bytes);
+    const Status framing = check_framing(bytes, verify_checksum);
     if (framing != Status::ok) return framing;
     const Status checked = decode(f, bytes, false);
     if (checked != Status::ok) return checked;
@@ -350,7 +351,7 @@ Status Forest::write_checkpoint(ByteSpan out, std::size_t& written) const noexce
 }
 
 Status Forest::read_checkpoint_config(ConstByteSpan checkpoint, ForestConfig& config) noexcept {
-  const Status framing = check_framing(checkpoint);
+  const Status framing = check_framing(checkpoint, true);
   if (framing != Status::ok) return framing;
   ByteReader r(checkpoint);
   (void)r.skip(kFramingBytes);
@@ -362,7 +363,13 @@ Status Forest::read_checkpoint_config(ConstByteSpan checkpoint, ForestConfig& co
 }
 
 Status Forest::restore_checkpoint(ConstByteSpan checkpoint) noexcept {
-  return detail::CheckpointCodec::restore(*this, checkpoint);
+  return detail::CheckpointCodec::restore(*this, checkpoint, true);
 }
+
+namespace detail {
+Status restore_checkpoint_without_checksum(Forest& forest, ConstByteSpan checkpoint) noexcept {
+  return CheckpointCodec::restore(forest, checkpoint, false);
+}
+}  // namespace detail
 
 }  // namespace otl::orf

@@ -33,7 +33,7 @@ double split_score(ScoreFormula formula, const std::uint32_t* left, const std::u
   const std::uint64_t f = total(left, num_classes);
   const std::uint64_t t = total(right, num_classes);
   const std::uint64_t n = f + t;
-  if (n == 0) return 0.0;
+  if (f == 0 || t == 0) return 0.0;  // a test that separates nothing gains nothing (exactly, not by rounding)
   std::uint32_t both[kMaxClassesForScore];
   for (std::uint32_t k = 0; k < num_classes; ++k) both[k] = left[k] + right[k];
   const double dn = static_cast<double>(n);

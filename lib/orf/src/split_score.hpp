@@ -17,7 +17,7 @@ double entropy_bits(const std::uint32_t* counts, std::uint32_t num_classes) noex
 
 /// Score of a test whose left (false) side saw left[k] and right (true) side right[k]
 /// samples of class k.  information_gain: H0 - H1; reference: the released code's
-/// 2 (H0 - H1) / (H0 Hs + 1e-10) with Hs = -(t/n) log2(t/n) only.  0 when no sample.
+/// 2 (H0 - H1) / (H0 Hs + 1e-10) with Hs = -(t/n) log2(t/n) only.  0 when a side is empty.
 double split_score(ScoreFormula formula, const std::uint32_t* left, const std::uint32_t* right,
                    std::uint32_t num_classes) noexcept;
 

@@ -17,9 +17,13 @@
 
 namespace otl::orf {
 
+class Forest;
 namespace detail {
 struct Tree;
 struct CheckpointCodec;
+/// restore_checkpoint() without the CRC check: for tests that prove the structural checks
+/// alone keep every access in bounds.  Never use it on data from outside.
+Status restore_checkpoint_without_checksum(Forest& forest, ConstByteSpan checkpoint) noexcept;
 }  // namespace detail
 
 /// Forest-wide counters (all since init() or as restored from a checkpoint).

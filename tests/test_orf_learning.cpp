@@ -1,0 +1,194 @@
+// Learning behaviour of the forest through its public API: toy problems with known
+// answers, determinism, bad input, caps, and the zero-allocation proof.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "otl/core/crc32.hpp"
+#include "otl/test/alloc_counter.hpp"
+#include "test_orf_support.hpp"
+
+using otl::Span;
+using otl::Status;
+using otl::orf::ForestConfig;
+
+TEST_CASE("separable toy data is learned to 100 % (online pass and batch epochs)") {
+  const orf_test::Samples train = orf_test::separable(400, 4, 1);
+  const orf_test::Samples test = orf_test::separable(400, 4, 2);
+  orf_test::OwnedForest online(orf_test::small_config(2, 4));
+  REQUIRE(online.status == Status::ok);
+  orf_test::learn_all(online.forest, train);
+  CHECK(orf_test::accuracy(online.forest, test) == 1.0);
+
+  ForestConfig c = orf_test::small_config(2, 4);
+  c.num_epochs = 5;
+  orf_test::OwnedForest batch(c);
+  std::vector<std::uint32_t> order(100);
+  const orf_test::Samples small = orf_test::separable(100, 4, 3);
+  CHECK(batch.forest.train(Span<const float>(small.rows.data(), small.rows.size()),
+                           Span<const std::uint32_t>(small.labels.data(), small.size()),
+                           Span<std::uint32_t>(order.data(), order.size())) == Status::ok);
+  CHECK(batch.forest.stats().samples_learned == 500);
+  CHECK(orf_test::accuracy(batch.forest, test) == 1.0);
+}
+
+TEST_CASE("XOR is learnable with 2-feature projections, even with features 1000x apart") {
+  const orf_test::Samples train = orf_test::xor_set(2000, 5);
+  const orf_test::Samples test = orf_test::xor_set(1000, 6);
+  ForestConfig c = orf_test::small_config(2, 2);
+  c.num_trees = 20;
+  orf_test::OwnedForest f(c);
+  orf_test::learn_all(f.forest, train);
+  CHECK(orf_test::accuracy(f.forest, test) >= 0.97);
+}
+
+TEST_CASE("predict: soft vote is a distribution; an untrained forest votes uniform, class 0") {
+  ForestConfig c = orf_test::small_config(3, 2);
+  orf_test::OwnedForest f(c);
+  float distribution[3] = {-1, -1, -1};
+  std::uint32_t label = 9;
+  const float x[2] = {0.5F, 0.5F};
+  REQUIRE(f.forest.predict(Span<const float>(x, 2), Span<float>(distribution, 3), label) == Status::ok);
+  CHECK(label == 0);  // ties go to the lower class id
+  for (float p : distribution) CHECK(p == Approx(1.0F / 3.0F));
+  const orf_test::Samples s = orf_test::mixed_scale(300, 2, 8);
+  orf_test::learn_all(f.forest, s);
+  REQUIRE(f.forest.predict(s.row(0), Span<float>(distribution, 3), label) == Status::ok);
+  CHECK(distribution[0] + distribution[1] + distribution[2] == Approx(1.0F).epsilon(1e-5));
+  CHECK(label == (distribution[1] > distribution[0] ? (distribution[2] > distribution[1] ? 2U : 1U)
+                                                      : (distribution[2] > distribution[0] ? 2U : 0U)));
+}
+
+TEST_CASE("determinism: same seed, same compact bytes; golden CRC shared by x86, aarch64 and armhf") {
+  const orf_test::Samples s = orf_test::mixed_scale(600, 8, 21);
+  ForestConfig c = orf_test::small_config(3, 8);
+  orf_test::OwnedForest a(c);
+  orf_test::OwnedForest b(c);
+  orf_test::learn_all(a.forest, s);
+  orf_test::learn_all(b.forest, s);
+  const std::vector<std::uint8_t> bytes_a = orf_test::compact_bytes(a.forest);
+  REQUIRE(!bytes_a.empty());
+  CHECK(bytes_a == orf_test::compact_bytes(b.forest));
+  CHECK(orf_test::checkpoint_bytes(a.forest) == orf_test::checkpoint_bytes(b.forest));
+  c.seed = 12;
+  orf_test::OwnedForest other(c);
+  orf_test::learn_all(other.forest, s);
+  CHECK(bytes_a != orf_test::compact_bytes(other.forest));
+  // Recorded on x86-64; the cross builds run this same test under qemu.
+  const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(bytes_a.data(), bytes_a.size()));
+  INFO("compact model CRC 0x" << std::hex << crc << " size " << std::dec << bytes_a.size());
+  CHECK(crc == 0x2144df1cU);
+}
+
+TEST_CASE("bad input is refused and counted: NaN, infinity, label >= K, feature count") {
+  orf_test::OwnedForest f(orf_test::small_config(3, 2));
+  float x[2] = {std::numeric_limits<float>::quiet_NaN(), 1.0F};
+  CHECK(f.forest.update(Span<const float>(x, 2), 0) == Status::non_finite_input);
+  x[0] = std::numeric_limits<float>::infinity();
+  CHECK(f.forest.update(Span<const float>(x, 2), 0) == Status::non_finite_input);
+  x[0] = 0.5F;
+  CHECK(f.forest.update(Span<const float>(x, 2), 3) == Status::invalid_argument);
+  CHECK(f.forest.update(Span<const float>(x, 1), 0) == Status::invalid_argument);
+  const otl::orf::ForestStats& st = f.forest.stats();
+  CHECK(st.rejected_non_finite == 2);
+  CHECK(st.rejected_bad_label == 1);
+  CHECK(st.rejected_bad_size == 1);
+  CHECK(st.samples_learned == 0);
+  CHECK(f.forest.feature_max(0) == 0.0F);  // refused samples leave no trace
+  float distribution[3];
+  std::uint32_t label = 0;
+  x[1] = std::numeric_limits<float>::quiet_NaN();
+  CHECK(f.forest.predict(Span<const float>(x, 2), Span<float>(distribution, 3), label) == Status::non_finite_input);
+  CHECK(f.forest.predict(Span<const float>(x, 1), Span<float>(distribution, 3), label) == Status::invalid_argument);
+  x[1] = 0.0F;
+  CHECK(f.forest.predict(Span<const float>(x, 2), Span<float>(distribution, 2), label) == Status::invalid_argument);
+  otl::orf::Forest uninitialised;
+  CHECK(uninitialised.update(Span<const float>(x, 2), 0) == Status::not_initialized);
+  CHECK(uninitialised.predict(Span<const float>(x, 2), Span<float>(distribution, 3), label) == Status::not_initialized);
+}
+
+TEST_CASE("config validation and an arena that is too small") {
+  ForestConfig good;
+  CHECK(good.validate() == Status::ok);
+  const auto rejects = [](auto mutate) {
+    ForestConfig c;
+    mutate(c);
+    return c.validate() == Status::invalid_config;
+  };
+  CHECK(rejects([](ForestConfig& c) { c.num_classes = 1; }));
+  CHECK(rejects([](ForestConfig& c) { c.num_features = 0; }));
+  CHECK(rejects([](ForestConfig& c) { c.num_features = 256; }));
+  CHECK(rejects([](ForestConfig& c) { c.num_trees = 0; }));
+  CHECK(rejects([](ForestConfig& c) { c.max_depth = 256; }));
+  CHECK(rejects([](ForestConfig& c) { c.num_random_tests = 0; }));
+  CHECK(rejects([](ForestConfig& c) { c.num_projection_features = 5; }));
+  CHECK(rejects([](ForestConfig& c) {
+    c.num_features = 1;
+    c.num_projection_features = 2;
+  }));
+  CHECK(rejects([](ForestConfig& c) { c.counter_threshold = 0; }));
+  CHECK(rejects([](ForestConfig& c) { c.max_nodes_per_tree = 0; }));
+  CHECK(rejects([](ForestConfig& c) { c.max_nodes_per_tree = 40000; }));
+  CHECK(rejects([](ForestConfig& c) { c.min_gain = std::numeric_limits<float>::quiet_NaN(); }));
+  CHECK(otl::orf::Forest::required_bytes(ForestConfig{}) > 0);
+
+  const ForestConfig c = orf_test::small_config(3, 4);
+  std::vector<std::uint8_t> buffer(otl::orf::Forest::required_bytes(c) / 2);
+  otl::Arena arena(buffer.data(), buffer.size());
+  otl::orf::Forest f;
+  CHECK(f.init(c, arena) == Status::capacity_exceeded);
+  CHECK(!f.initialized());
+  ForestConfig bad = c;
+  bad.num_trees = 0;
+  CHECK(f.init(bad, arena) == Status::invalid_config);
+}
+
+TEST_CASE("a full node pool: update reports capacity_exceeded, the sample is still learned, counters add up") {
+  ForestConfig c = orf_test::small_config(3, 8);
+  c.max_nodes_per_tree = 7;
+  orf_test::OwnedForest f(c);
+  const orf_test::Samples s = orf_test::mixed_scale(800, 8, 3);
+  std::size_t capacity_statuses = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (f.forest.update(s.row(i), s.labels[i]) == Status::capacity_exceeded) ++capacity_statuses;
+  }
+  CHECK(f.forest.stats().samples_learned == 800);
+  CHECK(capacity_statuses > 0);
+  std::uint64_t refused = 0;
+  for (std::size_t t = 0; t < c.num_trees; ++t) {
+    const otl::orf::TreeInfo info = f.forest.tree_info(t);
+    CHECK(info.node_count <= 7);
+    CHECK(info.leaf_count == (info.node_count + 1) / 2);
+    refused += info.splits_refused_pool_full;
+  }
+  CHECK(refused == f.forest.stats().splits_refused_pool_full);
+  CHECK(refused >= capacity_statuses);
+  CHECK(f.forest.memory_footprint() <= otl::orf::Forest::required_bytes(c));
+}
+
+TEST_CASE("update and predict allocate nothing after init (allocation harness)") {
+  OTL_SKIP_WITHOUT_ALLOC_COUNTING();
+  const orf_test::Samples s = orf_test::mixed_scale(500, 61, 9);
+  ForestConfig c;  // paper defaults, smaller pool
+  c.num_trees = 20;
+  c.max_nodes_per_tree = 127;
+  orf_test::OwnedForest f(c);
+  REQUIRE(f.status == Status::ok);
+  std::vector<float> distribution(3);
+  std::vector<std::uint8_t> model(1 << 20);
+  std::size_t written = 0;
+  std::uint32_t label = 0;
+  std::size_t allocations = 0;
+  {
+    otl::test::AllocRegion region;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      (void)f.forest.update(s.row(i), s.labels[i]);
+      (void)f.forest.predict(s.row(i), Span<float>(distribution.data(), 3), label);
+    }
+    (void)f.forest.write_compact_model(otl::ByteSpan(model.data(), model.size()), written);
+    allocations = region.allocations();
+  }
+  CHECK(allocations == 0);
+  CHECK(f.forest.stats().splits > 0);
+}
