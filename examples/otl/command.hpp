@@ -33,5 +33,10 @@ bool positional_only(const char* command_name, const Args& args, Args& positiona
 
 int run_info(const Args& args);
 int run_write_sample(const Args& args);
+int run_orf_synth(const Args& args);
+int run_orf_curve(const Args& args);
+int run_orf_train(const Args& args);
+int run_orf_predict(const Args& args);
+int run_model(const Args& args);
 
 }  // namespace otl::cli

@@ -24,6 +24,43 @@ const std::vector<Command>& commands() {
        "(a ground plane and one box-shaped car, fixed seed), calib/0000.txt, label_02/0000.txt\n"
        "and oxts/0000.txt, so `otl info DIR` has something to read without the KITTI data.\n",
        run_write_sample, true},
+      {"orf-synth", "write a synthetic 3-class LIBSVM train/test pair (overlap, imbalance, mixed scales)",
+       "usage: otl orf-synth TRAIN.libsvm TEST.libsvm [--train-samples 1000] [--test-samples 2000]\n"
+       "                     [--seed 2021] [--features 61]\n"
+       "\n"
+       "Classes car/pedestrian/cyclist at 60/25/15 %, feature blocks laid out like the 61-D\n"
+       "descriptor (a point count, metres, a covariance block up to 10^3, fractions).\n",
+       run_orf_synth, false},
+      {"orf-curve", "learning curve of the Online Random Forest (paper Fig. 3)",
+       "usage: otl orf-curve --train TRAIN.libsvm --test TEST.libsvm [--step 100] [--steps 10] [--seeds 10]\n"
+       "                     [--per-step-epochs E] [--json OUT.json] [forest flags]\n"
+       "forest flags: --trees 100 --depth 50 --tests 30 --projection 2 --counter 50 --epochs 20\n"
+       "              --nodes 511 --seed 2021 --score gain|reference --scaling per-feature|common\n"
+       "              --classes 3 --features 61 --min-gain G\n"
+       "\n"
+       "Streams the training samples in file order; after every step evaluates on the test set\n"
+       "(accuracy, macro-F1, confusion); repeats with seeds seed..seed+seeds-1 and prints mean +- std\n"
+       "(sample std).  Default: the pure online pass; --per-step-epochs E trains E epochs over each\n"
+       "newly arrived step (the research code's per-batch style).  A bad line: file:line, exit 1.\n",
+       run_orf_curve, false},
+      {"orf-train", "train a forest on a LIBSVM file; write the compact model (and a checkpoint)",
+       "usage: otl orf-train TRAIN.libsvm --out MODEL [--checkpoint-out FILE] [--resume FILE] [forest flags]\n"
+       "\n"
+       "Default one online pass; --epochs E trains E shuffled epochs (batch).  --resume continues\n"
+       "from a checkpoint (its parameters win).  Files are written atomically.\n",
+       run_orf_train, false},
+      {"orf-predict", "evaluate a compact model on a LIBSVM file",
+       "usage: otl orf-predict --model MODEL TEST.libsvm [--predictions FILE]\n"
+       "\n"
+       "Prints accuracy, macro-F1 and the confusion matrix; --predictions writes one\n"
+       "\"class confidence\" line per sample.\n",
+       run_orf_predict, false},
+      {"model", "inspect or verify a compact model or checkpoint file",
+       "usage: otl model info FILE | otl model verify FILE\n"
+       "\n"
+       "info: header, trees, nodes, depth histogram, bytes.  verify: CRC and full structure\n"
+       "check; exit 1 on any defect.\n",
+       run_model, false},
   };
   return table;
 }

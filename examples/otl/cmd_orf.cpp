@@ -1,0 +1,679 @@
+// The classifier commands: orf-synth, orf-curve (paper Fig. 3), orf-train, orf-predict and
+// model info / verify.  Host code: files, text, std containers.  Models and checkpoints
+// are written with the atomic write of ports/posix, so a crash never loses the old file.
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "otl/core/random.hpp"
+#include "otl/orf/compact_model.hpp"
+#include "otl/orf/forest.hpp"
+#include "otl/posix/file.hpp"
+
+namespace otl::cli {
+namespace {
+
+using orf::ForestConfig;
+
+/// Labelled samples, row-major.
+struct Dataset {
+  std::uint32_t num_features = 0;
+  std::vector<float> rows;
+  std::vector<std::uint32_t> labels;
+  std::size_t size() const { return labels.size(); }
+  Span<const float> row(std::size_t i) const { return Span<const float>(rows.data() + i * num_features, num_features); }
+};
+
+// ---- LIBSVM ---------------------------------------------------------------------------
+
+/// Parses "label idx:value ..." lines (labels 0..K-1, indices 1..F, missing = 0); a bad line
+/// gives "file:line: what".
+bool parse_libsvm_line(const std::string& line, std::uint32_t classes, Dataset& out, std::string& what) {
+  std::istringstream in(line);
+  long label = -1;
+  if (!(in >> label) || label < 0 || label >= static_cast<long>(classes)) {
+    what = "label must be an integer in 0.." + std::to_string(classes - 1);
+    return false;
+  }
+  std::vector<float> x(out.num_features, 0.0F);
+  std::string token;
+  while (in >> token) {
+    const std::size_t colon = token.find(':');
+    char* end = nullptr;
+    const long index = colon == std::string::npos ? 0 : std::strtol(token.c_str(), &end, 10);
+    if (colon == std::string::npos || end != token.c_str() + colon || index < 1 ||
+        index > static_cast<long>(out.num_features)) {
+      what = "bad feature '" + token + "' (want idx:value with idx in 1.." + std::to_string(out.num_features) + ")";
+      return false;
+    }
+    const char* value_text = token.c_str() + colon + 1;
+    const float value = std::strtof(value_text, &end);
+    if (end == value_text || *end != '\0' || !std::isfinite(value)) {
+      what = "bad value in '" + token + "'";
+      return false;
+    }
+    x[static_cast<std::size_t>(index - 1)] = value;
+  }
+  out.rows.insert(out.rows.end(), x.begin(), x.end());
+  out.labels.push_back(static_cast<std::uint32_t>(label));
+  return true;
+}
+
+bool read_libsvm(const std::string& path, std::uint32_t features, std::uint32_t classes, Dataset& out) {
+  std::ifstream file(path);
+  if (!file) {
+    std::fprintf(stderr, "%s: cannot open\n", path.c_str());
+    return false;
+  }
+  out = Dataset{};
+  out.num_features = features;
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(file, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    std::string what;
+    if (!parse_libsvm_line(line, classes, out, what)) {
+      std::fprintf(stderr, "%s:%zu: %s\n", path.c_str(), number, what.c_str());
+      return false;
+    }
+  }
+  if (out.size() == 0) {
+    std::fprintf(stderr, "%s: no samples\n", path.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool write_text_atomic(const std::string& path, const std::string& text) {
+  std::string error;
+  if (!posix::write_file_atomic(path, text.data(), text.size(), error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+std::string to_libsvm(const Dataset& d) {
+  std::string text;
+  char buffer[64];
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    text += std::to_string(d.labels[i]);
+    for (std::uint32_t f = 0; f < d.num_features; ++f) {
+      std::snprintf(buffer, sizeof buffer, " %u:%.6f", f + 1, static_cast<double>(d.row(i)[f]));
+      text += buffer;
+    }
+    text += '\n';
+  }
+  return text;
+}
+
+// ---- options ----------------------------------------------------------------------------
+
+/// "--name value" options and positionals; flags without a value are not used here.
+struct Options {
+  std::vector<std::pair<std::string, std::string>> named;
+  Args positional;
+
+  const std::string* find(const std::string& name) const {
+    for (const auto& kv : named) {
+      if (kv.first == name) return &kv.second;
+    }
+    return nullptr;
+  }
+  std::string text(const std::string& name, const std::string& fallback) const {
+    const std::string* v = find(name);
+    return v != nullptr ? *v : fallback;
+  }
+};
+
+bool parse_options(const char* command, const Args& args, const std::vector<std::string>& known, Options& out,
+                   int& exit_code) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) {
+      out.positional.push_back(arg);
+      continue;
+    }
+    const std::string name = arg.substr(2);
+    bool is_known = false;
+    for (const std::string& k : known) is_known = is_known || k == name;
+    if (!is_known) {
+      exit_code = usage_error(command, "unknown option " + arg);
+      return false;
+    }
+    if (i + 1 >= args.size()) {
+      exit_code = usage_error(command, "option " + arg + " needs a value");
+      return false;
+    }
+    out.named.emplace_back(name, args[++i]);
+  }
+  return true;
+}
+
+/// Unsigned option value; false (with a usage error) when it is not a number.
+bool number_option(const char* command, const Options& o, const std::string& name, std::uint64_t& value,
+                   int& exit_code) {
+  const std::string* text = o.find(name);
+  if (text == nullptr) return true;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text->c_str(), &end, 10);
+  if (text->empty() || *end != '\0' || (*text)[0] == '-') {
+    exit_code = usage_error(command, "--" + name + " wants a non-negative integer, got '" + *text + "'");
+    return false;
+  }
+  value = v;
+  return true;
+}
+
+const std::vector<std::string> kForestOptions = {"trees",    "depth",  "tests", "projection", "counter", "epochs",
+                                                 "nodes",    "seed",   "score", "scaling",    "classes", "features",
+                                                 "min-gain"};
+
+std::vector<std::string> with_forest_options(std::vector<std::string> extra) {
+  extra.insert(extra.end(), kForestOptions.begin(), kForestOptions.end());
+  return extra;
+}
+
+bool forest_config(const char* command, const Options& o, ForestConfig& c, int& exit_code) {
+  struct Field {
+    const char* name;
+    std::uint32_t* value;
+  };
+  const Field fields[] = {{"trees", &c.num_trees},
+                          {"depth", &c.max_depth},
+                          {"tests", &c.num_random_tests},
+                          {"projection", &c.num_projection_features},
+                          {"counter", &c.counter_threshold},
+                          {"epochs", &c.num_epochs},
+                          {"nodes", &c.max_nodes_per_tree},
+                          {"classes", &c.num_classes},
+                          {"features", &c.num_features}};
+  for (const Field& f : fields) {
+    std::uint64_t v = *f.value;
+    if (!number_option(command, o, f.name, v, exit_code)) return false;
+    *f.value = static_cast<std::uint32_t>(v > 0xFFFFFFFFULL ? 0xFFFFFFFFULL : v);
+  }
+  std::uint64_t seed = c.seed;
+  if (!number_option(command, o, "seed", seed, exit_code)) return false;
+  c.seed = seed;
+  const std::string score = o.text("score", "gain");
+  const std::string scaling = o.text("scaling", "per-feature");
+  if (score != "gain" && score != "reference") return (exit_code = usage_error(command, "--score gain|reference")), false;
+  if (scaling != "per-feature" && scaling != "common") {
+    return (exit_code = usage_error(command, "--scaling per-feature|common")), false;
+  }
+  c.score_formula = score == "gain" ? orf::ScoreFormula::information_gain : orf::ScoreFormula::reference;
+  c.feature_scaling = scaling == "common" ? orf::FeatureScaling::common : orf::FeatureScaling::per_feature;
+  if (const std::string* g = o.find("min-gain")) c.min_gain = std::strtof(g->c_str(), nullptr);
+  if (c.validate() != Status::ok) {
+    exit_code = usage_error(command, "forest parameters out of range (see docs/design/orf.md)");
+    return false;
+  }
+  return true;
+}
+
+/// A forest with its arena.
+struct HostForest {
+  std::vector<std::uint8_t> buffer;
+  std::unique_ptr<Arena> arena;
+  orf::Forest forest;
+  Status init(const ForestConfig& c) {
+    buffer.assign(orf::Forest::required_bytes(c), 0);
+    arena = std::make_unique<Arena>(buffer.data(), buffer.size());
+    return forest.init(c, *arena);
+  }
+};
+
+// ---- metrics -----------------------------------------------------------------------------
+
+struct Evaluation {
+  std::vector<std::vector<std::uint64_t>> confusion;  // [true][predicted]
+  double accuracy = 0.0;
+  double macro_f1 = 0.0;
+};
+
+Evaluation score(const std::vector<std::uint32_t>& truth, const std::vector<std::uint32_t>& predicted,
+                 std::uint32_t classes) {
+  Evaluation e;
+  e.confusion.assign(classes, std::vector<std::uint64_t>(classes, 0));
+  std::uint64_t correct = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    ++e.confusion[truth[i]][predicted[i]];
+    correct += truth[i] == predicted[i] ? 1U : 0U;
+  }
+  e.accuracy = truth.empty() ? 0.0 : static_cast<double>(correct) / static_cast<double>(truth.size());
+  for (std::uint32_t k = 0; k < classes; ++k) {
+    std::uint64_t column = 0;
+    std::uint64_t row = 0;
+    for (std::uint32_t j = 0; j < classes; ++j) {
+      column += e.confusion[j][k];
+      row += e.confusion[k][j];
+    }
+    const double tp = static_cast<double>(e.confusion[k][k]);
+    const double precision = column == 0 ? 0.0 : tp / static_cast<double>(column);
+    const double recall = row == 0 ? 0.0 : tp / static_cast<double>(row);
+    e.macro_f1 += precision + recall > 0.0 ? 2.0 * precision * recall / (precision + recall) : 0.0;
+  }
+  e.macro_f1 /= classes;
+  return e;
+}
+
+template <class Model>
+bool predict_all(const Model& model, const Dataset& test, std::uint32_t classes, std::vector<std::uint32_t>& labels,
+                 std::vector<float>* confidence) {
+  labels.assign(test.size(), 0);
+  std::vector<float> distribution(classes);
+  for (std::size_t i = 0; i < test.size(); ++i) {
+    if (model.predict(test.row(i), Span<float>(distribution.data(), classes), labels[i]) != Status::ok) return false;
+    if (confidence != nullptr) confidence->push_back(distribution[labels[i]]);
+  }
+  return true;
+}
+
+void print_confusion(const Evaluation& e) {
+  std::printf("confusion (rows = true class, columns = predicted):\n");
+  for (const auto& row : e.confusion) {
+    for (std::uint64_t v : row) std::printf(" %7llu", static_cast<unsigned long long>(v));
+    std::printf("\n");
+  }
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+/// Sample standard deviation (n - 1); 0 for one value.
+double stddev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+// ---- orf-synth ----------------------------------------------------------------------------
+
+/// Three overlapping, imbalanced classes (car 60 %, pedestrian 25 %, cyclist 15 %) in F
+/// dimensions laid out like the descriptor: a point count (100s), metres (10s), a
+/// position-dominated covariance block (up to 10^3), fractions.  Each class has a mean per
+/// feature; the noise makes about a fifth of the samples ambiguous.
+Dataset synthesize(std::size_t n, std::uint32_t features, std::uint64_t seed) {
+  Pcg32 rng(seed, 17);
+  Dataset d;
+  d.num_features = features;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float u = rng.uniform_float();
+    const std::uint32_t label = u < 0.6F ? 0U : (u < 0.85F ? 1U : 2U);
+    const float distance_m = 5.0F + 60.0F * rng.uniform_float();
+    for (std::uint32_t f = 0; f < features; ++f) {
+      const std::uint32_t block = f == 0 ? 0U : (f == 1 ? 1U : (f < 8 ? 2U : (f < 34 ? 3U : 4U)));
+      const float scale = block == 0 ? 300.0F : (block == 1 ? 1.0F : (block == 2 ? 200.0F : (block == 3 ? 0.5F : 5.0F)));
+      // Class signal: a per-(class, feature) offset in units of the noise, small for most features.
+      const std::uint32_t h = (label * 2654435761U) ^ (f * 40503U);
+      const float offset = static_cast<float>(h % 7U) * 0.25F - 0.75F;
+      float v = scale * (1.5F + offset + 0.9F * static_cast<float>(rng.normal()));
+      if (block == 0) v *= 20.0F / distance_m;  // point counts fall with distance
+      if (block == 1) v = distance_m + 0.5F * static_cast<float>(rng.normal());
+      d.rows.push_back(block == 4 || block == 0 ? std::fabs(v) : v);
+    }
+    d.labels.push_back(label);
+  }
+  return d;
+}
+
+int run_orf_synth_impl(const Args& args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options("orf-synth", args, {"train-samples", "test-samples", "seed", "features"}, o, exit_code)) {
+    return exit_code;
+  }
+  if (o.positional.size() != 2) return usage_error("orf-synth", "expected TRAIN.libsvm TEST.libsvm");
+  std::uint64_t train_n = 1000;
+  std::uint64_t test_n = 2000;
+  std::uint64_t seed = 2021;
+  std::uint64_t features = 61;
+  if (!number_option("orf-synth", o, "train-samples", train_n, exit_code) ||
+      !number_option("orf-synth", o, "test-samples", test_n, exit_code) ||
+      !number_option("orf-synth", o, "seed", seed, exit_code) ||
+      !number_option("orf-synth", o, "features", features, exit_code)) {
+    return exit_code;
+  }
+  if (features < 2 || features > orf::kMaxFeatures) return usage_error("orf-synth", "--features in 2..255");
+  const auto f = static_cast<std::uint32_t>(features);
+  if (!write_text_atomic(o.positional[0], to_libsvm(synthesize(train_n, f, seed))) ||
+      !write_text_atomic(o.positional[1], to_libsvm(synthesize(test_n, f, seed + 1000003U)))) {
+    return kExitFailure;
+  }
+  std::printf("wrote %llu training and %llu test samples, %u features\n", static_cast<unsigned long long>(train_n),
+              static_cast<unsigned long long>(test_n), f);
+  return kExitOk;
+}
+
+// ---- orf-curve ----------------------------------------------------------------------------
+
+struct CurveStep {
+  std::size_t samples = 0;
+  std::vector<double> accuracy;
+  std::vector<double> macro_f1;
+  std::vector<std::vector<std::uint64_t>> confusion;  // summed over seeds
+};
+
+/// Learns samples [begin, end): the online pass, or E epochs over just this step.
+void learn_step(orf::Forest& forest, const Dataset& train, std::size_t begin, std::size_t end,
+                std::uint64_t per_step_epochs, std::vector<std::uint32_t>& order) {
+  if (per_step_epochs == 0) {
+    for (std::size_t i = begin; i < end; ++i) (void)forest.update(train.row(i), train.labels[i]);
+    return;
+  }
+  const std::size_t n = end - begin;
+  (void)forest.train(Span<const float>(train.rows.data() + begin * train.num_features, n * train.num_features),
+                     Span<const std::uint32_t>(train.labels.data() + begin, n), Span<std::uint32_t>(order.data(), n),
+                     static_cast<std::uint32_t>(per_step_epochs));
+}
+
+std::string curve_json(const std::vector<CurveStep>& steps) {
+  std::ostringstream j;
+  j << "{\"steps\":[";
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const CurveStep& st = steps[s];
+    j << (s > 0 ? "," : "") << "{\"samples\":" << st.samples << ",\"acc_mean\":" << mean(st.accuracy)
+      << ",\"acc_std\":" << stddev(st.accuracy) << ",\"macro_f1_mean\":" << mean(st.macro_f1)
+      << ",\"macro_f1_std\":" << stddev(st.macro_f1) << ",\"confusion\":[";
+    for (std::size_t r = 0; r < st.confusion.size(); ++r) {
+      j << (r > 0 ? "," : "") << "[";
+      for (std::size_t c = 0; c < st.confusion[r].size(); ++c) j << (c > 0 ? "," : "") << st.confusion[r][c];
+      j << "]";
+    }
+    j << "]}";
+  }
+  j << "]}\n";
+  return j.str();
+}
+
+int run_orf_curve_impl(const Args& args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options("orf-curve", args,
+                     with_forest_options({"train", "test", "step", "steps", "seeds", "per-step-epochs", "json"}), o,
+                     exit_code)) {
+    return exit_code;
+  }
+  ForestConfig c;
+  std::uint64_t step = 100;
+  std::uint64_t step_count = 10;
+  std::uint64_t seeds = 10;
+  std::uint64_t per_step_epochs = 0;
+  if (!forest_config("orf-curve", o, c, exit_code) || !number_option("orf-curve", o, "step", step, exit_code) ||
+      !number_option("orf-curve", o, "steps", step_count, exit_code) ||
+      !number_option("orf-curve", o, "seeds", seeds, exit_code) ||
+      !number_option("orf-curve", o, "per-step-epochs", per_step_epochs, exit_code)) {
+    return exit_code;
+  }
+  if (o.find("train") == nullptr || o.find("test") == nullptr || !o.positional.empty()) {
+    return usage_error("orf-curve", "expected --train TRAIN.libsvm --test TEST.libsvm");
+  }
+  if (step == 0 || seeds == 0) return usage_error("orf-curve", "--step and --seeds must be positive");
+  Dataset train;
+  Dataset test;
+  if (!read_libsvm(*o.find("train"), c.num_features, c.num_classes, train) ||
+      !read_libsvm(*o.find("test"), c.num_features, c.num_classes, test)) {
+    return kExitFailure;
+  }
+  std::vector<CurveStep> steps;
+  for (std::uint64_t k = 1; k <= step_count && (k - 1) * step < train.size(); ++k) {
+    CurveStep s;
+    s.samples = static_cast<std::size_t>(std::min<std::uint64_t>(k * step, train.size()));
+    s.confusion.assign(c.num_classes, std::vector<std::uint64_t>(c.num_classes, 0));
+    steps.push_back(s);
+  }
+  HostForest host;
+  std::vector<std::uint32_t> order(static_cast<std::size_t>(step));
+  std::vector<std::uint32_t> predicted;
+  const std::uint64_t base_seed = c.seed;
+  for (std::uint64_t seed = 0; seed < seeds; ++seed) {
+    c.seed = base_seed + seed;
+    if (host.init(c) != Status::ok) {
+      std::fprintf(stderr, "orf-curve: cannot initialise the forest (%zu bytes)\n", orf::Forest::required_bytes(c));
+      return kExitFailure;
+    }
+    std::size_t learned = 0;
+    for (CurveStep& s : steps) {
+      learn_step(host.forest, train, learned, s.samples, per_step_epochs, order);
+      learned = s.samples;
+      predict_all(host.forest, test, c.num_classes, predicted, nullptr);
+      const Evaluation e = score(test.labels, predicted, c.num_classes);
+      s.accuracy.push_back(e.accuracy);
+      s.macro_f1.push_back(e.macro_f1);
+      for (std::size_t r = 0; r < e.confusion.size(); ++r) {
+        for (std::size_t col = 0; col < e.confusion[r].size(); ++col) s.confusion[r][col] += e.confusion[r][col];
+      }
+    }
+  }
+  std::printf("%8s  %-17s  %-17s\n", "samples", "accuracy", "macro-F1");
+  for (const CurveStep& s : steps) {
+    std::printf("%8zu  %.4f +- %.4f  %.4f +- %.4f\n", s.samples, mean(s.accuracy), stddev(s.accuracy), mean(s.macro_f1),
+                stddev(s.macro_f1));
+  }
+  std::printf("(%llu seeds from %llu, %s; confusion in the JSON is summed over seeds)\n",
+              static_cast<unsigned long long>(seeds), static_cast<unsigned long long>(base_seed),
+              per_step_epochs == 0 ? "pure online pass" : "epochs over each new step");
+  if (const std::string* json = o.find("json")) {
+    if (!write_text_atomic(*json, curve_json(steps))) return kExitFailure;
+  }
+  return kExitOk;
+}
+
+// ---- orf-train / orf-predict ------------------------------------------------------------------
+
+bool read_bytes(const std::string& path, std::vector<std::uint8_t>& bytes) {
+  std::string error;
+  if (!posix::read_file(path, bytes, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::string error;
+  if (!posix::write_file_atomic(path, bytes.data(), bytes.size(), error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return false;
+  }
+  return true;
+}
+
+/// A forest restored from a checkpoint file (its config wins over the flags).
+bool resume(const std::string& path, HostForest& host) {
+  std::vector<std::uint8_t> bytes;
+  if (!read_bytes(path, bytes)) return false;
+  ForestConfig stored;
+  Status s = orf::Forest::read_checkpoint_config(ConstByteSpan(bytes.data(), bytes.size()), stored);
+  if (s == Status::ok) s = host.init(stored);
+  if (s == Status::ok) s = host.forest.restore_checkpoint(ConstByteSpan(bytes.data(), bytes.size()));
+  if (s != Status::ok) std::fprintf(stderr, "%s: not a usable checkpoint (%s)\n", path.c_str(), to_string(s));
+  return s == Status::ok;
+}
+
+int run_orf_train_impl(const Args& args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options("orf-train", args, with_forest_options({"out", "checkpoint-out", "resume"}), o, exit_code)) {
+    return exit_code;
+  }
+  ForestConfig c;
+  if (!forest_config("orf-train", o, c, exit_code)) return exit_code;
+  const bool batch = o.find("epochs") != nullptr;  // --epochs E: batch epochs; default the online pass
+  if (o.positional.size() != 1 || o.find("out") == nullptr) {
+    return usage_error("orf-train", "expected TRAIN.libsvm --out MODEL");
+  }
+  HostForest host;
+  if (const std::string* from = o.find("resume")) {
+    if (!resume(*from, host)) return kExitFailure;
+  } else if (host.init(c) != Status::ok) {
+    std::fprintf(stderr, "orf-train: cannot initialise the forest\n");
+    return kExitFailure;
+  }
+  const ForestConfig& used = host.forest.config();
+  Dataset train;
+  if (!read_libsvm(o.positional[0], used.num_features, used.num_classes, train)) return kExitFailure;
+  std::vector<std::uint32_t> order(train.size());
+  if (batch) {
+    (void)host.forest.train(Span<const float>(train.rows.data(), train.rows.size()),
+                            Span<const std::uint32_t>(train.labels.data(), train.size()),
+                            Span<std::uint32_t>(order.data(), order.size()), c.num_epochs);
+  } else {
+    for (std::size_t i = 0; i < train.size(); ++i) (void)host.forest.update(train.row(i), train.labels[i]);
+  }
+  std::vector<std::uint8_t> model(host.forest.compact_model_bytes());
+  std::size_t written = 0;
+  if (host.forest.write_compact_model(ByteSpan(model.data(), model.size()), written) != Status::ok ||
+      !write_bytes(*o.find("out"), model)) {
+    return kExitFailure;
+  }
+  if (const std::string* checkpoint_path = o.find("checkpoint-out")) {
+    std::vector<std::uint8_t> checkpoint(host.forest.checkpoint_bytes());
+    if (host.forest.write_checkpoint(ByteSpan(checkpoint.data(), checkpoint.size()), written) != Status::ok ||
+        !write_bytes(*checkpoint_path, checkpoint)) {
+      return kExitFailure;
+    }
+  }
+  const orf::ForestStats& st = host.forest.stats();
+  std::printf("learned %llu samples (%llu in this run), %llu splits, %llu split attempts refused by full pools; "
+              "model %zu bytes\n",
+              static_cast<unsigned long long>(st.samples_learned), static_cast<unsigned long long>(train.size()),
+              static_cast<unsigned long long>(st.splits), static_cast<unsigned long long>(st.splits_refused_pool_full),
+              model.size());
+  return kExitOk;
+}
+
+/// Opens a compact model file; prints why not.
+bool open_model(const std::string& path, std::vector<std::uint8_t>& bytes, orf::CompactModel& model) {
+  if (!read_bytes(path, bytes)) return false;
+  const Status s = model.open(ConstByteSpan(bytes.data(), bytes.size()));
+  if (s != Status::ok) std::fprintf(stderr, "%s: not a valid compact model (%s)\n", path.c_str(), to_string(s));
+  return s == Status::ok;
+}
+
+int run_orf_predict_impl(const Args& args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options("orf-predict", args, {"model", "predictions"}, o, exit_code)) return exit_code;
+  if (o.positional.size() != 1 || o.find("model") == nullptr) {
+    return usage_error("orf-predict", "expected --model MODEL TEST.libsvm");
+  }
+  std::vector<std::uint8_t> bytes;
+  orf::CompactModel model;
+  if (!open_model(*o.find("model"), bytes, model)) return kExitFailure;
+  Dataset test;
+  if (!read_libsvm(o.positional[0], model.num_features(), model.num_classes(), test)) return kExitFailure;
+  std::vector<std::uint32_t> predicted;
+  std::vector<float> confidence;
+  predict_all(model, test, model.num_classes(), predicted, &confidence);
+  const Evaluation e = score(test.labels, predicted, model.num_classes());
+  std::printf("samples %zu  accuracy %.4f  macro-F1 %.4f\n", test.size(), e.accuracy, e.macro_f1);
+  print_confusion(e);
+  if (const std::string* out = o.find("predictions")) {
+    std::string text;
+    char line[64];
+    for (std::size_t i = 0; i < predicted.size(); ++i) {
+      std::snprintf(line, sizeof line, "%u %.6f\n", predicted[i], static_cast<double>(confidence[i]));
+      text += line;
+    }
+    if (!write_text_atomic(*out, text)) return kExitFailure;
+  }
+  return kExitOk;
+}
+
+// ---- model info / verify ---------------------------------------------------------------------
+
+void print_model_info(const orf::CompactModel& model) {
+  std::printf("compact model v%u: K %u classes, F %u features, T %u trees, %u-feature tests\n",
+              orf::kCompactModelVersion, model.num_classes(), model.num_features(), model.num_trees(),
+              model.projection_features());
+  std::printf("nodes %u (%u leaves, %u splits), %zu bytes: %zu per node record, %zu per leaf payload\n",
+              model.total_nodes(), model.total_leaves(), model.total_nodes() - model.total_leaves(), model.size_bytes(),
+              model.node_record_bytes(), model.leaf_record_bytes());
+  std::vector<std::uint32_t> histogram(orf::kMaxDepth + 1, 0);
+  std::uint32_t deepest = 0;
+  for (std::size_t t = 0; t < model.num_trees(); ++t) {
+    (void)model.add_depth_histogram(t, Span<std::uint32_t>(histogram.data(), histogram.size()));
+    const orf::CompactTreeShape shape = model.tree_shape(t);
+    deepest = std::max(deepest, shape.depth);
+    if (t < 5 || t + 1 == model.num_trees()) {
+      std::printf("  tree %3zu: %5u nodes, depth %u\n", t, shape.node_count, shape.depth);
+    } else if (t == 5) {
+      std::printf("  ...\n");
+    }
+  }
+  std::printf("leaves per depth:");
+  for (std::uint32_t d = 0; d <= deepest; ++d) std::printf(" %u:%u", d, histogram[d]);
+  std::printf("\n");
+}
+
+/// Reads a checkpoint fully (CRC and structure); prints its config when info is set.
+bool check_checkpoint(const std::string& path, const std::vector<std::uint8_t>& bytes, bool info) {
+  ForestConfig c;
+  const ConstByteSpan span(bytes.data(), bytes.size());
+  Status s = orf::Forest::read_checkpoint_config(span, c);
+  HostForest host;
+  if (s == Status::ok) s = host.init(c);
+  if (s == Status::ok) s = host.forest.restore_checkpoint(span);
+  if (s != Status::ok) {
+    std::fprintf(stderr, "%s: invalid checkpoint (%s)\n", path.c_str(), to_string(s));
+    return false;
+  }
+  if (info) {
+    const orf::ForestStats& st = host.forest.stats();
+    std::printf("checkpoint v1: K %u, F %u, T %u, depth %u, tests %u, projection %u, counter %u, pool %u, seed %llu\n",
+                c.num_classes, c.num_features, c.num_trees, c.max_depth, c.num_random_tests, c.num_projection_features,
+                c.counter_threshold, c.max_nodes_per_tree, static_cast<unsigned long long>(c.seed));
+    std::printf("learned %llu samples, %llu splits, OOB error %llu / %llu, %zu bytes\n",
+                static_cast<unsigned long long>(st.samples_learned), static_cast<unsigned long long>(st.splits),
+                static_cast<unsigned long long>(st.oob_errors), static_cast<unsigned long long>(st.oob_samples),
+                bytes.size());
+  }
+  return true;
+}
+
+int run_model_impl(const Args& args) {
+  if (args.size() != 2 || (args[0] != "info" && args[0] != "verify")) {
+    return usage_error("model", "expected info FILE or verify FILE");
+  }
+  std::vector<std::uint8_t> bytes;
+  if (!read_bytes(args[1], bytes)) return kExitFailure;
+  const bool is_checkpoint = bytes.size() >= 4 && bytes[0] == 'O' && bytes[1] == 'T' && bytes[2] == 'L' && bytes[3] == 'C';
+  const bool info = args[0] == "info";
+  if (is_checkpoint) {
+    if (!check_checkpoint(args[1], bytes, info)) return kExitFailure;
+  } else {
+    orf::CompactModel model;
+    const Status s = model.open(ConstByteSpan(bytes.data(), bytes.size()));
+    if (s != Status::ok) {
+      std::fprintf(stderr, "%s: invalid compact model (%s)\n", args[1].c_str(), to_string(s));
+      return kExitFailure;
+    }
+    if (info) print_model_info(model);
+  }
+  if (!info) std::printf("%s: ok (CRC and structure)\n", args[1].c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_orf_synth(const Args& args) { return run_orf_synth_impl(args); }
+int run_orf_curve(const Args& args) { return run_orf_curve_impl(args); }
+int run_orf_train(const Args& args) { return run_orf_train_impl(args); }
+int run_orf_predict(const Args& args) { return run_orf_predict_impl(args); }
+int run_model(const Args& args) { return run_model_impl(args); }
+
+}  // namespace otl::cli
