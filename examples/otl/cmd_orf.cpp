@@ -367,7 +367,7 @@ struct CurveStep {
   std::vector<std::vector<std::uint64_t>> confusion;  // summed over seeds
 };
 
-/// Learns samples [begin, end): the online pass, or E epochs over just this step.
+/// Learns samples [begin, end): the online pass, or E epochs over them.
 void learn_step(orf::Forest& forest, const Dataset& train, std::size_t begin, std::size_t end,
                 std::uint64_t per_step_epochs, std::vector<std::uint32_t>& order) {
   if (per_step_epochs == 0) {
@@ -403,7 +403,7 @@ int run_orf_curve_impl(const Args& args) {
   Options o;
   int exit_code = kExitOk;
   if (!parse_options("orf-curve", args,
-                     with_forest_options({"train", "test", "step", "steps", "seeds", "per-step-epochs", "json"}), o,
+                     with_forest_options({"train", "test", "step", "steps", "seeds", "per-step-epochs", "epochs-over", "json"}), o,
                      exit_code)) {
     return exit_code;
   }
@@ -422,6 +422,9 @@ int run_orf_curve_impl(const Args& args) {
     return usage_error("orf-curve", "expected --train TRAIN.libsvm --test TEST.libsvm");
   }
   if (step == 0 || seeds == 0) return usage_error("orf-curve", "--step and --seeds must be positive");
+  const std::string epochs_over = o.text("epochs-over", "step");
+  if (epochs_over != "step" && epochs_over != "all") return usage_error("orf-curve", "--epochs-over step|all");
+  const bool over_all = epochs_over == "all" && per_step_epochs > 0;
   Dataset train;
   Dataset test;
   if (!read_libsvm(*o.find("train"), c.num_features, c.num_classes, train) ||
@@ -436,7 +439,7 @@ int run_orf_curve_impl(const Args& args) {
     steps.push_back(s);
   }
   HostForest host;
-  std::vector<std::uint32_t> order(static_cast<std::size_t>(step));
+  std::vector<std::uint32_t> order(train.size());
   std::vector<std::uint32_t> predicted;
   const std::uint64_t base_seed = c.seed;
   for (std::uint64_t seed = 0; seed < seeds; ++seed) {
@@ -447,7 +450,7 @@ int run_orf_curve_impl(const Args& args) {
     }
     std::size_t learned = 0;
     for (CurveStep& s : steps) {
-      learn_step(host.forest, train, learned, s.samples, per_step_epochs, order);
+      learn_step(host.forest, train, over_all ? 0 : learned, s.samples, per_step_epochs, order);
       learned = s.samples;
       predict_all(host.forest, test, c.num_classes, predicted, nullptr);
       const Evaluation e = score(test.labels, predicted, c.num_classes);
@@ -465,7 +468,8 @@ int run_orf_curve_impl(const Args& args) {
   }
   std::printf("(%llu seeds from %llu, %s; confusion in the JSON is summed over seeds)\n",
               static_cast<unsigned long long>(seeds), static_cast<unsigned long long>(base_seed),
-              per_step_epochs == 0 ? "pure online pass" : "epochs over each new step");
+              per_step_epochs == 0 ? "pure online pass"
+                                   : (over_all ? "epochs over all samples so far" : "epochs over each new step"));
   if (const std::string* json = o.find("json")) {
     if (!write_text_atomic(*json, curve_json(steps))) return kExitFailure;
   }

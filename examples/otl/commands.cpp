@@ -33,7 +33,7 @@ const std::vector<Command>& commands() {
        run_orf_synth, false},
       {"orf-curve", "learning curve of the Online Random Forest (paper Fig. 3)",
        "usage: otl orf-curve --train TRAIN.libsvm --test TEST.libsvm [--step 100] [--steps 10] [--seeds 10]\n"
-       "                     [--per-step-epochs E] [--json OUT.json] [forest flags]\n"
+       "                     [--per-step-epochs E [--epochs-over step|all]] [--json OUT.json] [forest flags]\n"
        "forest flags: --trees 100 --depth 50 --tests 30 --projection 2 --counter 50 --epochs 20\n"
        "              --nodes 511 --seed 2021 --score gain|reference --scaling per-feature|common\n"
        "              --classes 3 --features 61 --min-gain G\n"
@@ -41,7 +41,8 @@ const std::vector<Command>& commands() {
        "Streams the training samples in file order; after every step evaluates on the test set\n"
        "(accuracy, macro-F1, confusion); repeats with seeds seed..seed+seeds-1 and prints mean +- std\n"
        "(sample std).  Default: the pure online pass; --per-step-epochs E trains E epochs over each\n"
-       "newly arrived step (the research code's per-batch style).  A bad line: file:line, exit 1.\n",
+       "newly arrived step (the research code's per-batch style), or with --epochs-over all over every\n"
+       "sample so far.  A bad line: file:line, exit 1.\n",
        run_orf_curve, false},
       {"orf-train", "train a forest on a LIBSVM file; write the compact model (and a checkpoint)",
        "usage: otl orf-train TRAIN.libsvm --out MODEL [--checkpoint-out FILE] [--resume FILE] [forest flags]\n"

@@ -12,6 +12,7 @@
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
+#include "otl/orf/self_test.hpp"
 
 namespace {
 
@@ -38,8 +39,17 @@ const CheckName kCoreChecks[] = {
     {otl::kSelfTestDetMath, "deterministic exp/log"},
 };
 
+const CheckName kOrfChecks[] = {
+    {otl::orf::kSelfTestInit, "forest fits its static storage"},
+    {otl::orf::kSelfTestModelWrite, "compact model written"},
+    {otl::orf::kSelfTestModelRead, "compact model read back"},
+    {otl::orf::kSelfTestPrediction, "toy data predicted from the compact model"},
+    {otl::orf::kSelfTestCorruptionMissed, "flipped model bit rejected"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
+    {"orf", &otl::orf::self_test, kOrfChecks},
 };
 
 int g_assert_failures = 0;

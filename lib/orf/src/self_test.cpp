@@ -31,7 +31,7 @@ bool toy_sample(std::uint32_t i, float* x, std::uint32_t& label) noexcept {
   return true;
 }
 
-alignas(16) std::uint8_t g_forest_storage[96 * 1024];
+alignas(16) std::uint8_t g_forest_storage[40 * 1024];
 std::uint8_t g_model_storage[4096];
 
 }  // namespace
