@@ -37,6 +37,26 @@ struct TinyForest {
 
 ConstByteSpan view(const std::vector<std::uint8_t>& bytes) { return ConstByteSpan(bytes.data(), bytes.size()); }
 
+/// How many single-bit flips of bytes `accepts` takes (bytes are restored after each).
+template <class Accepts>
+std::size_t accepted_bit_flips(std::vector<std::uint8_t>& bytes, Accepts accepts) {
+  std::size_t accepted = 0;
+  for (std::size_t bit = 0; bit < bytes.size() * 8; ++bit) {
+    bytes[bit / 8] ^= static_cast<std::uint8_t>(1U << (bit % 8));
+    accepted += accepts(view(bytes)) ? 1U : 0U;
+    bytes[bit / 8] ^= static_cast<std::uint8_t>(1U << (bit % 8));
+  }
+  return accepted;
+}
+
+/// How many proper prefixes of bytes `accepts` takes.
+template <class Accepts>
+std::size_t accepted_truncations(const std::vector<std::uint8_t>& bytes, Accepts accepts) {
+  std::size_t accepted = 0;
+  for (std::size_t size = 0; size < bytes.size(); ++size) accepted += accepts(ConstByteSpan(bytes.data(), size)) ? 1U : 0U;
+  return accepted;
+}
+
 void reseal(std::vector<std::uint8_t>& bytes) {
   const std::uint32_t crc = otl::crc32(ConstByteSpan(bytes.data(), bytes.size() - 4));
   for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
@@ -155,17 +175,9 @@ TEST_CASE("every single-bit flip and every truncation of a small compact model i
   CompactModel model;
   REQUIRE(model.open(view(bytes)) == Status::ok);
   INFO("model bytes " << bytes.size());
-  std::size_t accepted = 0;
-  for (std::size_t bit = 0; bit < bytes.size() * 8; ++bit) {
-    bytes[bit / 8] ^= static_cast<std::uint8_t>(1U << (bit % 8));
-    accepted += model.open(view(bytes)) == Status::ok ? 1U : 0U;
-    bytes[bit / 8] ^= static_cast<std::uint8_t>(1U << (bit % 8));
-  }
-  CHECK(accepted == 0);
-  for (std::size_t size = 0; size < bytes.size(); ++size) {
-    accepted += model.open(ConstByteSpan(bytes.data(), size)) == Status::ok ? 1U : 0U;
-  }
-  CHECK(accepted == 0);
+  const auto accepts = [&](ConstByteSpan b) { return model.open(b) == Status::ok; };
+  CHECK(accepted_bit_flips(bytes, accepts) == 0);
+  CHECK(accepted_truncations(bytes, accepts) == 0);
   CHECK(!model.is_open());
   bytes.push_back(0);
   CHECK(model.open(view(bytes)) == Status::corrupt_data);  // trailing bytes
@@ -186,17 +198,9 @@ TEST_CASE("every single-bit flip and every truncation of a small checkpoint is r
   std::vector<std::uint8_t> bytes = orf_test::checkpoint_bytes(forest);
   const std::vector<std::uint8_t> before = bytes;
   INFO("checkpoint bytes " << bytes.size());
-  std::size_t accepted = 0;
-  for (std::size_t bit = 0; bit < bytes.size() * 8; ++bit) {
-    bytes[bit / 8] ^= static_cast<std::uint8_t>(1U << (bit % 8));
-    accepted += forest.restore_checkpoint(view(bytes)) == Status::ok ? 1U : 0U;
-    bytes[bit / 8] ^= static_cast<std::uint8_t>(1U << (bit % 8));
-  }
-  CHECK(accepted == 0);
-  for (std::size_t size = 0; size < bytes.size(); ++size) {
-    accepted += forest.restore_checkpoint(ConstByteSpan(bytes.data(), size)) == Status::ok ? 1U : 0U;
-  }
-  CHECK(accepted == 0);
+  const auto accepts = [&](ConstByteSpan b) { return forest.restore_checkpoint(b) == Status::ok; };
+  CHECK(accepted_bit_flips(bytes, accepts) == 0);
+  CHECK(accepted_truncations(bytes, accepts) == 0);
   CHECK(orf_test::checkpoint_bytes(forest) == before);
   ForestConfig config;
   CHECK(otl::orf::Forest::read_checkpoint_config(ConstByteSpan(bytes.data(), 40), config) == Status::truncated);

@@ -155,9 +155,10 @@ UpdateOutcome update_tree(Tree& tree, const TreeContext& c, const float* scaled,
   const std::uint32_t node = find_leaf(tree, config.num_projection_features, scaled);
   const std::uint32_t slot = tree.nodes[node].child;
   const RandomTest* tests = tests_of(tree, slot, config.num_random_tests);
-  for (std::uint32_t i = 0; i < config.num_random_tests; ++i) {
-    const std::uint32_t side = goes_right(tests[i], config.num_projection_features, scaled) ? 1U : 0U;
-    ++test_counts_of(tree, c, slot, i)[side * config.num_classes + label];
+  std::uint32_t* left = test_counts_of(tree, c, slot, 0) + label;  // test i: [2K i + label], right side + K
+  const std::uint32_t stride = 2U * config.num_classes;
+  for (std::uint32_t i = 0; i < config.num_random_tests; ++i, left += stride) {
+    ++left[goes_right(tests[i], config.num_projection_features, scaled) ? config.num_classes : 0U];
   }
   LeafHead& head = tree.leaves[slot];
   ++head.counter;

@@ -32,10 +32,16 @@ struct RandomTest {
   std::int16_t threshold;
 };
 
-/// g(x) = sum_j w_j x[f_j] > theta: go right.
+/// g(x) = sum_j w_j x[f_j] > theta: go right.  The P = 2 path is the paper's and the hot
+/// one; it adds in the same order as the loop (0 + a + b and a + b only differ in the sign
+/// of a zero, which no comparison sees).
 inline bool goes_right(const RandomTest& test, std::uint32_t projection, const float* scaled) noexcept {
   float g = 0.0F;
-  for (std::uint32_t j = 0; j < projection; ++j) g += weight_value(test.weight[j]) * scaled[test.feature[j]];
+  if (projection == 2) {
+    g = weight_value(test.weight[0]) * scaled[test.feature[0]] + weight_value(test.weight[1]) * scaled[test.feature[1]];
+  } else {
+    for (std::uint32_t j = 0; j < projection; ++j) g += weight_value(test.weight[j]) * scaled[test.feature[j]];
+  }
   return g > threshold_value(test.threshold);
 }
 
