@@ -34,7 +34,7 @@ const std::vector<Command>& commands() {
       {"orf-curve", "learning curve of the Online Random Forest (paper Fig. 3)",
        "usage: otl orf-curve --train TRAIN.libsvm --test TEST.libsvm [--step 100] [--steps 10] [--seeds 10]\n"
        "                     [--per-step-epochs E [--epochs-over step|all]] [--json OUT.json] [forest flags]\n"
-       "forest flags: --trees 100 --depth 50 --tests 30 --projection 2 --counter 50 --epochs 20\n"
+       "forest flags: --trees 100 --depth 50 --tests 30 --projection 2 --counter 50 --epochs 20 (orf-train)\n"
        "              --nodes 511 --seed 2021 --score gain|reference --scaling per-feature|common\n"
        "              --classes 3 --features 61 --min-gain G\n"
        "\n"

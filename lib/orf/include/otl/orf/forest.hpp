@@ -54,7 +54,7 @@ class Forest {
   Forest(const Forest&) = delete;
   Forest& operator=(const Forest&) = delete;
 
-  /// Arena bytes init() takes for config (worst case: every pool full).
+  /// Arena bytes init() takes for config (worst case: every pool full); 0 for an invalid config.
   static std::size_t required_bytes(const ForestConfig& config) noexcept;
 
   /// Validates config (invalid_config), takes its storage from arena (capacity_exceeded
