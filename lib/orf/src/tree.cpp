@@ -154,11 +154,15 @@ UpdateOutcome update_tree(Tree& tree, const TreeContext& c, const float* scaled,
   const ForestConfig& config = *c.config;
   const std::uint32_t node = find_leaf(tree, config.num_projection_features, scaled);
   const std::uint32_t slot = tree.nodes[node].child;
-  const RandomTest* tests = tests_of(tree, slot, config.num_random_tests);
+  // Locals, not config fields, in the loop: the count stores could alias them otherwise.
+  const std::uint32_t num_tests = config.num_random_tests;
+  const std::uint32_t projection = config.num_projection_features;
+  const std::uint32_t right_offset = config.num_classes;
+  const std::uint32_t stride = 2U * right_offset;
+  const RandomTest* tests = tests_of(tree, slot, num_tests);
   std::uint32_t* left = test_counts_of(tree, c, slot, 0) + label;  // test i: [2K i + label], right side + K
-  const std::uint32_t stride = 2U * config.num_classes;
-  for (std::uint32_t i = 0; i < config.num_random_tests; ++i, left += stride) {
-    ++left[goes_right(tests[i], config.num_projection_features, scaled) ? config.num_classes : 0U];
+  for (std::uint32_t i = 0; i < num_tests; ++i, left += stride) {
+    ++left[goes_right(tests[i], projection, scaled) ? right_offset : 0U];
   }
   LeafHead& head = tree.leaves[slot];
   ++head.counter;
