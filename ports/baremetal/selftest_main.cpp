@@ -12,6 +12,7 @@
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
+#include "otl/orf/self_test.hpp"
 #include "otl/track/tracker.hpp"
 
 namespace {
@@ -39,6 +40,14 @@ const CheckName kCoreChecks[] = {
     {otl::kSelfTestDetMath, "deterministic exp/log"},
 };
 
+const CheckName kOrfChecks[] = {
+    {otl::orf::kSelfTestInit, "forest fits its static storage"},
+    {otl::orf::kSelfTestModelWrite, "compact model written"},
+    {otl::orf::kSelfTestModelRead, "compact model read back"},
+    {otl::orf::kSelfTestPrediction, "toy data predicted from the compact model"},
+    {otl::orf::kSelfTestCorruptionMissed, "flipped model bit rejected"},
+};
+
 const CheckName kTrackChecks[] = {
     {otl::track::kTrackSelfTestWeights, "unscented weights"},
     {otl::track::kTrackSelfTestUkfStatus, "UKF step status"},
@@ -49,6 +58,7 @@ const CheckName kTrackChecks[] = {
 
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
+    {"orf", &otl::orf::self_test, kOrfChecks},
     {"track", &otl::track::self_test, kTrackChecks},
 };
 
