@@ -13,6 +13,8 @@
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
 #include "otl/features/self_test.hpp"
+#include "otl/orf/self_test.hpp"
+#include "otl/track/tracker.hpp"
 
 namespace {
 
@@ -39,9 +41,34 @@ const CheckName kCoreChecks[] = {
     {otl::kSelfTestDetMath, "deterministic exp/log"},
 };
 
+const CheckName kOrfChecks[] = {
+    {otl::orf::kSelfTestInit, "forest fits its static storage"},
+    {otl::orf::kSelfTestModelWrite, "compact model written"},
+    {otl::orf::kSelfTestModelRead, "compact model read back"},
+    {otl::orf::kSelfTestPrediction, "toy data predicted from the compact model"},
+    {otl::orf::kSelfTestCorruptionMissed, "flipped model bit rejected"},
+};
+
+const CheckName kTrackChecks[] = {
+    {otl::track::kTrackSelfTestWeights, "unscented weights"},
+    {otl::track::kTrackSelfTestUkfStatus, "UKF step status"},
+    {otl::track::kTrackSelfTestUkfValues, "UKF step vs hand-computed"},
+    {otl::track::kTrackSelfTestKalman, "Kalman update vs hand-computed"},
+    {otl::track::kTrackSelfTestTracker, "five-frame tracker run"},
+};
+
+const CheckName kFeaturesChecks[] = {
+    {otl::features::kSelfTestEigenSolver, "3x3 eigen-decomposition"},
+    {otl::features::kSelfTestPaperBox, "box descriptor, paper convention"},
+    {otl::features::kSelfTestReferenceBox, "box descriptor, reference convention"},
+    {otl::features::kSelfTestBadInput, "too few points and NaN reported"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
-    {"features", &otl::features::self_test, {}},
+    {"orf", &otl::orf::self_test, kOrfChecks},
+    {"track", &otl::track::self_test, kTrackChecks},
+    {"features", &otl::features::self_test, kFeaturesChecks},
 };
 
 int g_assert_failures = 0;
