@@ -10,9 +10,19 @@
 #define OTL_MAX_POINTS_PER_FRAME 131072
 #endif
 
+// --- cluster ---
+#ifndef OTL_MAX_CLUSTERS_PER_FRAME
+/// Most clusters one frame may produce (the runtime default asks for 1024).
+#define OTL_MAX_CLUSTERS_PER_FRAME 8192
+#endif
+// --- end cluster ---
+
 namespace otl {
 
 constexpr std::size_t kMaxPointsPerFrame = OTL_MAX_POINTS_PER_FRAME;
+
+constexpr std::size_t kMaxClustersPerFrame = OTL_MAX_CLUSTERS_PER_FRAME;  // cluster
+static_assert(kMaxClustersPerFrame > 0, "OTL_MAX_CLUSTERS_PER_FRAME must be positive");  // cluster
 
 static_assert(kMaxPointsPerFrame > 0, "OTL_MAX_POINTS_PER_FRAME must be positive");
 static_assert(kMaxPointsPerFrame < (std::size_t{1} << 31), "point indices are 32-bit");

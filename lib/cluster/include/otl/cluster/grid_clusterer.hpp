@@ -1,0 +1,70 @@
+#pragma once
+// GridClusterer: Euclidean clustering on the x-y projection with a uniform 2D grid.
+//
+// Cells have side tolerance * 15 / (16 sqrt 2), so any two points of one cell are
+// neighbours: a cell is connected by construction and is the union-find element.  Two
+// cells can hold neighbours only if their indices differ by at most 2 per axis; each such
+// pair is tested once, skipped when the cells are already in one component, rejected on
+// box distance, and stops at the first neighbouring pair.  No heap after init().
+
+#include <cstddef>
+#include <cstdint>
+
+#include "otl/cluster/cluster_set.hpp"
+#include "otl/cluster/config.hpp"
+#include "otl/cluster/detail/assembler.hpp"
+#include "otl/cluster/detail/cell_hash.hpp"
+#include "otl/core/arena.hpp"
+#include "otl/core/geometry.hpp"
+
+namespace otl::cluster {
+
+class GridClusterer {
+ public:
+  /// Arena bytes init() takes for config.
+  static std::size_t required_bytes(const ClusterConfig& config) noexcept;
+  /// invalid_config when config does not validate, capacity_exceeded when arena is short.
+  Status init(const ClusterConfig& config, Arena& arena) noexcept;
+  bool initialized() const noexcept { return initialized_; }
+  const ClusterConfig& config() const noexcept { return config_; }
+
+  /// Clusters the first min(points.size(), max_input_points) points into out (see
+  /// detail::frame_status for the status).  out must be initialised.
+  Status cluster(PointView points, ClusterSet& out) noexcept;
+
+  /// Cell-pair point tests of the last call (work counter for the benchmarks).
+  std::uint64_t last_pair_tests() const noexcept { return pair_tests_; }
+
+ private:
+  struct CellBox {
+    float x0, y0, x1, y1;
+  };
+
+  std::uint32_t build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept;
+  void sort_points_by_cell(PointView points, std::uint32_t n, std::uint32_t cells) noexcept;
+  void connect_cells(std::uint32_t cells) noexcept;
+  bool cells_touch(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
+  std::uint32_t find(std::uint32_t cell) noexcept;
+
+  ClusterConfig config_;
+  detail::Assembler assembler_;
+  detail::CellHash hash_;
+  float inv_cell_[kRingCount] = {};
+  float tol_squared_[kRingCount] = {};
+  // Per point: its cell, then its component label.
+  std::uint32_t* point_cell_ = nullptr;
+  // Per point, in cell order: x, y.
+  float* sorted_xy_ = nullptr;
+  // Per cell.
+  std::int32_t* cell_x_ = nullptr;
+  std::int32_t* cell_y_ = nullptr;
+  std::uint8_t* cell_ring_ = nullptr;
+  std::uint32_t* cell_start_ = nullptr;
+  std::uint32_t* cell_count_ = nullptr;
+  std::uint32_t* parent_ = nullptr;
+  CellBox* cell_box_ = nullptr;
+  std::uint64_t pair_tests_ = 0;
+  bool initialized_ = false;
+};
+
+}  // namespace otl::cluster

@@ -1,0 +1,51 @@
+#pragma once
+// KdTreeClusterer: the same clustering as GridClusterer (same partition, bit for bit) with
+// nanoflann 1.4.3 radius searches and a breadth-first region growing, as PCL does.
+//
+// Host-side second method and cross-check, NOT allocation-free: building the nanoflann
+// index and the search buffers use the heap (bounded by the point count) on every call.
+// nanoflann lives in one private translation unit built with exceptions; anything it
+// throws is caught there and returned as a status (std::bad_alloc -> capacity_exceeded,
+// anything else -> numerical_failure).  Non-finite points never reach nanoflann (it
+// recurses without bound on NaN).  Absent when OTL_ENABLE_KDTREE is OFF (bare metal):
+// kdtree_available() is false and init() returns invalid_config.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "otl/cluster/cluster_set.hpp"
+#include "otl/cluster/config.hpp"
+#include "otl/cluster/detail/assembler.hpp"
+#include "otl/core/arena.hpp"
+#include "otl/core/geometry.hpp"
+
+namespace otl::cluster {
+
+class KdTreeClusterer {
+ public:
+  static std::size_t required_bytes(const ClusterConfig& config) noexcept;
+  Status init(const ClusterConfig& config, Arena& arena) noexcept;
+  bool initialized() const noexcept { return initialized_; }
+  const ClusterConfig& config() const noexcept { return config_; }
+
+  /// Same contract as GridClusterer::cluster(), plus capacity_exceeded / numerical_failure
+  /// (and an empty set) when nanoflann fails.
+  Status cluster(PointView points, ClusterSet& out) noexcept;
+
+ private:
+  ClusterConfig config_;
+  detail::Assembler assembler_;
+  std::uint32_t* labels_ = nullptr;      // per input point
+  std::uint32_t* ring_order_ = nullptr;  // admitted points grouped by ring
+  std::uint32_t* local_label_ = nullptr; // per entry of ring_order_
+  float* xy_ = nullptr;                  // per entry of ring_order_
+  bool initialized_ = false;
+};
+
+namespace detail {
+/// Connected components of the count points xy[2k], xy[2k+1] under the neighbour
+/// predicate; component[k] = smallest k of its component.  Defined in the nanoflann TU.
+Status kdtree_components(const float* xy, std::uint32_t count, float tolerance, std::uint32_t* component) noexcept;
+}  // namespace detail
+
+}  // namespace otl::cluster

@@ -1,0 +1,80 @@
+#pragma once
+// Preprocessor: the reference clusterer node's point-cloud preparation (algorithms.md §2),
+// each step optional: drop non-finite / zero-range / out-of-range points (always), range
+// crop, voxel grid (per-voxel mean of x, y, z and intensity), z clip, seeded RANSAC ground
+// plane removal with a fixed iteration budget.  No heap after init().
+
+#include <cstddef>
+#include <cstdint>
+
+#include "otl/cluster/config.hpp"
+#include "otl/cluster/detail/cell_hash.hpp"
+#include "otl/core/arena.hpp"
+#include "otl/core/geometry.hpp"
+#include "otl/core/span.hpp"
+#include "otl/core/static_vector.hpp"
+
+namespace otl::cluster {
+
+/// Per-input-point value of Preprocessor::run()'s origin map for removed points.
+constexpr std::uint32_t kRemoved = 0xFFFFFFFFU;
+
+struct PreprocessStats {
+  std::uint32_t input_points = 0;
+  std::uint32_t over_capacity_points = 0;  ///< beyond max_input_points: dropped
+  std::uint32_t non_finite_points = 0;     ///< a NaN / infinite field
+  std::uint32_t zero_range_points = 0;     ///< exactly at the origin (KITTI reader artefact)
+  std::uint32_t out_of_range_points = 0;   ///< |coordinate| > max_abs_coordinate_m
+  std::uint32_t range_cropped = 0;
+  std::uint32_t voxel_merged = 0;          ///< points absorbed into another point's voxel
+  std::uint32_t z_clipped = 0;
+  std::uint32_t ground_points = 0;
+  std::uint32_t output_points = 0;
+  bool ground_found = false;
+  /// Ground plane n . p + d = 0 as (n.x, n.y, n.z, d), |n| = 1, n.z > 0, when found.
+  Vec4f ground_plane = Vec4f::Zero();
+};
+
+class Preprocessor {
+ public:
+  static std::size_t required_bytes(const PreprocessConfig& config) noexcept;
+  Status init(const PreprocessConfig& config, Arena& arena) noexcept;
+  bool initialized() const noexcept { return initialized_; }
+  const PreprocessConfig& config() const noexcept { return config_; }
+
+  /// Writes the kept points to out (cleared first).  origin is empty or has in.size()
+  /// elements: origin[i] becomes the index in out of the point input i ended up in (its
+  /// voxel), or kRemoved.  Returns ok; capacity_exceeded when in or out is too large /
+  /// small (what fits is processed); invalid_argument for a short origin map; empty_input
+  /// for an empty input.  Dropped non-finite points are counted, not an error.
+  Status run(PointView in, VectorRef<PointXYZI>& out, Span<std::uint32_t> origin) noexcept;
+  const PreprocessStats& stats() const noexcept { return stats_; }
+
+ private:
+  bool keep_input_point(const PointXYZI& p) noexcept;
+  void voxelize(VectorRef<PointXYZI>& points) noexcept;
+  void clip_z(VectorRef<PointXYZI>& points) noexcept;
+  void remove_ground(VectorRef<PointXYZI>& points) noexcept;
+  bool sample_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) noexcept;
+  std::uint32_t count_inliers(const VectorRef<PointXYZI>& points, const Vec4f& plane) const noexcept;
+  bool refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) const noexcept;
+  bool is_inlier(const PointXYZI& p, const Vec4f& plane) const noexcept;
+  void apply_remap(std::uint32_t* origin, std::size_t n) const noexcept;
+
+  PreprocessConfig config_;
+  PreprocessStats stats_;
+  detail::CellHash voxels_;
+  std::uint32_t* remap_ = nullptr;       // per point: its index after the current step
+  PointXYZI* voxel_ref_ = nullptr;       // per voxel: first point
+  Vec4f* voxel_sum_ = nullptr;           // per voxel: sum of (p - first point)
+  std::uint32_t* voxel_count_ = nullptr;
+  float min_normal_z_ = 1.0F;
+  bool initialized_ = false;
+};
+
+namespace detail {
+/// cos(x) for |x| <= 1.5 from its Taylor series (only + and *): the same bits everywhere.
+float deterministic_cos(float x) noexcept;
+}  // namespace detail
+
+}  // namespace otl::cluster

@@ -1,0 +1,262 @@
+#include "otl/cluster/detail/assembler.hpp"
+
+#include <cmath>
+
+#include "otl/cluster/detail/cluster_geometry.hpp"
+
+namespace otl::cluster::detail {
+namespace {
+
+// label_piece_ markers for components that produce no piece.
+constexpr std::uint32_t kUnseen = 0xFFFFFFFFU;
+constexpr std::uint32_t kSmall = 0xFFFFFFFEU;
+constexpr std::uint32_t kLarge = 0xFFFFFFFDU;
+constexpr std::uint32_t kOverCapacity = 0xFFFFFFFCU;
+constexpr std::uint32_t kNoOutput = 0xFFFFFFFFU;
+
+bool within(float v, float limit) noexcept { return v <= limit && v >= -limit; }
+
+}  // namespace
+
+std::uint32_t begin_frame(PointView points, const ClusterConfig& config, ClusterSet& out) noexcept {
+  out.clear();
+  ClusterStats& stats = out.mutable_stats();
+  const std::size_t size = points.size();
+  const std::size_t used = size < config.max_input_points ? size : config.max_input_points;
+  stats.input_points = static_cast<std::uint32_t>(size > 0xFFFFFFFFU ? 0xFFFFFFFFU : size);
+  stats.over_capacity_points = stats.input_points - static_cast<std::uint32_t>(used);
+  return static_cast<std::uint32_t>(used);
+}
+
+bool admit(const PointXYZI& p, const ClusterConfig& config, ClusterStats& stats) noexcept {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    ++stats.non_finite_points;
+    return false;
+  }
+  const float limit = config.max_abs_coordinate_m;
+  if (!within(p.x, limit) || !within(p.y, limit) || !within(p.z, limit)) {
+    ++stats.out_of_range_points;
+    return false;
+  }
+  return true;
+}
+
+Status frame_status(const ClusterStats& stats, Status assembled) noexcept {
+  if (stats.non_finite_points > 0) return Status::non_finite_input;
+  if (stats.out_of_range_points > 0) return Status::out_of_bounds;
+  if (stats.over_capacity_points > 0 || assembled == Status::capacity_exceeded) return Status::capacity_exceeded;
+  if (stats.input_points == 0) return Status::empty_input;
+  return assembled;
+}
+
+std::uint32_t ring_of(const PointXYZI& p, const ClusterConfig& config) noexcept {
+  if (!config.use_rings) return 0;
+  const float range = std::sqrt(p.x * p.x + p.y * p.y);
+  std::uint32_t ring = 0;
+  while (ring < kRingCount - 1 && !(range < config.ring_limits_m[ring])) ++ring;
+  return ring;
+}
+
+float ring_tolerance(const ClusterConfig& config, std::uint32_t ring) noexcept {
+  return config.use_rings ? config.ring_tolerances_m[ring] : config.tolerance_m;
+}
+
+std::size_t Assembler::required_bytes(const ClusterConfig& config) noexcept {
+  const std::size_t n = config.max_input_points;
+  const std::size_t k = config.max_clusters;
+  return 2 * Arena::bytes_for<std::uint32_t>(n) + 6 * Arena::bytes_for<std::uint32_t>(k) +
+         4 * Arena::bytes_for<float>(k) + Arena::bytes_for<Vec2f>(geometry_scratch_size(n));
+}
+
+Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
+  initialized_ = false;
+  config_ = config;
+  const std::size_t n = config.max_input_points;
+  const std::size_t k = config.max_clusters;
+  label_size_ = arena.allocate<std::uint32_t>(n);
+  label_piece_ = arena.allocate<std::uint32_t>(n);
+  piece_parent_ = arena.allocate<std::uint32_t>(k);
+  piece_count_ = arena.allocate<std::uint32_t>(k);
+  piece_first_ = arena.allocate<std::uint32_t>(k);
+  group_n_ = arena.allocate<std::uint32_t>(k);
+  piece_output_ = arena.allocate<std::uint32_t>(k);
+  cursor_ = arena.allocate<std::uint32_t>(k);
+  piece_cx_ = arena.allocate<float>(k);
+  piece_cy_ = arena.allocate<float>(k);
+  group_sx_ = arena.allocate<float>(k);
+  group_sy_ = arena.allocate<float>(k);
+  scratch_ = arena.allocate<Vec2f>(geometry_scratch_size(n));
+  if (label_size_ == nullptr || label_piece_ == nullptr || piece_parent_ == nullptr || piece_count_ == nullptr ||
+      piece_first_ == nullptr || group_n_ == nullptr || piece_output_ == nullptr || cursor_ == nullptr ||
+      piece_cx_ == nullptr || piece_cy_ == nullptr || group_sx_ == nullptr || group_sy_ == nullptr ||
+      scratch_ == nullptr) {
+    return Status::capacity_exceeded;
+  }
+  initialized_ = true;
+  return Status::ok;
+}
+
+void Assembler::classify_components(const std::uint32_t* labels, std::uint32_t n, ClusterStats& stats) noexcept {
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (labels[i] == kNoLabel) continue;
+    label_size_[labels[i]] = 0;
+    label_piece_[labels[i]] = kUnseen;
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (labels[i] != kNoLabel) ++label_size_[labels[i]];
+  }
+  piece_total_ = 0;
+  // Ascending point order numbers the pieces by their smallest point index.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t label = labels[i];
+    if (label == kNoLabel || label_piece_[label] != kUnseen) continue;
+    const std::uint32_t size = label_size_[label];
+    ++stats.components;
+    if (size < config_.min_points) {
+      label_piece_[label] = kSmall;
+      ++stats.small_clusters;
+      stats.small_cluster_points += size;
+    } else if (size > config_.max_points) {
+      label_piece_[label] = kLarge;
+      ++stats.large_clusters;
+      stats.large_cluster_points += size;
+    } else if (piece_total_ == config_.max_clusters) {
+      label_piece_[label] = kOverCapacity;
+      ++stats.capacity_clusters;
+      stats.capacity_cluster_points += size;
+    } else {
+      const std::uint32_t piece = piece_total_++;
+      label_piece_[label] = piece;
+      piece_parent_[piece] = piece;
+      piece_count_[piece] = size;
+      piece_first_[piece] = i;
+    }
+  }
+}
+
+std::uint32_t Assembler::find_piece(std::uint32_t piece) noexcept {
+  while (piece_parent_[piece] != piece) {
+    piece_parent_[piece] = piece_parent_[piece_parent_[piece]];  // path halving
+    piece = piece_parent_[piece];
+  }
+  return piece;
+}
+
+void Assembler::piece_centroids(PointView points, const std::uint32_t* labels, std::uint32_t n) noexcept {
+  for (std::uint32_t p = 0; p < piece_total_; ++p) group_sx_[p] = group_sy_[p] = 0.0F;
+  // Sums relative to the piece's first point keep float precision far from the sensor.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (labels[i] == kNoLabel) continue;
+    const std::uint32_t piece = label_piece_[labels[i]];
+    if (piece >= kOverCapacity) continue;
+    const PointXYZI& ref = points[piece_first_[piece]];
+    group_sx_[piece] += points[i].x - ref.x;
+    group_sy_[piece] += points[i].y - ref.y;
+  }
+  for (std::uint32_t p = 0; p < piece_total_; ++p) {
+    const PointXYZI& ref = points[piece_first_[p]];
+    const float inv = 1.0F / static_cast<float>(piece_count_[p]);
+    piece_cx_[p] = ref.x + group_sx_[p] * inv;
+    piece_cy_[p] = ref.y + group_sy_[p] * inv;
+  }
+}
+
+void Assembler::merge_pass(ClusterStats& stats) noexcept {
+  // Groups at the start of the pass are compared on their centroids at that moment
+  // (stored at the root); unions found in the pass take effect for the next pass.
+  const float limit = config_.merge_distance_m * config_.merge_distance_m;
+  std::uint32_t* roots = cursor_;  // scratch for this pass
+  std::uint32_t root_count = 0;
+  for (std::uint32_t p = 0; p < piece_total_; ++p) {
+    if (piece_parent_[p] == p) roots[root_count++] = p;
+  }
+  for (std::uint32_t a = 0; a < root_count; ++a) {
+    for (std::uint32_t b = a + 1; b < root_count; ++b) {
+      const float dx = piece_cx_[roots[a]] - piece_cx_[roots[b]];
+      const float dy = piece_cy_[roots[a]] - piece_cy_[roots[b]];
+      if (!(dx * dx + dy * dy <= limit)) continue;
+      const std::uint32_t ra = find_piece(roots[a]);
+      const std::uint32_t rb = find_piece(roots[b]);
+      if (ra == rb) continue;
+      piece_parent_[ra < rb ? rb : ra] = ra < rb ? ra : rb;
+      ++stats.merges;
+    }
+  }
+  // New centroid of each merged group: the point-weighted mean of its old groups.
+  for (std::uint32_t r = 0; r < root_count; ++r) {
+    const std::uint32_t root = find_piece(roots[r]);
+    group_sx_[root] = group_sy_[root] = 0.0F;
+    group_n_[root] = 0;
+  }
+  for (std::uint32_t r = 0; r < root_count; ++r) {
+    const std::uint32_t old_root = roots[r];
+    const std::uint32_t root = find_piece(old_root);
+    const float weight = static_cast<float>(piece_count_[old_root]);
+    group_sx_[root] += (piece_cx_[old_root] - piece_cx_[root]) * weight;
+    group_sy_[root] += (piece_cy_[old_root] - piece_cy_[root]) * weight;
+    group_n_[root] += piece_count_[old_root];
+  }
+  for (std::uint32_t r = 0; r < root_count; ++r) {
+    const std::uint32_t root = roots[r];
+    if (find_piece(root) != root) continue;
+    const float inv = 1.0F / static_cast<float>(group_n_[root]);
+    piece_cx_[root] += group_sx_[root] * inv;
+    piece_cy_[root] += group_sy_[root] * inv;
+    piece_count_[root] = group_n_[root];
+  }
+}
+
+Status Assembler::emit(PointView points, const std::uint32_t* labels, std::uint32_t n, ClusterSet& out) noexcept {
+  ClusterStats& stats = out.mutable_stats();
+  VectorRef<Cluster>& clusters = out.mutable_clusters();
+  VectorRef<std::uint32_t>& indices = out.mutable_indices();
+  Status status = Status::ok;
+  std::uint32_t total = 0;
+  for (std::uint32_t p = 0; p < piece_total_; ++p) piece_output_[p] = kNoOutput;
+  // Pieces in id order meet each group first at its smallest point index.
+  for (std::uint32_t p = 0; p < piece_total_; ++p) {
+    const std::uint32_t root = find_piece(p);
+    if (root != p) continue;
+    const std::uint32_t count = piece_count_[root];
+    if (clusters.full() || indices.capacity() - total < count) {
+      ++stats.capacity_clusters;
+      stats.capacity_cluster_points += count;
+      status = Status::capacity_exceeded;
+      continue;
+    }
+    piece_output_[root] = static_cast<std::uint32_t>(clusters.size());
+    cursor_[clusters.size()] = total;
+    Cluster c;
+    c.first = total;
+    c.count = count;
+    clusters.push_back(c);
+    total += count;
+  }
+  for (std::uint32_t p = 0; p < piece_total_; ++p) piece_output_[p] = piece_output_[find_piece(p)];
+  indices.resize(total);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (labels[i] == kNoLabel) continue;
+    const std::uint32_t piece = label_piece_[labels[i]];
+    if (piece >= kOverCapacity || piece_output_[piece] == kNoOutput) continue;
+    indices[cursor_[piece_output_[piece]]++] = i;
+  }
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    describe_cluster(points, out.indices(c), scratch_, c);
+  }
+  stats.clustered_points = total;
+  return status;
+}
+
+Status Assembler::assemble(PointView points, const std::uint32_t* labels, std::uint32_t n, ClusterSet& out) noexcept {
+  if (!initialized_) return Status::not_initialized;
+  ClusterStats& stats = out.mutable_stats();
+  classify_components(labels, n, stats);
+  if (config_.use_rings && config_.merge_passes > 0 && piece_total_ > 1) {
+    piece_centroids(points, labels, n);
+    for (std::uint32_t pass = 0; pass < config_.merge_passes; ++pass) merge_pass(stats);
+  }
+  return emit(points, labels, n, out);
+}
+
+}  // namespace otl::cluster::detail
