@@ -10,7 +10,6 @@
 
 using namespace otl;
 using namespace otl::cluster;
-using Catch::Approx;
 
 namespace {
 
@@ -32,9 +31,9 @@ std::vector<PointXYZI> rectangle(float cx, float cy, float length, float width, 
 Cluster describe(const std::vector<PointXYZI>& points) {
   std::vector<std::uint32_t> idx(points.size());
   for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  std::vector<Vec2f> scratch(detail::geometry_scratch_size(points.size()));
+  std::vector<Vec2f> scratch(cluster::detail::geometry_scratch_size(points.size()));
   Cluster c;
-  detail::describe_cluster(PointView(points.data(), points.size()), Span<const std::uint32_t>(idx.data(), idx.size()),
+  cluster::detail::describe_cluster(PointView(points.data(), points.size()), Span<const std::uint32_t>(idx.data(), idx.size()),
                            scratch.data(), c);
   return c;
 }
@@ -63,14 +62,14 @@ TEST_CASE("minimum-area rectangle of rotated rectangles", "[cluster][geometry]")
 }
 
 TEST_CASE("centroid and axis-aligned box against a direct computation", "[cluster][geometry]") {
-  const auto points = test::uniform_cloud(4, 500, 3.0F);
+  const auto points = oracle::uniform_cloud(4, 500, 3.0F);
   const Cluster c = describe(points);
   double sx = 0, sy = 0, sz = 0;
   float min_x = points[0].x, max_x = points[0].x, min_z = points[0].z, max_z = points[0].z;
   for (const auto& p : points) {
-    sx += p.x;
-    sy += p.y;
-    sz += p.z;
+    sx += static_cast<double>(p.x);
+    sy += static_cast<double>(p.y);
+    sz += static_cast<double>(p.z);
     min_x = std::min(min_x, p.x);
     max_x = std::max(max_x, p.x);
     min_z = std::min(min_z, p.z);
@@ -117,19 +116,19 @@ TEST_CASE("volumetric filter keeps paper-sized boxes and counts the rest", "[clu
   const auto pole = rectangle(-10.0F, 20.0F, 0.3F, 0.3F, 0.0F, -1.7F, 1.0F); // keep
   for (const auto* part : {&car, &wall, &flat, &pole}) scene.insert(scene.end(), part->begin(), part->end());
   ClusterConfig cc;
-  test::Harness h(cc);
+  oracle::Harness h(cc);
   REQUIRE(h.run(scene) == Status::ok);
   REQUIRE(h.set.size() == 4);
-  const auto before = test::partition_of(h.set);
+  const auto before = oracle::partition_of(h.set);
   CHECK(apply_volumetric_filter(config, h.set) == 2);
   REQUIRE(h.set.size() == 2);
   CHECK(h.set.stats().volumetric_dropped == 2);
-  CHECK(test::partition_of(h.set) == test::Partition{before[0], before[3]});
+  CHECK(oracle::partition_of(h.set) == oracle::Partition{before[0], before[3]});
   CHECK(h.set.stats().clustered_points == car.size() + pole.size());
   // The reference's height bound (0.1 m) keeps the flat box too.
   VolumetricConfig reference = config;
   reference.min_height_m = 0.1F;
-  test::Harness h2(cc);
+  oracle::Harness h2(cc);
   h2.run(scene);
   CHECK(apply_volumetric_filter(reference, h2.set) == 1);
   VolumetricConfig bad = config;

@@ -14,7 +14,7 @@
 #include "otl/core/geometry.hpp"
 #include "otl/core/random.hpp"
 
-namespace otl::cluster::test {
+namespace otl::cluster::oracle {
 
 using Partition = std::vector<std::vector<std::uint32_t>>;
 
@@ -125,7 +125,7 @@ inline Partition brute_force(const std::vector<PointXYZI>& points, const Cluster
 
 /// A clusterer of the given method with its arena and output.
 struct Harness {
-  std::vector<unsigned char> buffer;
+  std::unique_ptr<unsigned char[]> buffer;  // uninitialised: the clusterer defines what it reads
   std::unique_ptr<Arena> arena;
   Clusterer clusterer;
   ClusterSet set;
@@ -134,8 +134,9 @@ struct Harness {
   explicit Harness(const ClusterConfig& config, std::size_t out_clusters = 0, std::size_t out_indices = 0) {
     const std::size_t k = out_clusters > 0 ? out_clusters : config.max_clusters;
     const std::size_t m = out_indices > 0 ? out_indices : config.max_input_points;
-    buffer.resize(Clusterer::required_bytes(config) + ClusterSet::required_bytes(k, m));
-    arena = std::make_unique<Arena>(buffer.data(), buffer.size());
+    const std::size_t bytes = Clusterer::required_bytes(config) + ClusterSet::required_bytes(k, m);
+    buffer.reset(new unsigned char[bytes]);
+    arena = std::make_unique<Arena>(buffer.get(), bytes);
     init_status = clusterer.init(config, *arena);
     if (init_status == Status::ok) init_status = set.init(*arena, k, m);
   }
@@ -159,4 +160,4 @@ inline std::vector<PointXYZI> uniform_cloud(std::uint64_t seed, std::size_t n, f
   return points;
 }
 
-}  // namespace otl::cluster::test
+}  // namespace otl::cluster::oracle

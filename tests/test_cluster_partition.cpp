@@ -9,22 +9,22 @@
 
 using namespace otl;
 using namespace otl::cluster;
-using otl::cluster::test::brute_force;
-using otl::cluster::test::Harness;
-using otl::cluster::test::Partition;
-using otl::cluster::test::partition_of;
+using otl::cluster::oracle::brute_force;
+using otl::cluster::oracle::Harness;
+using otl::cluster::oracle::Partition;
+using otl::cluster::oracle::partition_of;
 
 namespace {
 
 /// Runs the grid and (when built) the KD-tree method and checks both against the oracle.
 void check_all_methods(const std::vector<PointXYZI>& points, const ClusterConfig& config) {
   const Partition expected = brute_force(points, config);
-  Harness grid(test::with_method(config, Method::grid));
+  Harness grid(oracle::with_method(config, Method::grid));
   REQUIRE(grid.init_status == Status::ok);
   grid.run(points);
   CHECK(partition_of(grid.set) == expected);
   if (!kdtree_available()) return;
-  Harness kdtree(test::with_method(config, Method::kdtree));
+  Harness kdtree(oracle::with_method(config, Method::kdtree));
   REQUIRE(kdtree.init_status == Status::ok);
   kdtree.run(points);
   CHECK(partition_of(kdtree.set) == expected);
@@ -59,11 +59,11 @@ std::vector<PointXYZI> clumped_cloud(std::uint64_t seed, int clumps, int per_clu
 TEST_CASE("uniform clouds: grid = kdtree = brute force", "[cluster][partition]") {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     const float tol = 0.2F + 0.15F * static_cast<float>(seed);
-    check_all_methods(test::uniform_cloud(seed, 2500, 15.0F), all_components(tol));
+    check_all_methods(oracle::uniform_cloud(seed, 2500, 15.0F), all_components(tol));
     ClusterConfig filtered = all_components(tol);
     filtered.min_points = 3;
     filtered.max_points = 40;
-    check_all_methods(test::uniform_cloud(seed + 100, 2500, 15.0F), filtered);
+    check_all_methods(oracle::uniform_cloud(seed + 100, 2500, 15.0F), filtered);
   }
 }
 
@@ -158,7 +158,7 @@ TEST_CASE("rings mode with the centroid merge: grid = kdtree = brute force", "[c
         points.push_back(PointXYZI{rr * std::cos(aa), rr * std::sin(aa), -1.0F, 0.0F});
       }
     }
-    const auto noise = test::uniform_cloud(100 + static_cast<std::uint64_t>(round), 1500, 70.0F);
+    const auto noise = oracle::uniform_cloud(100 + static_cast<std::uint64_t>(round), 1500, 70.0F);
     points.insert(points.end(), noise.begin(), noise.end());
     check_all_methods(points, config);
     ClusterConfig single_pass = config;
@@ -190,20 +190,20 @@ TEST_CASE("the merge includes the seed cluster (reference bug fixed)", "[cluster
 }
 
 TEST_CASE("all points in one cell, and one cluster of 30000 points", "[cluster][partition]") {
-  std::vector<PointXYZI> one_cell = test::uniform_cloud(9, 20000, 0.05F);
+  std::vector<PointXYZI> one_cell = oracle::uniform_cloud(9, 20000, 0.05F);
   Harness grid(all_components(0.5F));
   REQUIRE(grid.run(one_cell) == Status::ok);
   REQUIRE(grid.set.size() == 1);
   CHECK(grid.set[0].count == 20000);
   CHECK(grid.clusterer.method() == Method::grid);
-  check_all_methods(test::uniform_cloud(10, 6000, 4.0F), all_components(0.5F));
-  const std::vector<PointXYZI> disc = test::uniform_cloud(11, 30000, 8.0F);
+  check_all_methods(oracle::uniform_cloud(10, 6000, 4.0F), all_components(0.5F));
+  const std::vector<PointXYZI> disc = oracle::uniform_cloud(11, 30000, 8.0F);
   Harness big(all_components(0.5F));
   REQUIRE(big.run(disc) == Status::ok);
   REQUIRE(big.set.size() == 1);
   CHECK(big.set[0].count == 30000);
   if (kdtree_available()) {
-    Harness kdtree(test::with_method(all_components(0.5F), Method::kdtree));
+    Harness kdtree(oracle::with_method(all_components(0.5F), Method::kdtree));
     kdtree.run(disc);
     CHECK(partition_of(kdtree.set) == partition_of(big.set));
   }

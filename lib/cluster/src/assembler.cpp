@@ -256,7 +256,8 @@ Status Assembler::assemble(PointView points, const std::uint32_t* labels, std::u
     piece_centroids(points, labels, n);
     for (std::uint32_t pass = 0; pass < config_.merge_passes; ++pass) merge_pass(stats);
   }
-  return emit(points, labels, n, out);
+  const Status status = emit(points, labels, n, out);
+  return stats.capacity_clusters > 0 ? Status::capacity_exceeded : status;
 }
 
 }  // namespace otl::cluster::detail
