@@ -21,12 +21,18 @@ Status CellHash::init(Arena& arena, std::size_t max_entries) noexcept {
   entry_slot_ = arena.allocate<std::uint32_t>(max_entries);
   if (slot_entry_ == nullptr || entry_key_ == nullptr || entry_slot_ == nullptr) return Status::capacity_exceeded;
   for (std::size_t s = 0; s < slots; ++s) slot_entry_[s] = kNotFound;  // defined contents, once
-  mask_ = static_cast<std::uint32_t>(slots - 1);
-  shift_ = 64;
-  for (std::size_t s = slots; s > 1; s /= 2) --shift_;
-  size_ = 0;
+  full_mask_ = static_cast<std::uint32_t>(slots - 1);
   max_entries_ = static_cast<std::uint32_t>(max_entries);
+  clear_for(max_entries);
   return Status::ok;
+}
+
+void CellHash::clear_for(std::size_t expected_entries) noexcept {
+  size_ = 0;
+  const std::size_t slots = slot_count(expected_entries < max_entries_ ? expected_entries : max_entries_);
+  mask_ = static_cast<std::uint32_t>(slots - 1) & full_mask_;
+  shift_ = 64;
+  for (std::size_t s = std::size_t{mask_} + 1; s > 1; s /= 2) --shift_;
 }
 
 std::uint32_t CellHash::home_slot(std::uint64_t key) const noexcept {

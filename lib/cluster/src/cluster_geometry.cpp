@@ -68,10 +68,66 @@ void finish(const Rectangle& r, Vec2f& center, float& length, float& width, floa
   yaw_rad = wrap_half_turn(std::atan2(long_axis.y(), long_axis.x()));
 }
 
+/// Akl-Toussaint: drops the points strictly inside the octagon of the extreme points in
+/// x, y, x + y and x - y (they cannot be hull vertices); returns the count kept, in place.
+/// Keeps the sort below O(h log h) for dense clusters instead of O(n log n).
+std::size_t drop_interior(Vec2f* xy, std::size_t n) noexcept {
+  if (n < 32) return n;
+  // Extremes in counter-clockwise order: left, lower left, bottom, lower right, right,
+  // upper right, top, upper left.
+  std::size_t e[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  float best[8];
+  const auto keys = [](const Vec2f& p, float* k) {
+    k[0] = -p.x();
+    k[1] = -(p.x() + p.y());
+    k[2] = -p.y();
+    k[3] = p.x() - p.y();
+    k[4] = p.x();
+    k[5] = p.x() + p.y();
+    k[6] = p.y();
+    k[7] = p.y() - p.x();
+  };
+  keys(xy[0], best);
+  for (std::size_t i = 1; i < n; ++i) {
+    float k[8];
+    keys(xy[i], k);
+    for (int j = 0; j < 8; ++j) {
+      if (k[j] > best[j]) {
+        best[j] = k[j];
+        e[j] = i;
+      }
+    }
+  }
+  // Edges of the octagon as (origin, direction); degenerate ones skipped.
+  Vec2f origin[8], direction[8];
+  int edges = 0;
+  for (int j = 0; j < 8; ++j) {
+    const Vec2f a = xy[e[j]];
+    const Vec2f b = xy[e[(j + 1) % 8]];
+    if (a == b) continue;
+    origin[edges] = a;
+    direction[edges] = b - a;
+    ++edges;
+  }
+  if (edges < 3) return n;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2f p = xy[i];
+    bool inside = true;
+    for (int j = 0; j < edges; ++j) {
+      const float c = direction[j].x() * (p.y() - origin[j].y()) - direction[j].y() * (p.x() - origin[j].x());
+      inside = inside && c > 0.0F;
+    }
+    if (!inside) xy[kept++] = p;
+  }
+  return kept;
+}
+
 }  // namespace
 
 void min_area_rectangle(Vec2f* xy, std::size_t n, Vec2f* hull, Vec2f& center, float& length, float& width,
                         float& yaw_rad) noexcept {
+  n = drop_interior(xy, n);
   std::sort(xy, xy + n, [](const Vec2f& a, const Vec2f& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });

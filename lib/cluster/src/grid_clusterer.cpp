@@ -71,7 +71,9 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
 }
 
 std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
-  hash_.clear();
+  hash_.clear_for(n);
+  std::uint64_t last_key = 0;
+  std::uint32_t last_cell = detail::CellHash::kNotFound;
   for (std::uint32_t i = 0; i < n; ++i) {
     const PointXYZI& p = points[i];
     if (!detail::admit(p, config_, stats)) {
@@ -81,8 +83,13 @@ std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, Clus
     const std::uint32_t ring = detail::ring_of(p, config_);
     const auto cx = static_cast<std::int32_t>(std::floor(p.x * inv_cell_[ring]));
     const auto cy = static_cast<std::int32_t>(std::floor(p.y * inv_cell_[ring]));
+    // Scans visit neighbouring points in a row: most points fall in the previous one's cell.
+    const std::uint64_t key = cell_key(ring, cx, cy);
     const std::uint32_t before = hash_.size();
-    const std::uint32_t cell = hash_.find_or_insert(cell_key(ring, cx, cy));  // never full: cells <= points
+    const std::uint32_t cell =
+        (key == last_key && last_cell != detail::CellHash::kNotFound) ? last_cell : hash_.find_or_insert(key);
+    last_key = key;
+    last_cell = cell;  // never kNotFound: cells <= points <= capacity
     if (cell == before) {
       cell_x_[cell] = cx;
       cell_y_[cell] = cy;

@@ -111,7 +111,7 @@ void Preprocessor::apply_remap(std::uint32_t* origin, std::size_t n) const noexc
 }
 
 void Preprocessor::voxelize(VectorRef<PointXYZI>& points) noexcept {
-  voxels_.clear();
+  voxels_.clear_for(points.size());
   const float inv_leaf = 1.0F / config_.voxel_leaf_m;
   const std::size_t n = points.size();
   for (std::size_t k = 0; k < n; ++k) {

@@ -20,6 +20,10 @@ class CellHash {
   Status init(Arena& arena, std::size_t max_entries) noexcept;
 
   void clear() noexcept { size_ = 0; }
+  /// Empties the table and uses only as many slots as expected_entries needs (a power of
+  /// two, at least 2 x expected, at most what init() reserved): a frame smaller than the
+  /// capacity then touches less memory.  Stale slots stay harmless (sparse-set check).
+  void clear_for(std::size_t expected_entries) noexcept;
   std::uint32_t size() const noexcept { return size_; }
   std::uint32_t max_entries() const noexcept { return max_entries_; }
 
@@ -41,6 +45,7 @@ class CellHash {
   std::uint32_t* entry_slot_ = nullptr;
   std::uint32_t mask_ = 0;
   std::uint32_t shift_ = 0;
+  std::uint32_t full_mask_ = 0;
   std::uint32_t size_ = 0;
   std::uint32_t max_entries_ = 0;
 };

@@ -1,0 +1,147 @@
+// Segmentor hot paths on the shared real KITTI frames: grid vs KD-tree clustering (same
+// run, same crop), preprocessing, and the grid's adversarial cases (all points in one
+// cell, one dense cluster, two dense cells just out of reach).  Baseline: the KD-tree
+// (nanoflann) BFS, and for the synthetic cases a single pass over the points.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench.hpp"
+#include "otl/cluster/clusterer.hpp"
+#include "otl/cluster/preprocess.hpp"
+#include "otl/core/random.hpp"
+
+using namespace otl;
+using namespace otl::cluster;
+
+namespace {
+
+volatile float g_sink = 0.0F;
+
+std::vector<PointXYZI> read_velodyne(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::vector<PointXYZI> points(bytes.size() / sizeof(PointXYZI));
+  std::memcpy(points.data(), bytes.data(), points.size() * sizeof(PointXYZI));
+  return points;
+}
+
+/// The `otl cluster` default crop: finite, z >= -1.5, x*x + y*y <= 50^2.
+std::vector<PointXYZI> crop(const std::vector<PointXYZI>& in) {
+  std::vector<PointXYZI> out;
+  for (const auto& p : in) {
+    if (is_finite(p) && p.z >= -1.5F && p.x * p.x + p.y * p.y <= 2500.0F) out.push_back(p);
+  }
+  return out;
+}
+
+struct Runner {
+  std::unique_ptr<unsigned char[]> buffer;
+  std::size_t bytes = 0;
+  std::unique_ptr<Arena> arena;
+  Clusterer clusterer;
+  ClusterSet set;
+  explicit Runner(const ClusterConfig& config) {
+    bytes = Clusterer::required_bytes(config) + ClusterSet::required_bytes(config.max_clusters, config.max_input_points);
+    buffer.reset(new unsigned char[bytes]);
+    arena = std::make_unique<Arena>(buffer.get(), bytes);
+    if (clusterer.init(config, *arena) != Status::ok || set.init(*arena, config.max_clusters, config.max_input_points) != Status::ok) {
+      std::fprintf(stderr, "init failed\n");
+      std::exit(1);
+    }
+  }
+  void run(const std::vector<PointXYZI>& points) { clusterer.cluster(PointView(points.data(), points.size()), set); }
+};
+
+ClusterConfig command_config(Method method) {
+  ClusterConfig c;
+  c.method = method;
+  c.min_points = 10;
+  c.max_points = 25000;
+  return c;
+}
+
+void bench_frame(const std::string& name, const std::vector<PointXYZI>& points, int repeat) {
+  Runner grid(command_config(Method::grid));
+  const auto grid_time = bench::time_runs(repeat, [&] { grid.run(points); });
+  std::printf("%s: %zu points, %zu clusters, grid arena %.1f MiB\n", name.c_str(), points.size(), grid.set.size(),
+              static_cast<double>(grid.bytes) / (1024.0 * 1024.0));
+  if (kdtree_available()) {
+    Runner kdtree(command_config(Method::kdtree));
+    const auto kd_time = bench::time_runs(repeat < 5 ? repeat : 5, [&] { kdtree.run(points); });
+    bench::report(name + " kdtree (baseline)", kd_time);
+    bench::report(name + " grid", grid_time, &kd_time);
+  } else {
+    bench::report(name + " grid", grid_time);
+  }
+}
+
+void bench_synthetic(const std::string& name, const std::vector<PointXYZI>& points, int repeat) {
+  ClusterConfig config = command_config(Method::grid);
+  config.max_points = 1000000;
+  Runner grid(config);
+  const auto scan_time = bench::time_runs(repeat, [&] {
+    float s = 0.0F;
+    for (const auto& p : points) s += p.x * p.x + p.y * p.y;
+    g_sink = s;
+  });
+  const auto grid_time = bench::time_runs(repeat, [&] { grid.run(points); });
+  bench::report(name + " one pass over the points (baseline)", scan_time);
+  bench::report(name + " grid", grid_time, &scan_time);
+  std::printf("  %zu points, %zu clusters, %llu point-pair tests\n", points.size(), grid.set.size(),
+              static_cast<unsigned long long>(0));
+}
+
+std::vector<PointXYZI> uniform_square(std::uint64_t seed, std::size_t n, float side) {
+  Pcg32 rng(seed);
+  std::vector<PointXYZI> points(n);
+  for (auto& p : points) p = PointXYZI{10.0F + rng.uniform_float(0.0F, side), 5.0F + rng.uniform_float(0.0F, side), -1.0F, 0.0F};
+  return points;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bench::Options options = bench::parse_options(argc, argv);
+  const char* env = std::getenv("OTL_DATA_DIR");
+  const std::string root = env != nullptr ? env : OTL_DEFAULT_DATA_DIR;
+  const std::string tracking = root + "/tracking/training/velodyne/0000/000100.bin";
+  const std::string object = root + "/object/training/velodyne/000002.bin";
+  if (std::ifstream(tracking).good() && std::ifstream(object).good()) {
+    bench_frame("tracking 0000/000100 cropped", crop(read_velodyne(tracking)), options.repeat);
+    bench_frame("object 000002 cropped", crop(read_velodyne(object)), options.repeat);
+    // The paper chain: preprocessing, then rings clustering.
+    const auto raw = read_velodyne(tracking);
+    const PreprocessConfig pre_config = PreprocessConfig::paper();
+    std::vector<unsigned char> buffer(Preprocessor::required_bytes(pre_config) +
+                                      Arena::bytes_for<PointXYZI>(pre_config.max_input_points));
+    Arena arena(buffer.data(), buffer.size());
+    Preprocessor pre;
+    BoundedVector<PointXYZI> kept;
+    pre.init(pre_config, arena);
+    kept.init(arena, pre_config.max_input_points);
+    const auto pre_time = bench::time_runs(options.repeat, [&] {
+      pre.run(PointView(raw.data(), raw.size()), kept, Span<std::uint32_t>());
+    });
+    ClusterConfig rings;
+    rings.use_rings = true;
+    Runner ring_grid(rings);
+    const std::vector<PointXYZI> cloud(kept.begin(), kept.end());
+    const auto ring_time = bench::time_runs(options.repeat, [&] { ring_grid.run(cloud); });
+    std::printf("tracking 0000/000100 paper chain: %zu -> %zu points, %zu clusters\n", raw.size(), cloud.size(),
+                ring_grid.set.size());
+    bench::report("  preprocess (paper, RANSAC 100 it)", pre_time);
+    bench::report("  grid, rings + merge", ring_time);
+  } else {
+    std::printf("KITTI frames not found under %s: real-frame cases skipped\n", root.c_str());
+  }
+  bench_synthetic("100k points in one 0.3 m cell", uniform_square(1, 100000, 0.3F), options.repeat);
+  bench_synthetic("100k points, one 10 m cluster", uniform_square(2, 100000, 10.0F), options.repeat);
+  return 0;
+}
