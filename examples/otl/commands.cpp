@@ -4,6 +4,29 @@
 
 namespace otl::cli {
 
+// `otl cluster` usage: other tools rely on this contract (docs/design/cluster.md).
+static const char* const kClusterUsage =
+    "usage: otl cluster FRAME.bin [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]\n"
+    "                   [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop]\n"
+    "                   [--preprocess none|paper] [--volumetric] [--labels-out FILE] [--repeat N]\n"
+    "\n"
+    "Clusters one KITTI velodyne frame on the x-y projection: points i, j are neighbours iff\n"
+    "dx*dx + dy*dy < tol*tol (float); clusters are the connected components with min..max points.\n"
+    "  default crop   drop non-finite points, z < z-min, and x*x + y*y > max-range^2 (float)\n"
+    "  --no-crop      no crop (the clusterer still never clusters non-finite points)\n"
+    "  --preprocess paper   the full chain instead of the crop: range 2..100 m, 0.1 m voxel grid,\n"
+    "                 z in [-2, 0] m, seeded RANSAC ground removal (algorithms.md section 2)\n"
+    "  --rings        distance rings 15/30/45/60 m with tolerances 0.5/1.1/1.6/2.1/2.6 m and the\n"
+    "                 1.5 m centroid merge (--tolerance is then unused)\n"
+    "  --volumetric   keep clusters with box length, width in [0.1, 5] m and height in [0.3, 5] m\n"
+    "  --labels-out FILE   one little-endian int32 per point of FRAME.bin, in file order: -1 for a\n"
+    "                 point removed by crop or preprocessing or in no kept cluster, else the rank\n"
+    "                 of its cluster when the kept clusters are ordered by smallest input index\n"
+    "  --repeat N     run N times; timings are medians\n"
+    "Prints the cluster count, a size histogram and the median preprocessing and clustering\n"
+    "times; the last line is RESULT clusters=N points_in=N cluster_ms=X, where points_in counts\n"
+    "the points handed to the clusterer and cluster_ms includes the volumetric filter if asked.\n";
+
 const std::vector<Command>& commands() {
   // Later commands (cluster, features, orf-curve, track, synth, replay, model) add a row here.
   static const std::vector<Command> table = {
@@ -24,6 +47,8 @@ const std::vector<Command>& commands() {
        "(a ground plane and one box-shaped car, fixed seed), calib/0000.txt, label_02/0000.txt\n"
        "and oxts/0000.txt, so `otl info DIR` has something to read without the KITTI data.\n",
        run_write_sample, true},
+      {"cluster", "cluster one velodyne frame (otl::cluster) and report counts and timings", kClusterUsage, run_cluster,
+       false},
   };
   return table;
 }

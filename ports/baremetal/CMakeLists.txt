@@ -30,7 +30,7 @@ function(otl_m7_check_no_heap_command out_var target)
       "-DMAP=$<TARGET_FILE:${target}>.map" -P "${OTL_M7_CHECK_NO_HEAP}" PARENT_SCOPE)
 endfunction()
 
-otl_m7_image(otl_m7_selftest SOURCES selftest_main.cpp LIBS otl::core)
+otl_m7_image(otl_m7_selftest SOURCES selftest_main.cpp LIBS otl::otl)
 otl_m7_check_no_heap_command(_otl_selftest_check otl_m7_selftest)
 add_custom_command(TARGET otl_m7_selftest POST_BUILD
   COMMAND ${_otl_selftest_check}

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "otl/cluster/self_test.hpp"
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
@@ -38,8 +39,16 @@ const CheckName kCoreChecks[] = {
     {otl::kSelfTestDetMath, "deterministic exp/log"},
 };
 
+const CheckName kClusterChecks[] = {
+    {otl::cluster::kClusterSelfTestInit, "grid clusterer init from a static arena"},
+    {otl::cluster::kClusterSelfTestPartition, "grid clusters of the built-in scene"},
+    {otl::cluster::kClusterSelfTestGeometry, "minimum-area box of a known rectangle"},
+    {otl::cluster::kClusterSelfTestPreprocess, "range crop and z clip"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
+    {"cluster", &otl::cluster::self_test, kClusterChecks},
 };
 
 int g_assert_failures = 0;

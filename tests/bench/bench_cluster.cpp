@@ -14,6 +14,7 @@
 
 #include "bench.hpp"
 #include "otl/cluster/clusterer.hpp"
+#include "otl/cluster/grid_clusterer.hpp"
 #include "otl/cluster/preprocess.hpp"
 #include "otl/core/random.hpp"
 
@@ -67,12 +68,12 @@ ClusterConfig command_config(Method method) {
   return c;
 }
 
-void bench_frame(const std::string& name, const std::vector<PointXYZI>& points, int repeat) {
+void bench_frame(const std::string& name, const std::vector<PointXYZI>& points, int repeat, bool smoke) {
   Runner grid(command_config(Method::grid));
   const auto grid_time = bench::time_runs(repeat, [&] { grid.run(points); });
   std::printf("%s: %zu points, %zu clusters, grid arena %.1f MiB\n", name.c_str(), points.size(), grid.set.size(),
               static_cast<double>(grid.bytes) / (1024.0 * 1024.0));
-  if (kdtree_available()) {
+  if (kdtree_available() && !smoke) {  // seconds per run: not in the ctest smoke run
     Runner kdtree(command_config(Method::kdtree));
     const auto kd_time = bench::time_runs(repeat < 5 ? repeat : 5, [&] { kdtree.run(points); });
     bench::report(name + " kdtree (baseline)", kd_time);
@@ -85,17 +86,38 @@ void bench_frame(const std::string& name, const std::vector<PointXYZI>& points, 
 void bench_synthetic(const std::string& name, const std::vector<PointXYZI>& points, int repeat) {
   ClusterConfig config = command_config(Method::grid);
   config.max_points = 1000000;
-  Runner grid(config);
+  const std::size_t bytes = GridClusterer::required_bytes(config) +
+                            ClusterSet::required_bytes(config.max_clusters, config.max_input_points);
+  std::unique_ptr<unsigned char[]> buffer(new unsigned char[bytes]);
+  Arena arena(buffer.get(), bytes);
+  GridClusterer grid;
+  ClusterSet set;
+  grid.init(config, arena);
+  set.init(arena, config.max_clusters, config.max_input_points);
   const auto scan_time = bench::time_runs(repeat, [&] {
     float s = 0.0F;
     for (const auto& p : points) s += p.x * p.x + p.y * p.y;
     g_sink = s;
   });
-  const auto grid_time = bench::time_runs(repeat, [&] { grid.run(points); });
-  bench::report(name + " one pass over the points (baseline)", scan_time);
-  bench::report(name + " grid", grid_time, &scan_time);
-  std::printf("  %zu points, %zu clusters, %llu point-pair tests\n", points.size(), grid.set.size(),
-              static_cast<unsigned long long>(0));
+  const auto grid_time = bench::time_runs(repeat, [&] { grid.cluster(PointView(points.data(), points.size()), set); });
+  bench::report(name + ": one pass (baseline)", scan_time);
+  bench::report(name + ": grid", grid_time, &scan_time);
+  std::printf("  %zu points, %zu clusters, %llu point-pair tests\n", points.size(), set.size(),
+              static_cast<unsigned long long>(grid.last_pair_tests()));
+}
+
+/// The grid's residual worst case: two dense arcs in neighbouring cells, concentric, radii
+/// r and r + tol (1 + 1e-4): their boxes are within reach but no pair is, so every point of
+/// one is tested against every point of the other (documented in docs/design/cluster.md).
+std::vector<PointXYZI> concentric_arcs(std::size_t per_arc) {
+  std::vector<PointXYZI> points;
+  for (const float radius : {0.05F, 0.05F + 0.5F * 1.0001F}) {
+    for (std::size_t k = 0; k < per_arc; ++k) {
+      const float angle = -0.3F + 0.6F * static_cast<float>(k) / static_cast<float>(per_arc);
+      points.push_back(PointXYZI{10.0F + radius * std::cos(angle), 5.0F + radius * std::sin(angle), -1.0F, 0.0F});
+    }
+  }
+  return points;
 }
 
 std::vector<PointXYZI> uniform_square(std::uint64_t seed, std::size_t n, float side) {
@@ -114,8 +136,8 @@ int main(int argc, char** argv) {
   const std::string tracking = root + "/tracking/training/velodyne/0000/000100.bin";
   const std::string object = root + "/object/training/velodyne/000002.bin";
   if (std::ifstream(tracking).good() && std::ifstream(object).good()) {
-    bench_frame("tracking 0000/000100 cropped", crop(read_velodyne(tracking)), options.repeat);
-    bench_frame("object 000002 cropped", crop(read_velodyne(object)), options.repeat);
+    bench_frame("tracking 0000/000100 cropped", crop(read_velodyne(tracking)), options.repeat, options.smoke);
+    bench_frame("object 000002 cropped", crop(read_velodyne(object)), options.repeat, options.smoke);
     // The paper chain: preprocessing, then rings clustering.
     const auto raw = read_velodyne(tracking);
     const PreprocessConfig pre_config = PreprocessConfig::paper();
@@ -143,5 +165,8 @@ int main(int argc, char** argv) {
   }
   bench_synthetic("100k points in one 0.3 m cell", uniform_square(1, 100000, 0.3F), options.repeat);
   bench_synthetic("100k points, one 10 m cluster", uniform_square(2, 100000, 10.0F), options.repeat);
+  bench_synthetic("100k points in a 15 m square", uniform_square(3, 100000, 15.0F), options.repeat);
+  bench_synthetic("2 x 1000 points, concentric arcs", concentric_arcs(1000), options.repeat);
+  bench_synthetic("2 x 4000 points, concentric arcs", concentric_arcs(4000), options.repeat);
   return 0;
 }
