@@ -1,22 +1,17 @@
 // Real KITTI frames: grid and KD-tree give identical partitions, and clusters cover the
-// ground-truth objects.  Skips (WARN "SKIPPED: ...") without the data directory.
-//
-// TEST-ONLY KITTI handling: the velodyne reader and the label -> velodyne box test below
-// are a minimal stand-in for examples/kitti (not yet on main when this was written):
-// a point p_velo is inside a label box iff, with p_rect = R0_rect (Tr_velo_to_cam p_velo)
-// and d = p_rect - (x, y, z) (bottom centre), u = R_y(ry)^T d satisfies |u_x| <= l/2,
-// |u_z| <= w/2, -h <= u_y <= 0 (camera y points down).
+// ground-truth objects (labels converted to velodyne boxes by otl::kitti).  Skips
+// (WARN "SKIPPED: ...") without the data directory.
 #include <catch2/catch.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "otl/cluster/preprocess.hpp"
+#include "otl/kitti/labels.hpp"
+#include "otl/kitti/velodyne.hpp"
 #include "test_cluster_oracle.hpp"
 
 using namespace otl;
@@ -32,72 +27,27 @@ std::string data_dir() {
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
 std::vector<PointXYZI> read_velodyne(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  std::vector<PointXYZI> points(bytes.size() / sizeof(PointXYZI));
-  std::memcpy(points.data(), bytes.data(), points.size() * sizeof(PointXYZI));
-  return points;
+  auto cloud = kitti::read_velodyne(path);
+  REQUIRE(cloud.ok());
+  return cloud.take().points;
 }
 
-struct Calib {  // test-only
-  double r0[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  double tr[12] = {};
-};
-
-Calib read_calib(const std::string& path) {
-  Calib c;
-  std::ifstream file(path);
-  std::string line;
-  while (std::getline(file, line)) {
-    std::istringstream in(line);
-    std::string key;
-    in >> key;
-    if (!key.empty() && key.back() == ':') key.pop_back();
-    if (key == "R0_rect" || key == "R_rect") {
-      for (double& v : c.r0) in >> v;
-    } else if (key == "Tr_velo_to_cam" || key == "Tr_velo_cam") {
-      for (double& v : c.tr) in >> v;
+/// Velodyne boxes of the frame's labels of the four evaluated classes.
+std::vector<Box3> object_boxes(const std::string& label_path, const std::string& calib_path, int tracking_frame) {
+  const auto calib = kitti::read_calibration(calib_path);
+  REQUIRE(calib.ok());
+  const auto labels = tracking_frame >= 0 ? kitti::read_tracking_labels(label_path) : kitti::read_object_labels(label_path);
+  REQUIRE(labels.ok());
+  std::vector<Box3> boxes;
+  for (const kitti::Label& l : labels.value()) {
+    if (tracking_frame >= 0 && l.frame != tracking_frame) continue;
+    if (l.type != kitti::ObjectType::car && l.type != kitti::ObjectType::van &&
+        l.type != kitti::ObjectType::pedestrian && l.type != kitti::ObjectType::cyclist) {
+      continue;
     }
-  }
-  return c;
-}
-
-struct LabelBox {  // test-only
-  std::string type;
-  double h, w, l, x, y, z, ry;
-};
-
-/// Labels of one frame; tracking files carry "frame track_id" first.
-std::vector<LabelBox> read_labels(const std::string& path, int tracking_frame) {
-  std::vector<LabelBox> boxes;
-  std::ifstream file(path);
-  std::string line;
-  while (std::getline(file, line)) {
-    std::istringstream in(line);
-    if (tracking_frame >= 0) {
-      int frame = 0, track = 0;
-      in >> frame >> track;
-      if (frame != tracking_frame) continue;
-    }
-    LabelBox b;
-    double skip = 0;
-    in >> b.type;
-    for (int k = 0; k < 7; ++k) in >> skip;  // truncated occluded alpha x1 y1 x2 y2
-    in >> b.h >> b.w >> b.l >> b.x >> b.y >> b.z >> b.ry;
-    boxes.push_back(b);
+    boxes.push_back(kitti::label_box_velodyne(l, calib.value()));
   }
   return boxes;
-}
-
-bool inside(const Calib& c, const LabelBox& b, const PointXYZI& p) {
-  const double v[3] = {p.x, p.y, p.z};
-  double cam[3], rect[3];
-  for (int r = 0; r < 3; ++r) cam[r] = c.tr[4 * r] * v[0] + c.tr[4 * r + 1] * v[1] + c.tr[4 * r + 2] * v[2] + c.tr[4 * r + 3];
-  for (int r = 0; r < 3; ++r) rect[r] = c.r0[3 * r] * cam[0] + c.r0[3 * r + 1] * cam[1] + c.r0[3 * r + 2] * cam[2];
-  const double dx = rect[0] - b.x, dy = rect[1] - b.y, dz = rect[2] - b.z;
-  const double cs = std::cos(b.ry), sn = std::sin(b.ry);
-  const double ux = cs * dx - sn * dz, uz = sn * dx + cs * dz;
-  return std::fabs(ux) <= 0.5 * b.l && std::fabs(uz) <= 0.5 * b.w && dy <= 0.0 && dy >= -b.h;
 }
 
 struct Frame {
@@ -105,14 +55,15 @@ struct Frame {
   int tracking_frame;
 };
 
-std::vector<Frame> frames(const std::string& root) {
+/// The object frames and tracking 0000 frames first..last, every step-th.
+std::vector<Frame> frames(const std::string& root, int step = 7) {
   std::vector<Frame> out;
   for (const char* id : {"000000", "000001", "000002"}) {
     const std::string o = root + "/object/training/";
     out.push_back(Frame{std::string("object ") + id, o + "velodyne/" + id + ".bin", o + "calib/" + id + ".txt",
                         o + "label_2/" + id + ".txt", -1});
   }
-  for (const int f : {100, 107, 114, 121, 129}) {
+  for (int f = 100; f <= 129; f += step) {
     char id[16];
     std::snprintf(id, sizeof id, "%06d", f);
     const std::string t = root + "/tracking/training/";
@@ -189,21 +140,19 @@ TEST_CASE("KITTI frames: one cluster holds >= 50% of each labelled object", "[cl
   ClusterConfig config;
   config.use_rings = true;
   int boxes = 0, covered = 0;
-  for (const Frame& f : frames(data_dir())) {
+  for (const Frame& f : frames(data_dir(), 1)) {
     const auto points = paper_preprocess(read_velodyne(f.velodyne));
-    const Calib calib = read_calib(f.calib);
     oracle::Harness h(config);
     REQUIRE(h.run(points) == Status::ok);
     std::vector<int> cluster_of(points.size(), -1);
     for (std::size_t k = 0; k < h.set.size(); ++k) {
       for (const auto i : h.set.indices(h.set[k])) cluster_of[i] = static_cast<int>(k);
     }
-    for (const LabelBox& b : read_labels(f.labels, f.tracking_frame)) {
-      if (b.type != "Car" && b.type != "Van" && b.type != "Pedestrian" && b.type != "Cyclist") continue;
+    for (const Box3& box : object_boxes(f.labels, f.calib, f.tracking_frame)) {
       std::vector<int> counts(h.set.size(), 0);
       int in_box = 0;
       for (std::size_t i = 0; i < points.size(); ++i) {
-        if (!inside(calib, b, points[i])) continue;
+        if (!kitti::box_contains(box, Vec3f(points[i].x, points[i].y, points[i].z))) continue;
         ++in_box;
         if (cluster_of[i] >= 0) ++counts[static_cast<std::size_t>(cluster_of[i])];
       }
@@ -212,7 +161,7 @@ TEST_CASE("KITTI frames: one cluster holds >= 50% of each labelled object", "[cl
       for (const int c : counts) best = std::max(best, c);
       ++boxes;
       covered += 2 * best >= in_box ? 1 : 0;
-      if (2 * best < in_box) WARN(f.name << ": " << b.type << " box with " << in_box << " points, best cluster " << best);
+      if (2 * best < in_box) WARN(f.name << ": box with " << in_box << " points, best cluster " << best);
     }
   }
   const double share = boxes > 0 ? static_cast<double>(covered) / boxes : 0.0;

@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "otl/cluster/grid_clusterer.hpp"
 #include "otl/cluster/preprocess.hpp"
 #include "otl/core/random.hpp"
+#include "otl/kitti/velodyne.hpp"
 
 using namespace otl;
 using namespace otl::cluster;
@@ -26,11 +26,12 @@ namespace {
 volatile float g_sink = 0.0F;
 
 std::vector<PointXYZI> read_velodyne(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  std::vector<PointXYZI> points(bytes.size() / sizeof(PointXYZI));
-  std::memcpy(points.data(), bytes.data(), points.size() * sizeof(PointXYZI));
-  return points;
+  auto cloud = kitti::read_velodyne(path);
+  if (!cloud) {
+    std::fprintf(stderr, "%s\n", cloud.error().message.c_str());
+    std::exit(1);
+  }
+  return cloud.take().points;
 }
 
 /// The `otl cluster` default crop: finite, z >= -1.5, x*x + y*y <= 50^2.
