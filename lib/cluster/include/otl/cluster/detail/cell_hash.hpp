@@ -1,8 +1,9 @@
 #pragma once
 // Open-addressing hash from a 64-bit cell key to a dense entry id (0, 1, 2, ... in insertion
-// order), over arena storage.  clear() is O(1): a slot is occupied only if the entry it
-// names exists this frame and points back to it (the "sparse set" trick), so nothing is
-// wiped between frames.  Load factor <= 1/2, linear probing.  Internal to otl::cluster.
+// order), over arena storage.  Each slot holds key, id and the generation (frame) that
+// wrote it, so a probe touches one cache line and clear() is O(1): slots of older
+// generations read as empty (the table is wiped only when the 32-bit generation wraps).
+// Load factor <= 1/2, linear probing, Fibonacci hashing.  Internal to otl::cluster.
 
 #include <cstddef>
 #include <cstdint>
@@ -19,10 +20,9 @@ class CellHash {
   static std::size_t required_bytes(std::size_t max_entries) noexcept;
   Status init(Arena& arena, std::size_t max_entries) noexcept;
 
-  void clear() noexcept { size_ = 0; }
   /// Empties the table and uses only as many slots as expected_entries needs (a power of
   /// two, at least 2 x expected, at most what init() reserved): a frame smaller than the
-  /// capacity then touches less memory.  Stale slots stay harmless (sparse-set check).
+  /// capacity then touches less memory.
   void clear_for(std::size_t expected_entries) noexcept;
   std::uint32_t size() const noexcept { return size_; }
   std::uint32_t max_entries() const noexcept { return max_entries_; }
@@ -33,19 +33,21 @@ class CellHash {
   std::uint32_t find(std::uint64_t key) const noexcept;
 
  private:
+  struct Slot {
+    std::uint64_t key;
+    std::uint32_t id;
+    std::uint32_t generation;
+  };
   static std::size_t slot_count(std::size_t max_entries) noexcept;
-  std::uint32_t home_slot(std::uint64_t key) const noexcept;
-  bool occupied(std::uint32_t slot) const noexcept {
-    const std::uint32_t e = slot_entry_[slot];
-    return e < size_ && entry_slot_[e] == slot;
+  std::uint32_t home_slot(std::uint64_t key) const noexcept {
+    return static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
   }
 
-  std::uint32_t* slot_entry_ = nullptr;
-  std::uint64_t* entry_key_ = nullptr;
-  std::uint32_t* entry_slot_ = nullptr;
+  Slot* slots_ = nullptr;
   std::uint32_t mask_ = 0;
   std::uint32_t shift_ = 0;
-  std::uint32_t full_mask_ = 0;
+  std::uint32_t full_slots_ = 0;
+  std::uint32_t generation_ = 0;
   std::uint32_t size_ = 0;
   std::uint32_t max_entries_ = 0;
 };
