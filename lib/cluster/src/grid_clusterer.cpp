@@ -35,7 +35,8 @@ std::size_t GridClusterer::required_bytes(const ClusterConfig& config) noexcept 
   const std::size_t n = config.max_input_points;
   return detail::Assembler::required_bytes(config) + detail::CellHash::required_bytes(n) +
          Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<float>(2 * n) + 2 * Arena::bytes_for<std::int32_t>(n) +
-         Arena::bytes_for<std::uint8_t>(n) + 3 * Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<CellBox>(n);
+         Arena::bytes_for<std::uint8_t>(n) + 3 * Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<CellBox>(n) +
+         Arena::bytes_for<std::uint64_t>(kOccupancyWords);
 }
 
 Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -56,7 +57,8 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
   cell_count_ = arena.allocate<std::uint32_t>(n);
   parent_ = arena.allocate<std::uint32_t>(n);
   cell_box_ = arena.allocate<CellBox>(n);
-  if (point_cell_ == nullptr || sorted_xy_ == nullptr || cell_x_ == nullptr || cell_y_ == nullptr ||
+  occupied_ = arena.allocate<std::uint64_t>(kOccupancyWords);
+  if (occupied_ == nullptr || point_cell_ == nullptr || sorted_xy_ == nullptr || cell_x_ == nullptr || cell_y_ == nullptr ||
       cell_ring_ == nullptr || cell_start_ == nullptr || cell_count_ == nullptr || parent_ == nullptr ||
       cell_box_ == nullptr) {
     return Status::capacity_exceeded;
@@ -72,6 +74,7 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
 
 std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
   hash_.clear_for(n);
+  for (std::size_t w = 0; w < kOccupancyWords; ++w) occupied_[w] = 0;
   std::uint64_t last_key = 0;
   std::uint32_t last_cell = detail::CellHash::kNotFound;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -96,6 +99,8 @@ std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, Clus
       cell_ring_[cell] = static_cast<std::uint8_t>(ring);
       cell_count_[cell] = 0;
       cell_box_[cell] = CellBox{p.x, p.y, p.x, p.y};
+      const std::uint32_t bit = occupancy_bit(cx, cy);
+      occupied_[bit / 64] |= std::uint64_t{1} << (bit % 64);
     }
     CellBox& box = cell_box_[cell];
     box.x0 = p.x < box.x0 ? p.x : box.x0;
@@ -161,7 +166,11 @@ void GridClusterer::connect_cells(std::uint32_t cells) noexcept {
   for (std::uint32_t c = 0; c < cells; ++c) {
     const std::uint32_t ring = cell_ring_[c];
     for (const auto& offset : kForward) {
-      const std::uint32_t other = hash_.find(cell_key(ring, cell_x_[c] + offset[0], cell_y_[c] + offset[1]));
+      const std::int32_t nx = cell_x_[c] + offset[0];
+      const std::int32_t ny = cell_y_[c] + offset[1];
+      const std::uint32_t bit = occupancy_bit(nx, ny);
+      if ((occupied_[bit / 64] & (std::uint64_t{1} << (bit % 64))) == 0) continue;
+      const std::uint32_t other = hash_.find(cell_key(ring, nx, ny));
       if (other == detail::CellHash::kNotFound) continue;
       const std::uint32_t root_c = find(c);
       const std::uint32_t root_other = find(other);

@@ -45,6 +45,10 @@ class GridClusterer {
   void connect_cells(std::uint32_t cells) noexcept;
   bool cells_touch(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
   std::uint32_t find(std::uint32_t cell) noexcept;
+  static std::uint32_t occupancy_bit(std::int32_t cx, std::int32_t cy) noexcept {
+    return ((static_cast<std::uint32_t>(cx) & 255U) << 8) | (static_cast<std::uint32_t>(cy) & 255U);
+  }
+  static constexpr std::size_t kOccupancyWords = 65536 / 64;
 
   ClusterConfig config_;
   detail::Assembler assembler_;
@@ -63,6 +67,9 @@ class GridClusterer {
   std::uint32_t* cell_count_ = nullptr;
   std::uint32_t* parent_ = nullptr;
   CellBox* cell_box_ = nullptr;
+  // Occupancy of (cx mod 256, cy mod 256), all rings: a clear bit proves a neighbour cell
+  // empty without a hash probe (most probes of a sparse scan miss).
+  std::uint64_t* occupied_ = nullptr;
   std::uint64_t pair_tests_ = 0;
   bool initialized_ = false;
 };
