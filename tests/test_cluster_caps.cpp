@@ -204,23 +204,17 @@ TEST_CASE("no heap allocation per frame after init()", "[cluster][alloc]") {
   for (const ClusterConfig& config : {single, rings}) {
     Harness h(config);
     REQUIRE(h.init_status == Status::ok);
-    PreprocessConfig pre_config;
-    std::vector<unsigned char> buffer(Preprocessor::required_bytes(pre_config) +
-                                      Arena::bytes_for<PointXYZI>(pre_config.max_input_points));
-    Arena arena(buffer.data(), buffer.size());
-    Preprocessor pre;
-    BoundedVector<PointXYZI> kept;
-    REQUIRE(pre.init(pre_config, arena) == Status::ok);
-    REQUIRE(kept.init(arena, pre_config.max_input_points) == Status::ok);
-    std::vector<std::uint32_t> origin(frame.size());
+    oracle::PreprocessHarness pre{PreprocessConfig{}};
+    REQUIRE(pre.init_status == Status::ok);
+    pre.origin.resize(frame.size());
     std::size_t allocations = 0;
     {
       otl::test::AllocRegion region;
       for (int repeat = 0; repeat < 3; ++repeat) {
-        pre.run(PointView(frame.data(), frame.size()), kept, Span<std::uint32_t>(origin.data(), origin.size()));
+        pre.pre.run(PointView(frame.data(), frame.size()), pre.out, Span<std::uint32_t>(pre.origin.data(), pre.origin.size()));
         h.clusterer.cluster(PointView(frame.data(), frame.size()), h.set);
         apply_volumetric_filter(VolumetricConfig{}, h.set);
-        h.clusterer.cluster(kept.span(), h.set);
+        h.clusterer.cluster(pre.out.span(), h.set);
       }
       allocations = region.allocations();
     }

@@ -89,16 +89,10 @@ bool have_data() {
 }
 
 std::vector<PointXYZI> paper_preprocess(const std::vector<PointXYZI>& raw) {
-  const PreprocessConfig config = PreprocessConfig::paper();
-  std::vector<unsigned char> buffer(Preprocessor::required_bytes(config) +
-                                    Arena::bytes_for<PointXYZI>(config.max_input_points));
-  Arena arena(buffer.data(), buffer.size());
-  Preprocessor pre;
-  BoundedVector<PointXYZI> out;
-  REQUIRE(pre.init(config, arena) == Status::ok);
-  REQUIRE(out.init(arena, config.max_input_points) == Status::ok);
-  pre.run(PointView(raw.data(), raw.size()), out, Span<std::uint32_t>());
-  return std::vector<PointXYZI>(out.begin(), out.end());
+  oracle::PreprocessHarness pre(PreprocessConfig::paper());
+  REQUIRE(pre.init_status == Status::ok);
+  pre.run(raw);
+  return pre.output();
 }
 
 }  // namespace

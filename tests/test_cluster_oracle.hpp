@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "otl/cluster/clusterer.hpp"
+#include "otl/cluster/preprocess.hpp"
 #include "otl/core/geometry.hpp"
 #include "otl/core/random.hpp"
 
@@ -143,6 +144,30 @@ struct Harness {
   Status run(const std::vector<PointXYZI>& points) {
     return clusterer.cluster(PointView(points.data(), points.size()), set);
   }
+};
+
+/// A preprocessor with its arena, output cloud and origin map.
+struct PreprocessHarness {
+  std::unique_ptr<unsigned char[]> buffer;
+  std::unique_ptr<Arena> arena;
+  Preprocessor pre;
+  BoundedVector<PointXYZI> out;
+  std::vector<std::uint32_t> origin;
+  Status init_status = Status::not_initialized;
+
+  explicit PreprocessHarness(const PreprocessConfig& config) {
+    const std::size_t bytes =
+        Preprocessor::required_bytes(config) + Arena::bytes_for<PointXYZI>(config.max_input_points);
+    buffer.reset(new unsigned char[bytes]);
+    arena = std::make_unique<Arena>(buffer.get(), bytes);
+    init_status = pre.init(config, *arena);
+    if (init_status == Status::ok) init_status = out.init(*arena, config.max_input_points);
+  }
+  Status run(const std::vector<PointXYZI>& in) {
+    origin.assign(in.size(), 0);
+    return pre.run(PointView(in.data(), in.size()), out, Span<std::uint32_t>(origin.data(), origin.size()));
+  }
+  std::vector<PointXYZI> output() const { return std::vector<PointXYZI>(out.begin(), out.end()); }
 };
 
 inline ClusterConfig with_method(ClusterConfig config, Method method) {

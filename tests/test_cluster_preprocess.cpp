@@ -10,31 +10,14 @@
 
 #include "otl/cluster/preprocess.hpp"
 #include "otl/core/random.hpp"
+#include "test_cluster_oracle.hpp"
 
 using namespace otl;
 using namespace otl::cluster;
 
 namespace {
 
-struct Runner {
-  std::vector<unsigned char> buffer;
-  std::unique_ptr<Arena> arena;
-  Preprocessor pre;
-  BoundedVector<PointXYZI> out;
-  std::vector<std::uint32_t> origin;
-  Status init_status;
-
-  explicit Runner(const PreprocessConfig& config)
-      : buffer(Preprocessor::required_bytes(config) + Arena::bytes_for<PointXYZI>(config.max_input_points)),
-        arena(std::make_unique<Arena>(buffer.data(), buffer.size())) {
-    init_status = pre.init(config, *arena);
-    if (init_status == Status::ok) init_status = out.init(*arena, config.max_input_points);
-  }
-  Status run(const std::vector<PointXYZI>& in) {
-    origin.assign(in.size(), 0);
-    return pre.run(PointView(in.data(), in.size()), out, Span<std::uint32_t>(origin.data(), origin.size()));
-  }
-};
+using Runner = oracle::PreprocessHarness;
 
 PreprocessConfig only(bool range, bool voxel, bool clip, bool ground) {
   PreprocessConfig c = PreprocessConfig::minimal();
