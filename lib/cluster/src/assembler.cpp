@@ -14,8 +14,6 @@ constexpr std::uint32_t kLarge = 0xFFFFFFFDU;
 constexpr std::uint32_t kOverCapacity = 0xFFFFFFFCU;
 constexpr std::uint32_t kNoOutput = 0xFFFFFFFFU;
 
-bool within(float v, float limit) noexcept { return v <= limit && v >= -limit; }
-
 }  // namespace
 
 std::uint32_t begin_frame(PointView points, const ClusterConfig& config, ClusterSet& out) noexcept {
@@ -28,33 +26,12 @@ std::uint32_t begin_frame(PointView points, const ClusterConfig& config, Cluster
   return static_cast<std::uint32_t>(used);
 }
 
-bool admit(const PointXYZI& p, const ClusterConfig& config, ClusterStats& stats) noexcept {
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-    ++stats.non_finite_points;
-    return false;
-  }
-  const float limit = config.max_abs_coordinate_m;
-  if (!within(p.x, limit) || !within(p.y, limit) || !within(p.z, limit)) {
-    ++stats.out_of_range_points;
-    return false;
-  }
-  return true;
-}
-
 Status frame_status(const ClusterStats& stats, Status assembled) noexcept {
   if (stats.non_finite_points > 0) return Status::non_finite_input;
   if (stats.out_of_range_points > 0) return Status::out_of_bounds;
   if (stats.over_capacity_points > 0 || assembled == Status::capacity_exceeded) return Status::capacity_exceeded;
   if (stats.input_points == 0) return Status::empty_input;
   return assembled;
-}
-
-std::uint32_t ring_of(const PointXYZI& p, const ClusterConfig& config) noexcept {
-  if (!config.use_rings) return 0;
-  const float range = std::sqrt(p.x * p.x + p.y * p.y);
-  std::uint32_t ring = 0;
-  while (ring < kRingCount - 1 && !(range < config.ring_limits_m[ring])) ++ring;
-  return ring;
 }
 
 float ring_tolerance(const ClusterConfig& config, std::uint32_t ring) noexcept {

@@ -4,6 +4,7 @@
 // distance, orders clusters by their smallest point index, writes ascending point indices
 // and computes each cluster's geometry.  Internal to otl::cluster.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -20,15 +21,32 @@ constexpr std::uint32_t kNoLabel = 0xFFFFFFFFU;
 /// how many leading points of the view are clustered.
 std::uint32_t begin_frame(PointView points, const ClusterConfig& config, ClusterSet& out) noexcept;
 /// True when p may be clustered (x, y, z finite and within max_abs_coordinate_m); counts
-/// the reason in stats otherwise.
-bool admit(const PointXYZI& p, const ClusterConfig& config, ClusterStats& stats) noexcept;
+/// the reason in stats otherwise.  Inline: it runs once per point.
+inline bool admit(const PointXYZI& p, const ClusterConfig& config, ClusterStats& stats) noexcept {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    ++stats.non_finite_points;
+    return false;
+  }
+  const float limit = config.max_abs_coordinate_m;
+  if (!(std::fabs(p.x) <= limit && std::fabs(p.y) <= limit && std::fabs(p.z) <= limit)) {
+    ++stats.out_of_range_points;
+    return false;
+  }
+  return true;
+}
 /// The status a clustering call reports, most severe first: non_finite_input,
 /// out_of_bounds (coordinates beyond max_abs_coordinate_m), capacity_exceeded, empty_input
 /// (no points at all), ok.  Clusters of the valid points are produced in every case.
 Status frame_status(const ClusterStats& stats, Status assembled) noexcept;
 /// Ring of p (0 .. kRingCount-1) by sqrt(x*x + y*y) against config.ring_limits_m; 0
 /// when rings are off.
-std::uint32_t ring_of(const PointXYZI& p, const ClusterConfig& config) noexcept;
+inline std::uint32_t ring_of(const PointXYZI& p, const ClusterConfig& config) noexcept {
+  if (!config.use_rings) return 0;
+  const float range = std::sqrt(p.x * p.x + p.y * p.y);
+  std::uint32_t ring = 0;
+  while (ring < kRingCount - 1 && !(range < config.ring_limits_m[ring])) ++ring;
+  return ring;
+}
 /// Tolerance of a ring (config.tolerance_m when rings are off).
 float ring_tolerance(const ClusterConfig& config, std::uint32_t ring) noexcept;
 /// The exact neighbour predicate, float, no contraction (the TU is built with -ffp-contract=off).
