@@ -39,5 +39,6 @@ int run_orf_train(const Args& args);
 int run_orf_predict(const Args& args);
 int run_model(const Args& args);
 int run_track(const Args& args);
+int run_cluster(const Args& args);
 
 }  // namespace otl::cli
