@@ -1,0 +1,57 @@
+// `otl synth`: writes a synthetic KITTI-format drive (see docs/synth.md).
+// Exit status: 0 written, 1 I/O failure, 2 bad options.
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "otl/synth/options.hpp"
+#include "otl/synth/writers.hpp"
+
+namespace {
+
+/// A one-line progress bar on stderr, redrawn in place.
+void draw_progress(int done, int total) {
+  constexpr int kWidth = 40;
+  const int filled = total > 0 ? done * kWidth / total : kWidth;
+  std::fprintf(stderr, "\rsynth [%.*s%*s] %d/%d", filled, "########################################",
+               kWidth - filled, "", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+/// Entry of the `synth` command; argv[0] is the command name.
+int run_synth(int argc, char** argv) {
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
+  otl::synth::CommandOptions options;
+  const std::string error = otl::synth::parse_options(args, options);
+  if (options.help) {
+    std::fputs(otl::synth::usage(), stdout);
+    return 0;
+  }
+  if (!error.empty()) {
+    std::fprintf(stderr, "otl synth: %s (see 'otl synth --help')\n", error.c_str());
+    return 2;
+  }
+  const bool show_progress = !options.quiet && isatty(fileno(stderr)) == 1;
+  otl::synth::ProgressFn progress;
+  if (show_progress) progress = draw_progress;
+  otl::synth::DriveStats stats;
+  std::string write_error;
+  if (!otl::synth::write_drive(options.config, options.out_dir, progress, stats, write_error)) {
+    std::fprintf(stderr, "otl synth: %s\n", write_error.c_str());
+    return 1;
+  }
+  std::printf("wrote %d frames of sequence %s to %s: %llu points (%llu..%llu a sweep), %llu labels of %d tracks, "
+              "%llu detections, crc32 %08x\n",
+              stats.frames, options.config.sequence.c_str(), options.out_dir.c_str(),
+              static_cast<unsigned long long>(stats.points), static_cast<unsigned long long>(stats.min_points),
+              static_cast<unsigned long long>(stats.max_points), static_cast<unsigned long long>(stats.labels),
+              stats.tracks_labelled, static_cast<unsigned long long>(stats.detections), stats.crc32);
+  return 0;
+}
