@@ -175,7 +175,7 @@ TEST_CASE("same seed writes byte-identical drives; the checksum is golden", "[sy
   // Golden value: every byte of the drive (velodyne, labels, calib, oxts, detections).
   // It must be the same natively and under qemu-aarch64: all generator arithmetic is
   // IEEE + - * / sqrt with -ffp-contract=off and otl's own trigonometry/exp/log.
-  constexpr std::uint32_t kGoldenCrc = 0x3f5ae807;
+  constexpr std::uint32_t kGoldenCrc = 0xb3842b14;
   CHECK(sa.crc32 == kGoldenCrc);
   INFO("crc32 " << std::hex << sa.crc32 << " bytes " << std::dec << sa.bytes);
   CHECK(sa.bytes > 4u * 1500000u);

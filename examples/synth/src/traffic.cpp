@@ -165,8 +165,12 @@ void Traffic::place_lane_agent(Agent& agent, Pcg32& rng) {
   agent.motion = chance(rng, config_.scene.stop_and_go_fraction) ? Motion::stop_and_go : Motion::lane;
   const double ego_x = ego_x_at(agent.birth_frame);
   // Present from the start: anywhere around the ego; late entries come from beyond view.
-  agent.x = agent.birth_frame == 0 ? ego_x + uniform(rng, -50.0, 90.0)
-                                   : ego_x + (chance(rng, 0.5) ? 1.0 : -1.0) * uniform(rng, 50.0, 100.0);
+  if (agent.birth_frame == 0) {
+    agent.x = ego_x + uniform(rng, -50.0, 90.0);
+  } else {
+    const double side = chance(rng, 0.5) ? 1.0 : -1.0;  // one draw per statement (see world.cpp)
+    agent.x = ego_x + side * uniform(rng, 50.0, 100.0);
+  }
 }
 
 void Traffic::place_pedestrian(Agent& agent, Pcg32& rng) {

@@ -289,9 +289,12 @@ void add_poles_and_trees(const SceneConfig& scene, const StreetLayout& layout, d
          x += scene.pole_spacing_m * (0.7 + 0.6 * rng.uniform_double())) {
       if (near_any(x, keep_clear, 2.5)) continue;
       const double y = side * layout.pole_y;
+      // One random draw per statement: the order of evaluation of function arguments is
+      // unspecified (GCC differs between x86-64 and aarch64), and the bytes must not.
       const double height = 4.0 + 4.0 * rng.uniform_double();
-      out.push_back(Primitive::cylinder(x, y, -1.0, height, 0.08 + 0.04 * rng.uniform_double(),
-                                        sample_material(Material::pole, rng), kStaticOwner));
+      const double radius = 0.08 + 0.04 * rng.uniform_double();
+      const MaterialSample metal = sample_material(Material::pole, rng);
+      out.push_back(Primitive::cylinder(x, y, -1.0, height, radius, metal, kStaticOwner));
       if (rng.uniform_double() < 0.4) {  // a traffic sign: retro-reflective
         out.push_back(Primitive::box(x, y, 2.2, 2.8, 0.6, 0.04, 1.0, 0.0, sample_material(Material::plate, rng),
                                      kStaticOwner));
@@ -302,11 +305,13 @@ void add_poles_and_trees(const SceneConfig& scene, const StreetLayout& layout, d
       if (near_any(x, keep_clear, 3.0)) continue;
       const double y = side * layout.pole_y;
       const double trunk_top = 2.6 + 0.6 * rng.uniform_double();
-      out.push_back(Primitive::cylinder(x, y, -1.0, trunk_top, 0.12 + 0.08 * rng.uniform_double(),
-                                        sample_material(Material::vegetation, rng), kStaticOwner));
-      out.push_back(Primitive::cylinder(x, y, trunk_top, trunk_top + 2.0 + 2.5 * rng.uniform_double(),
-                                        1.0 + 0.8 * rng.uniform_double(), sample_material(Material::vegetation, rng),
-                                        kStaticOwner));
+      const double trunk_radius = 0.12 + 0.08 * rng.uniform_double();
+      const MaterialSample bark = sample_material(Material::vegetation, rng);
+      const double crown_top = trunk_top + 2.0 + 2.5 * rng.uniform_double();
+      const double crown_radius = 1.0 + 0.8 * rng.uniform_double();
+      const MaterialSample leaves = sample_material(Material::vegetation, rng);
+      out.push_back(Primitive::cylinder(x, y, -1.0, trunk_top, trunk_radius, bark, kStaticOwner));
+      out.push_back(Primitive::cylinder(x, y, trunk_top, crown_top, crown_radius, leaves, kStaticOwner));
     }
   }
 }
@@ -317,8 +322,10 @@ void add_bushes(const SceneConfig& scene, const StreetLayout& layout, double x_m
     for (double x = x_min; x < x_max; x += 3.0 + 9.0 * rng.uniform_double()) {
       const double length = 1.0 + 3.0 * rng.uniform_double();
       if (side > 0 && in_plaza(scene, x - length, x + length)) continue;
-      out.push_back(Primitive::box(x, side * layout.bush_y, -1.0, 0.4 + 0.9 * rng.uniform_double(), length, 0.7,
-                                   1.0, 0.0, sample_material(Material::vegetation, rng), kStaticOwner));
+      const double height = 0.4 + 0.9 * rng.uniform_double();
+      const MaterialSample leaves = sample_material(Material::vegetation, rng);
+      out.push_back(Primitive::box(x, side * layout.bush_y, -1.0, height, length, 0.7, 1.0, 0.0, leaves,
+                                   kStaticOwner));
     }
   }
 }
