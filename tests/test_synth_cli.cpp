@@ -7,9 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "command.hpp"
 #include "otl/synth/options.hpp"
-
-int run_synth(int argc, char** argv);
 
 using namespace otl::synth;
 
@@ -22,12 +21,7 @@ std::string parse(std::vector<std::string> args, CommandOptions* out = nullptr) 
   return error;
 }
 
-int run(std::vector<std::string> args) {
-  args.insert(args.begin(), "synth");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return run_synth(static_cast<int>(argv.size()), argv.data());
-}
+int run(const std::vector<std::string>& args) { return otl::cli::run_synth(args); }
 
 }  // namespace
 

@@ -1,6 +1,6 @@
 # The otl command-line tool (host only).  Commands are registered in commands.cpp.
-add_executable(otl main.cpp commands.cpp cmd_info.cpp cmd_write_sample.cpp)
-target_link_libraries(otl PRIVATE otl::kitti)
+add_executable(otl main.cpp commands.cpp cmd_info.cpp cmd_write_sample.cpp cmd_synth.cpp)
+target_link_libraries(otl PRIVATE otl::kitti otl::synth)
 otl_apply_flags(otl)
 
 if(OTL_BUILD_TESTS)

@@ -5,11 +5,12 @@
 
 #include <cstdio>
 #include <string>
-#include <vector>
 
+#include "command.hpp"
 #include "otl/synth/options.hpp"
 #include "otl/synth/writers.hpp"
 
+namespace otl::cli {
 namespace {
 
 /// A one-line progress bar on stderr, redrawn in place.
@@ -24,19 +25,17 @@ void draw_progress(int done, int total) {
 
 }  // namespace
 
-/// Entry of the `synth` command; argv[0] is the command name.
-int run_synth(int argc, char** argv) {
-  std::vector<std::string> args;
-  for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
+/// Entry of the `synth` command (args: what follows `otl synth`).
+int run_synth(const Args& args) {
   otl::synth::CommandOptions options;
   const std::string error = otl::synth::parse_options(args, options);
   if (options.help) {
     std::fputs(otl::synth::usage(), stdout);
-    return 0;
+    return kExitOk;
   }
   if (!error.empty()) {
     std::fprintf(stderr, "otl synth: %s (see 'otl synth --help')\n", error.c_str());
-    return 2;
+    return kExitUsage;
   }
   const bool show_progress = !options.quiet && isatty(fileno(stderr)) == 1;
   otl::synth::ProgressFn progress;
@@ -45,7 +44,7 @@ int run_synth(int argc, char** argv) {
   std::string write_error;
   if (!otl::synth::write_drive(options.config, options.out_dir, progress, stats, write_error)) {
     std::fprintf(stderr, "otl synth: %s\n", write_error.c_str());
-    return 1;
+    return kExitFailure;
   }
   std::printf("wrote %d frames of sequence %s to %s: %llu points (%llu..%llu a sweep), %llu labels of %d tracks, "
               "%llu detections, crc32 %08x\n",
@@ -53,5 +52,7 @@ int run_synth(int argc, char** argv) {
               static_cast<unsigned long long>(stats.points), static_cast<unsigned long long>(stats.min_points),
               static_cast<unsigned long long>(stats.max_points), static_cast<unsigned long long>(stats.labels),
               stats.tracks_labelled, static_cast<unsigned long long>(stats.detections), stats.crc32);
-  return 0;
+  return kExitOk;
 }
+
+}  // namespace otl::cli

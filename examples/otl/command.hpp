@@ -33,5 +33,6 @@ bool positional_only(const char* command_name, const Args& args, Args& positiona
 
 int run_info(const Args& args);
 int run_write_sample(const Args& args);
+int run_synth(const Args& args);
 
 }  // namespace otl::cli

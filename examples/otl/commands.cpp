@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "otl/synth/options.hpp"
+
 namespace otl::cli {
 
 const std::vector<Command>& commands() {
@@ -24,6 +26,8 @@ const std::vector<Command>& commands() {
        "(a ground plane and one box-shaped car, fixed seed), calib/0000.txt, label_02/0000.txt\n"
        "and oxts/0000.txt, so `otl info DIR` has something to read without the KITTI data.\n",
        run_write_sample, true},
+      {"synth", "write a synthetic KITTI-format drive with ground truth and simulated detections",
+       otl::synth::usage(), run_synth, false},
   };
   return table;
 }
