@@ -119,7 +119,7 @@ TEST_CASE("difficulty lowers recall by the configured factors", "[synth][detecto
   CHECK(detected / n == Approx(p).margin(tolerance(p, n)));
 }
 
-TEST_CASE("perfect detector reports every object exactly; none reports nothing", "[synth][detector]") {
+TEST_CASE("perfect detector reports every object exactly, none reports nothing", "[synth][detector]") {
   DetectorConfig config;
   config.mode = DetectorConfig::Mode::perfect;
   Detector perfect(config);

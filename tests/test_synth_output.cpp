@@ -156,7 +156,7 @@ TEST_CASE("write_drive writes the KITTI tracking layout that the generator descr
   fs::remove_all(dir);
 }
 
-TEST_CASE("same seed writes byte-identical drives; the checksum is golden", "[synth][output][determinism]") {
+TEST_CASE("same seed writes byte-identical drives and the checksum is golden", "[synth][output][determinism]") {
   const SynthConfig config = small_config();
   const fs::path a = temp_dir("a"), b = temp_dir("b");
   DriveStats sa, sb;

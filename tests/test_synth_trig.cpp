@@ -35,7 +35,7 @@ TEST_CASE("det trig special values", "[synth][trig]") {
   CHECK(det_atan(INFINITY) == Approx(kPi / 2));
 }
 
-TEST_CASE("wrap_angle maps into (-pi, pi]", "[synth][trig]") {
+TEST_CASE("wrap_angle maps every angle into -pi exclusive to pi inclusive", "[synth][trig]") {
   CHECK(wrap_angle(kPi) == Approx(kPi));
   CHECK(wrap_angle(-kPi) == Approx(kPi));
   CHECK(wrap_angle(3 * kPi + 0.5) == Approx(-kPi + 0.5));
