@@ -150,7 +150,7 @@ TEST_CASE("write_drive writes the KITTI tracking layout that the generator descr
   const std::string scene = slurp(dir / "scene.json");
   CHECK(scene.find("\"seed\": 11,") != std::string::npos);
   CHECK(scene.find("\"sequence\": \"0007\"") != std::string::npos);
-  CHECK(scene.find("\"azimuth_step_deg\": 0.16") != std::string::npos);
+  CHECK(scene.find("\"azimuth_step_deg\": 0.17") != std::string::npos);
   CHECK(scene.find("\"car_recall\": 0.8706") != std::string::npos);
   CHECK(stats.frames == config.frames);
   fs::remove_all(dir);
@@ -175,7 +175,7 @@ TEST_CASE("same seed writes byte-identical drives and the checksum is golden", "
   // Golden value: every byte of the drive (velodyne, labels, calib, oxts, detections).
   // It must be the same natively and under qemu-aarch64: all generator arithmetic is
   // IEEE + - * / sqrt with -ffp-contract=off and otl's own trigonometry/exp/log.
-  constexpr std::uint32_t kGoldenCrc = 0xb3842b14;
+  constexpr std::uint32_t kGoldenCrc = 0x30fc0ad5;
   CHECK(sa.crc32 == kGoldenCrc);
   INFO("crc32 " << std::hex << sa.crc32 << " bytes " << std::dec << sa.bytes);
   CHECK(sa.bytes > 4u * 1500000u);

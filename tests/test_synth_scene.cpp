@@ -115,7 +115,7 @@ TEST_CASE("default sweeps hold 100k to 130k finite points with KITTI reflectance
     }
     CHECK(finite);
     CHECK(in_range);
-    CHECK(frame.sweep.rays == 64u * 2250u);
+    CHECK(frame.sweep.rays == 64u * 2118u);
   }
 }
 

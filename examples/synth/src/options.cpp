@@ -77,7 +77,7 @@ const char* usage() noexcept {
          "  --ego-speed MPS         ego speed, 0 for a parked sensor (default 6)\n"
          "  --range-noise M         LiDAR range noise sigma (default 0.02)\n"
          "  --dropout P             random return dropout (default 0.03)\n"
-         "  --azimuth-step DEG      horizontal resolution (default 0.16)\n"
+         "  --azimuth-step DEG      horizontal resolution (default 0.17)\n"
          "  --no-gait               pedestrians without leg motion\n"
          "  --no-plaza              no open square (no circling agents)\n"
          "  --quiet                 no progress bar\n"

@@ -14,7 +14,7 @@ struct SensorConfig {
   double elevation_top_deg = 2.0;      ///< first beam of the upper block
   double elevation_split_deg = -8.33;  ///< last beam of the upper block (HDL-64E: 32 beams each)
   double elevation_bottom_deg = -24.8;
-  double azimuth_step_deg = 0.16;  ///< 2250 columns a revolution
+  double azimuth_step_deg = 0.17;  ///< 2118 columns a revolution (HDL-64E at 10 Hz: about 0.17)
   double min_range_m = 0.9;
   double max_range_m = 120.0;
   double mount_height_m = 1.73;
