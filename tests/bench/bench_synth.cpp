@@ -4,6 +4,7 @@
 //   build/rel/bin/otl_bench_synth --repeat 30
 
 #include <cstdio>
+#include <ctime>
 
 #include "bench.hpp"
 
@@ -28,10 +29,15 @@ int main(int argc, char** argv) {
   });
   otl::bench::report("sweep, ground only (baseline)", baseline);
 
+  // The build machines are shared: process CPU time shows the cost without the waiting.
+  const std::clock_t cpu_start = std::clock();
   const otl::bench::Timing full = otl::bench::time_runs(options.repeat, [&] {
     if (generator.next_frame() < generator.frames()) generator.generate(frame);
   });
+  const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC /
+                        static_cast<double>(options.repeat + 1);
   otl::bench::report("frame: traffic + sweep + camera GT + detector", full, &baseline);
+  std::printf("frame CPU time (std::clock): %.2f ms a frame\n", cpu_ms);
   std::printf("last frame: %zu points, %zu agents active, %zu labels, %zu detections\n", frame.sweep.points.size(),
               frame.agents.size(), frame.objects.size(), frame.detections.size());
   return 0;

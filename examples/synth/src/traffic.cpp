@@ -222,28 +222,23 @@ void Traffic::place_parked(Agent& agent, Pcg32& rng) {
   agent.x = uniform(rng, -30.0, ego_x_at(config_.frames) + 60.0);
 }
 
+void Traffic::plan_walker_or_rider(AgentClass cls, Pcg32& rng) {
+  Agent a = make_agent(cls, rng);
+  plan_lifetime(a, rng);
+  if (config_.scene.plaza && chance(rng, config_.scene.constant_turn_fraction)) {
+    place_on_plaza(a, rng);
+  } else if (cls == AgentClass::pedestrian) {
+    place_pedestrian(a, rng);
+  } else {
+    place_lane_agent(a, rng);
+  }
+  agents_.push_back(a);
+}
+
 void Traffic::plan_agents(Pcg32& rng) {
   const SceneConfig& scene = config_.scene;
-  for (int i = 0; i < scene.pedestrians; ++i) {
-    Agent a = make_agent(AgentClass::pedestrian, rng);
-    plan_lifetime(a, rng);
-    if (scene.plaza && chance(rng, scene.constant_turn_fraction)) {
-      place_on_plaza(a, rng);
-    } else {
-      place_pedestrian(a, rng);
-    }
-    agents_.push_back(a);
-  }
-  for (int i = 0; i < scene.cyclists; ++i) {
-    Agent a = make_agent(AgentClass::cyclist, rng);
-    plan_lifetime(a, rng);
-    if (scene.plaza && chance(rng, scene.constant_turn_fraction)) {
-      place_on_plaza(a, rng);
-    } else {
-      place_lane_agent(a, rng);
-    }
-    agents_.push_back(a);
-  }
+  for (int i = 0; i < scene.pedestrians; ++i) plan_walker_or_rider(AgentClass::pedestrian, rng);
+  for (int i = 0; i < scene.cyclists; ++i) plan_walker_or_rider(AgentClass::cyclist, rng);
   for (int i = 0; i < scene.cars; ++i) {
     Agent a = make_agent(chance(rng, scene.van_fraction) ? AgentClass::van : AgentClass::car, rng);
     plan_lifetime(a, rng);

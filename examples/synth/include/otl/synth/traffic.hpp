@@ -73,6 +73,8 @@ class Traffic {
 
  private:
   void plan_agents(Pcg32& rng);
+  /// A pedestrian or cyclist: on the plaza (constant turn) or on the street.
+  void plan_walker_or_rider(AgentClass cls, Pcg32& rng);
   Agent make_agent(AgentClass cls, Pcg32& rng);
   void place_lane_agent(Agent& agent, Pcg32& rng);
   void place_pedestrian(Agent& agent, Pcg32& rng);
