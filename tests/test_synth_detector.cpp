@@ -170,3 +170,26 @@ TEST_CASE("on generated drives the detection count follows the per-object probab
   CHECK(std::fabs(detected - expected) < 4.0 * std::sqrt(variance));
   CHECK(boxes_inside == detected);
 }
+
+TEST_CASE("false-positive rates above the Poisson sampler's lambda cap are not truncated", "[synth][detector]") {
+  DetectorConfig config;
+  config.pedestrian_precision = 0.05;  // lambda = 100 x 0.719 x 19 = 1366 a frame, over the cap of 64
+  Detector detector(config);
+  std::vector<GtObject> objects;
+  for (int i = 0; i < 100; ++i) objects.push_back(object(AgentClass::pedestrian, i + 1, 5.0 * i, 80.0));
+  double expected_true = 0.0;
+  for (const GtObject& o : objects) {
+    expected_true += detector.detection_probability(o) * detector.class_probability(o.cls, DetectedClass::pedestrian);
+  }
+  const double lambda = expected_true * (1.0 - 0.05) / 0.05;
+  REQUIRE(lambda > 10.0 * otl::Pcg32::kMaxPoissonLambda);
+  double false_positives = 0.0;
+  const int frames = 200;
+  for (int f = 0; f < frames; ++f) {
+    otl::Pcg32 rng(9, static_cast<std::uint64_t>(f));
+    std::vector<Detection> dets;
+    detector.detect(objects, rng, dets);
+    for (const Detection& d : dets) false_positives += (d.source_track < 0 && d.cls == DetectedClass::pedestrian) ? 1 : 0;
+  }
+  CHECK(false_positives / frames == Approx(lambda).margin(4.0 * std::sqrt(lambda / frames)));
+}

@@ -154,8 +154,13 @@ void Detector::detect(const std::vector<GtObject>& objects, Pcg32& rng, std::vec
   if (perfect) return;
   for (DetectedClass c : kClasses) {
     const double pr = precision(c);
-    const double lambda = expected_true[static_cast<int>(c)] * (1.0 - pr) / pr;
-    const std::uint32_t count = lambda > 0.0 ? rng.poisson(std::min(lambda, Pcg32::kMaxPoissonLambda)) : 0U;
+    // Pcg32::poisson takes lambda <= 64: a sum of Poisson draws is Poisson of the sum.
+    double lambda = expected_true[static_cast<int>(c)] * (1.0 - pr) / pr;
+    std::uint32_t count = 0;
+    for (; lambda > Pcg32::kMaxPoissonLambda; lambda -= Pcg32::kMaxPoissonLambda) {
+      count += rng.poisson(Pcg32::kMaxPoissonLambda);
+    }
+    if (lambda > 0.0) count += rng.poisson(lambda);
     for (std::uint32_t i = 0; i < count; ++i) out.push_back(false_positive(c, rng));
   }
 }
