@@ -13,18 +13,19 @@ if(TARGET otl_synth)
   otl_add_test(otl_synth_tests SOURCES ${_synth_sources} LIBS ${_synth_libs})
   target_include_directories(otl_synth_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/otl)
 
-  # `otl synth` then `otl info` on its output (the tool summarises what synth wrote).
+  # `otl synth` then `otl info` on its output (the tool summarises what synth wrote).  The
+  # command is the target name, so a cross build runs it through the emulator (qemu).
   if(TARGET otl)
     set(_synth_dir "${CMAKE_CURRENT_BINARY_DIR}/otl-synth-drive")
     add_test(NAME otl_cli_synth
-             COMMAND $<TARGET_FILE:otl> synth --out ${_synth_dir} --frames 3 --seed 5 --quiet)
-    add_test(NAME otl_cli_synth_info COMMAND $<TARGET_FILE:otl> info ${_synth_dir})
-    add_test(NAME otl_cli_synth_bad_option COMMAND $<TARGET_FILE:otl> synth --out ${_synth_dir} --frames zero)
+             COMMAND otl synth --out ${_synth_dir} --frames 3 --seed 5 --quiet)
+    add_test(NAME otl_cli_synth_info COMMAND otl info ${_synth_dir})
+    add_test(NAME otl_cli_synth_bad_option COMMAND otl synth --out ${_synth_dir} --frames zero)
     set_tests_properties(otl_cli_synth PROPERTIES FIXTURES_SETUP otl_synth_drive
                          PASS_REGULAR_EXPRESSION "wrote 3 frames of sequence 0000")
     set_tests_properties(otl_cli_synth_info PROPERTIES FIXTURES_REQUIRED otl_synth_drive
                          PASS_REGULAR_EXPRESSION "boxes without points")
-    set_tests_properties(otl_cli_synth_bad_option PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(otl_cli_synth_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--frames 'zero' must be an integer")
   endif()
 
   # The bench programs are globbed in tests/bench (read after this file): link otl::synth
