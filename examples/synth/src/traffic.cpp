@@ -106,28 +106,15 @@ Agent Traffic::make_agent(AgentClass cls, Pcg32& rng) {
   Agent a;
   a.track_id = next_track_id_++;
   a.cls = cls;
-  switch (cls) {
-    case AgentClass::car:
-      a.length = uniform(rng, 3.5, 4.8);
-      a.width = uniform(rng, 1.6, 1.9);
-      a.height = uniform(rng, 1.4, 1.65);
-      break;
-    case AgentClass::van:
-      a.length = uniform(rng, 4.6, 5.5);
-      a.width = uniform(rng, 1.85, 2.05);
-      a.height = uniform(rng, 1.9, 2.3);
-      break;
-    case AgentClass::pedestrian:
-      a.length = uniform(rng, 0.6, 0.9);
-      a.width = uniform(rng, 0.5, 0.7);
-      a.height = uniform(rng, 1.5, 1.95);
-      break;
-    case AgentClass::cyclist:
-      a.length = uniform(rng, 1.65, 1.9);
-      a.width = uniform(rng, 0.5, 0.7);
-      a.height = uniform(rng, 1.6, 1.85);
-      break;
-  }
+  // Size ranges (m) by class, in AgentClass order: length, width, height.
+  static constexpr double kSizes[4][3][2] = {{{3.5, 4.8}, {1.6, 1.9}, {1.4, 1.65}},     // car
+                                             {{4.6, 5.5}, {1.85, 2.05}, {1.9, 2.3}},    // van
+                                             {{0.6, 0.9}, {0.5, 0.7}, {1.5, 1.95}},     // pedestrian
+                                             {{1.65, 1.9}, {0.5, 0.7}, {1.6, 1.85}}};   // cyclist
+  const auto& size = kSizes[static_cast<int>(cls)];
+  a.length = uniform(rng, size[0][0], size[0][1]);
+  a.width = uniform(rng, size[1][0], size[1][1]);
+  a.height = uniform(rng, size[2][0], size[2][1]);
   const bool vehicle = cls == AgentClass::car || cls == AgentClass::van;
   a.skin_or_paint = sample_material(vehicle ? Material::car_paint : Material::skin, rng);
   a.clothing_or_glass = sample_material(vehicle ? Material::glass : Material::clothing, rng);
