@@ -12,6 +12,8 @@
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
+#include "otl/orf/self_test.hpp"
+#include "otl/track/tracker.hpp"
 
 namespace {
 
@@ -38,8 +40,26 @@ const CheckName kCoreChecks[] = {
     {otl::kSelfTestDetMath, "deterministic exp/log"},
 };
 
+const CheckName kOrfChecks[] = {
+    {otl::orf::kSelfTestInit, "forest fits its static storage"},
+    {otl::orf::kSelfTestModelWrite, "compact model written"},
+    {otl::orf::kSelfTestModelRead, "compact model read back"},
+    {otl::orf::kSelfTestPrediction, "toy data predicted from the compact model"},
+    {otl::orf::kSelfTestCorruptionMissed, "flipped model bit rejected"},
+};
+
+const CheckName kTrackChecks[] = {
+    {otl::track::kTrackSelfTestWeights, "unscented weights"},
+    {otl::track::kTrackSelfTestUkfStatus, "UKF step status"},
+    {otl::track::kTrackSelfTestUkfValues, "UKF step vs hand-computed"},
+    {otl::track::kTrackSelfTestKalman, "Kalman update vs hand-computed"},
+    {otl::track::kTrackSelfTestTracker, "five-frame tracker run"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
+    {"orf", &otl::orf::self_test, kOrfChecks},
+    {"track", &otl::track::self_test, kTrackChecks},
 };
 
 int g_assert_failures = 0;
