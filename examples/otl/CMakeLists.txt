@@ -1,6 +1,7 @@
 # The otl command-line tool (host only).  Commands are registered in commands.cpp.
-add_executable(otl main.cpp commands.cpp cmd_info.cpp cmd_write_sample.cpp cmd_orf.cpp cmd_track.cpp cmd_cluster.cpp)
-target_link_libraries(otl PRIVATE otl::kitti otl::orf otl::track otl::cluster)
+add_executable(otl main.cpp commands.cpp cmd_info.cpp cmd_write_sample.cpp cmd_orf.cpp cmd_track.cpp cmd_cluster.cpp
+  cmd_synth.cpp)
+target_link_libraries(otl PRIVATE otl::kitti otl::orf otl::track otl::cluster otl::synth)
 otl_apply_flags(otl)
 
 if(OTL_BUILD_TESTS)
@@ -10,18 +11,18 @@ if(OTL_BUILD_TESTS)
     set(_otl_data_dir "${OTL_DEFAULT_DATA_DIR}")
   endif()
 
-  add_test(NAME otl_cli_help COMMAND $<TARGET_FILE:otl> --help)
-  add_test(NAME otl_cli_info_help COMMAND $<TARGET_FILE:otl> info --help)
-  add_test(NAME otl_cli_unknown_command COMMAND $<TARGET_FILE:otl> bogus)
-  add_test(NAME otl_cli_unknown_flag COMMAND $<TARGET_FILE:otl> info --bogus .)
-  add_test(NAME otl_cli_info_missing_dir COMMAND $<TARGET_FILE:otl> info /nonexistent)
+  add_test(NAME otl_cli_help COMMAND otl --help)
+  add_test(NAME otl_cli_info_help COMMAND otl info --help)
+  add_test(NAME otl_cli_unknown_command COMMAND otl bogus)
+  add_test(NAME otl_cli_unknown_flag COMMAND otl info --bogus .)
+  add_test(NAME otl_cli_info_missing_dir COMMAND otl info /nonexistent)
   set_tests_properties(otl_cli_unknown_command otl_cli_unknown_flag otl_cli_info_missing_dir
                        PROPERTIES WILL_FAIL TRUE)
 
   # write-sample then info on it: the demo fallback when the KITTI data is absent.
   set(_otl_sample_dir "${CMAKE_CURRENT_BINARY_DIR}/otl-sample")
-  add_test(NAME otl_cli_write_sample COMMAND $<TARGET_FILE:otl> write-sample ${_otl_sample_dir})
-  add_test(NAME otl_cli_info_sample COMMAND $<TARGET_FILE:otl> info ${_otl_sample_dir})
+  add_test(NAME otl_cli_write_sample COMMAND otl write-sample ${_otl_sample_dir})
+  add_test(NAME otl_cli_info_sample COMMAND otl info ${_otl_sample_dir})
   set_tests_properties(otl_cli_write_sample PROPERTIES FIXTURES_SETUP otl_sample)
   set_tests_properties(otl_cli_info_sample PROPERTIES FIXTURES_REQUIRED otl_sample
                        PASS_REGULAR_EXPRESSION "boxes without points: +0")

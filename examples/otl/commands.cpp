@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "otl/synth/options.hpp"
+
 namespace otl::cli {
 
 // `otl cluster` usage: other tools rely on this contract (docs/design/cluster.md).
@@ -98,6 +100,8 @@ const std::vector<Command>& commands() {
        run_track, false},
       {"cluster", "cluster one velodyne frame (otl::cluster) and report counts and timings", kClusterUsage, run_cluster,
        false},
+      {"synth", "write a synthetic KITTI-format drive with ground truth and simulated detections",
+       otl::synth::usage(), run_synth, false},
   };
   return table;
 }
