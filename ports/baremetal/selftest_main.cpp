@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "otl/cluster/self_test.hpp"
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
@@ -57,6 +58,13 @@ const CheckName kTrackChecks[] = {
     {otl::track::kTrackSelfTestTracker, "five-frame tracker run"},
 };
 
+const CheckName kClusterChecks[] = {
+    {otl::cluster::kClusterSelfTestInit, "grid clusterer init from a static arena"},
+    {otl::cluster::kClusterSelfTestPartition, "grid clusters of the built-in scene"},
+    {otl::cluster::kClusterSelfTestGeometry, "minimum-area box of a known rectangle"},
+    {otl::cluster::kClusterSelfTestPreprocess, "range crop and z clip"},
+};
+
 const CheckName kFeaturesChecks[] = {
     {otl::features::kSelfTestEigenSolver, "3x3 eigen-decomposition"},
     {otl::features::kSelfTestPaperBox, "box descriptor, paper convention"},
@@ -68,6 +76,7 @@ const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
     {"orf", &otl::orf::self_test, kOrfChecks},
     {"track", &otl::track::self_test, kTrackChecks},
+    {"cluster", &otl::cluster::self_test, kClusterChecks},
     {"features", &otl::features::self_test, kFeaturesChecks},
 };
 
