@@ -23,6 +23,10 @@ set(OTL_FEATURES_TEST_SOURCES
   test_features_shapes.cpp test_features_edges.cpp test_features_golden.cpp
   test_features_real.cpp)
 set(OTL_FEATURES_TEST_LIBS otl::features)
+if(TARGET otl::cluster)  # the real chain: otl's preprocessing and segmentor, then features
+  list(APPEND OTL_FEATURES_TEST_SOURCES test_features_segmentor.cpp)
+  list(APPEND OTL_FEATURES_TEST_LIBS otl::cluster)
+endif()
 if(TARGET otl::alloc_counter)
   list(APPEND OTL_FEATURES_TEST_SOURCES test_features_alloc.cpp)
   list(APPEND OTL_FEATURES_TEST_LIBS otl::alloc_counter)
