@@ -17,7 +17,14 @@ function(otl_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE OTL_DEFAULT_DATA_DIR="${OTL_DEFAULT_DATA_DIR}")
   otl_apply_flags(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " DISCOVERY_TIMEOUT 120)
+  # [slow] marks host-logic tests that take minutes under qemu and check nothing
+  # platform-dependent that a faster test does not (e.g. long generated drives): cross
+  # builds leave them out.
+  set(spec)
+  if(CMAKE_CROSSCOMPILING)
+    set(spec TEST_SPEC "~[slow]~[.]")  # an exclusion-only spec would also select hidden tests
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " DISCOVERY_TIMEOUT 120 ${spec})
 endfunction()
 
 otl_add_test(otl_core_tests

@@ -142,7 +142,7 @@ TEST_CASE("perfect detector reports every object exactly, none reports nothing",
   CHECK(dets.empty());
 }
 
-TEST_CASE("on generated drives the detection count follows the per-object probabilities", "[synth][detector]") {
+TEST_CASE("on generated drives the detection count follows the per-object probabilities", "[synth][detector][slow]") {
   SynthConfig config;
   config.frames = 80;
   config.sensor.azimuth_step_deg = 1.0;

@@ -54,7 +54,7 @@ TEST_CASE("same seed gives identical frames, another seed does not", "[synth][sc
   CHECK(differing == 6);
 }
 
-TEST_CASE("every ground-truth box holds its agent's points and no others", "[synth][scene][gt]") {
+TEST_CASE("every ground-truth box holds its agent's points and no others", "[synth][scene][gt][slow]") {
   SynthConfig config = coarse_config(40);
   config.sensor.azimuth_step_deg = 0.2;
   config.scene.cars = 20;
@@ -119,7 +119,7 @@ TEST_CASE("default sweeps hold 100k to 130k finite points with KITTI reflectance
   }
 }
 
-TEST_CASE("agents enter after the start and leave before the end", "[synth][scene]") {
+TEST_CASE("agents enter after the start and leave before the end", "[synth][scene][slow]") {
   SynthConfig config = coarse_config(150);
   config.scene.late_entry_fraction = 0.5;
   config.scene.early_exit_fraction = 0.5;
@@ -166,7 +166,7 @@ TEST_CASE("agents enter after the start and leave before the end", "[synth][scen
   }
 }
 
-TEST_CASE("agents never interpenetrate and every motion model occurs", "[synth][scene]") {
+TEST_CASE("agents never interpenetrate and every motion model occurs", "[synth][scene][slow]") {
   SynthConfig config = coarse_config(100);
   config.sensor.azimuth_step_deg = 2.0;
   config.scene.cars = 25;

@@ -348,9 +348,12 @@ int run_orf_synth_impl(const Args& args) {
     return exit_code;
   }
   if (features < 2 || features > orf::kMaxFeatures) return usage_error("orf-synth", "--features in 2..255");
+  constexpr std::uint64_t kMaxSamples = 10000000;  // also keeps the count a size_t on 32-bit hosts
+  if (train_n > kMaxSamples || test_n > kMaxSamples) return usage_error("orf-synth", "at most 10000000 samples");
   const auto f = static_cast<std::uint32_t>(features);
-  if (!write_text_atomic(o.positional[0], to_libsvm(synthesize(train_n, f, seed))) ||
-      !write_text_atomic(o.positional[1], to_libsvm(synthesize(test_n, f, seed + 1000003U)))) {
+  if (!write_text_atomic(o.positional[0], to_libsvm(synthesize(static_cast<std::size_t>(train_n), f, seed))) ||
+      !write_text_atomic(o.positional[1],
+                         to_libsvm(synthesize(static_cast<std::size_t>(test_n), f, seed + 1000003U)))) {
     return kExitFailure;
   }
   std::printf("wrote %llu training and %llu test samples, %u features\n", static_cast<unsigned long long>(train_n),
