@@ -6,6 +6,8 @@ include(Catch)
 set(OTL_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/kitti" CACHE PATH
     "Default directory of the real KITTI sample used by tests")
 
+option(OTL_TEST_PCH "Precompile catch.hpp for the test binaries" ON)
+
 add_library(otl_catch_main OBJECT catch_main.cpp)
 target_link_libraries(otl_catch_main PUBLIC Catch2::Catch2 otl::port_posix)
 
@@ -17,6 +19,11 @@ function(otl_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE OTL_DEFAULT_DATA_DIR="${OTL_DEFAULT_DATA_DIR}")
   otl_apply_flags(${name})
+  # catch.hpp is ~17k lines: precompiled once per binary it saves ~5 s a test file.
+  # (catch_main.cpp is a separate object library: it defines CATCH_CONFIG_RUNNER first.)
+  if(OTL_TEST_PCH)
+    target_precompile_headers(${name} PRIVATE <catch2/catch.hpp>)
+  endif()
   # [slow] marks host-logic tests that take minutes under qemu and check nothing
   # platform-dependent that a faster test does not (e.g. long generated drives): cross
   # builds leave them out.
@@ -53,3 +60,13 @@ if(NOT OTL_SANITIZE)
 endif()
 
 add_subdirectory(bench)
+
+# lib/ stays freestanding-clean: no Eigen/nanoflann includes outside their one place, no
+# I/O headers, no throw, no heap (source scan; the bare-metal nm check proves the binary).
+add_test(NAME otl_lib_hygiene
+  COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${PROJECT_SOURCE_DIR}/lib -P ${CMAKE_CURRENT_SOURCE_DIR}/lib_hygiene.cmake)
+add_test(NAME otl_lib_hygiene_detects_violations
+  COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/hygiene_violations
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/lib_hygiene.cmake)
+set_tests_properties(otl_lib_hygiene_detects_violations PROPERTIES
+  PASS_REGULAR_EXPRESSION "iostream.*operator new.*exceptions or heap.*through otl/core/eigen.hpp")
