@@ -22,7 +22,9 @@ struct TreeFixture {
     nodes.resize(c.max_nodes_per_tree);
     leaves.resize(slots);
     labels.resize(slots * c.num_classes);
-    tests.resize(slots * c.num_random_tests);
+    features.resize(slots * c.num_random_tests * c.num_projection_features);
+    weights.resize(features.size());
+    thresholds.resize(slots * c.num_random_tests);
     counts.resize(slots * c.num_random_tests * 2U * c.num_classes);
     lo.assign(c.num_features, 0.0F);
     hi.assign(c.num_features, 1.0F);
@@ -30,7 +32,9 @@ struct TreeFixture {
     tree.nodes = nodes.data();
     tree.leaves = leaves.data();
     tree.label_counts = labels.data();
-    tree.tests = tests.data();
+    tree.test_features = features.data();
+    tree.test_weights = weights.data();
+    tree.test_thresholds = thresholds.data();
     tree.test_counts = counts.data();
     context = d::TreeContext{&config, lo.data(), hi.data()};
     d::plant_root(tree, context);
@@ -43,7 +47,9 @@ struct TreeFixture {
   std::vector<d::Node> nodes;
   std::vector<d::LeafHead> leaves;
   std::vector<std::uint32_t> labels;
-  std::vector<d::RandomTest> tests;
+  std::vector<std::uint16_t> features;
+  std::vector<float> weights;
+  std::vector<float> thresholds;
   std::vector<std::uint32_t> counts;
   std::vector<float> lo;
   std::vector<float> hi;
@@ -219,4 +225,29 @@ TEST_CASE("Poisson(1) bagging: draw histogram and out-of-bag share match e^-1 / 
   for (std::size_t t = 0; t < c.num_trees; ++t) oob += f.forest.tree_info(t).oob_samples;
   const double share = static_cast<double>(oob) / (50.0 * 400.0);
   CHECK(share == Approx(std::exp(-1.0)).margin(0.02));
+}
+
+TEST_CASE("leaf tests keep float weights and thresholds: the grid codes are recovered exactly") {
+  for (std::int32_t q = -d::kWeightMax; q <= d::kWeightMax; ++q) {
+    REQUIRE(d::weight_grid(d::weight_value(static_cast<std::int8_t>(q))) == q);
+  }
+  for (std::int32_t q = -32768; q <= 32767; ++q) {
+    REQUIRE(d::threshold_grid(d::threshold_value(static_cast<std::int16_t>(q))) == q);
+  }
+  // Stored and read back through the leaf's structure-of-arrays storage.
+  ForestConfig c = orf_test::small_config(3, 7);
+  c.num_projection_features = 3;
+  TreeFixture fixture(c);
+  otl::Pcg32 rng(11);
+  for (std::uint32_t i = 0; i < c.num_random_tests; ++i) {
+    d::RandomTest test{};
+    d::draw_test(rng, fixture.context, test);
+    d::store_leaf_test(fixture.tree, c, 0, i, test);
+    const d::RandomTest back = d::leaf_test(fixture.tree, c, 0, i);
+    for (std::uint32_t j = 0; j < 3; ++j) {
+      REQUIRE(back.feature[j] == test.feature[j]);
+      REQUIRE(back.weight[j] == test.weight[j]);
+    }
+    REQUIRE(back.threshold == test.threshold);
+  }
 }

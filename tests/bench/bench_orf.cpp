@@ -4,6 +4,8 @@
 // T x N projections for update, T x depth projections for predict, and a CRC + copy of the
 // model bytes for loading.
 #include <cstdint>
+#include <cstdio>
+#include <ctime>
 #include <cstring>
 #include <vector>
 
@@ -74,11 +76,17 @@ void run(const otl::bench::Options& options, const Setup& setup) {
   const auto baseline_update = per_sample(otl::bench::time_runs(options.repeat, [&] {
     for (std::size_t i = 0; i < kBatch; ++i) g_sink = projections_baseline(x, features, weights);
   }));
+  std::size_t update_samples = 0;
+  const std::clock_t cpu_start = std::clock();
   const auto update = per_sample(otl::bench::time_runs(options.repeat, [&] {
     for (std::size_t i = 0; i < kBatch; ++i, next = (next + 1) % more.size()) {
       (void)f.forest.update(more.row(next), more.labels[next]);
     }
+    update_samples += kBatch;
   }));
+  // Process CPU time of the same loop (the machine is shared: wall time includes waiting).
+  const double update_cpu_us = 1e6 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC /
+                               static_cast<double>(update_samples == 0 ? 1 : update_samples);
   // Predict baseline: T trees x ~12 levels of one projection each.
   const std::vector<std::uint16_t> predict_features(features.begin(), features.begin() + 2 * 100 * 12);
   const std::vector<float> predict_weights(weights.begin(), weights.begin() + 2 * 100 * 12);
@@ -109,6 +117,7 @@ void run(const otl::bench::Options& options, const Setup& setup) {
   }));
   otl::bench::report("T x N projections, per sample (baseline)", baseline_update);
   otl::bench::report("Forest::update, per sample", update, &baseline_update);
+  std::printf("Forest::update, process CPU time per sample (mean of all runs): %.2f us\n", update_cpu_us);
   otl::bench::report("T x 12 projections, per sample (baseline)", baseline_predict);
   otl::bench::report("Forest::predict, per sample", predict, &baseline_predict);
   otl::bench::report("CompactModel::predict, per sample", compact_predict, &baseline_predict);

@@ -138,7 +138,7 @@ struct CheckpointCodec {
       w.write_u32(tree.leaves[s].parent_counter);
       for (std::uint32_t i = 0; i < k; ++i) w.write_u32(tree.label_counts[static_cast<std::size_t>(s) * k + i]);
       for (std::uint32_t i = 0; i < tests; ++i) {
-        write_test(w, tree.tests[static_cast<std::size_t>(s) * tests + i], c.num_projection_features);
+        write_test(w, leaf_test(tree, c, s, i), c.num_projection_features);
         const std::uint32_t* counts = tree.test_counts + (static_cast<std::size_t>(s) * tests + i) * 2U * k;
         for (std::uint32_t j = 0; j < 2U * k; ++j) w.write_u32(counts[j]);
       }
@@ -227,6 +227,7 @@ struct CheckpointCodec {
       } else if (ok) {
         ok = check_split(n, i, nodes_at, record, node_count, visit, c);
       }
+      set_node_test(n, n.is_leaf != 0U ? RandomTest{} : n.test);  // a leaf's test is zero (find_leaves evaluates it)
       if (apply) tree.nodes[i] = n;
     }
     for (std::uint32_t i = 1; ok && i < node_count; ++i) ok = (visit[i] & kNodeReferenced) != 0U;
@@ -261,7 +262,7 @@ struct CheckpointCodec {
         if (apply) counts[j] = v;
       }
       ok = ok && visits == head.counter;  // every visit since creation went to one side
-      if (apply) tree.tests[static_cast<std::size_t>(s) * tests + i] = test;
+      if (apply) store_leaf_test(tree, c, s, i, test);
     }
     if (apply) tree.leaves[s] = head;
     return ok;

@@ -191,6 +191,53 @@ Status open_compact_model(ConstByteSpan bytes, bool verify_checksum, CompactMode
 
 }  // namespace detail
 
+namespace {
+
+constexpr std::size_t kTreeBatch = 8;
+
+/// The trees of one lockstep batch: first record and first leaf payload of each.
+struct TreeBatch {
+  const std::uint8_t* nodes[kTreeBatch];
+  const std::uint8_t* leaves[kTreeBatch];
+};
+
+/// Walks the batch's trees in lockstep to their leaves and returns each leaf's link.
+/// Branch-free steps: a tree at its leaf stays there (a leaf record's other fields are
+/// zero, validated by open(), so evaluating it reads feature 0 and changes nothing).  kP is
+/// the projection when known at compile time (the paper's 2), 0 for `projection`.
+template <std::uint32_t kP>
+void walk_batch(const TreeBatch& batch, std::uint32_t projection, const float* scaled,
+                std::uint32_t* links) noexcept {
+  const std::uint32_t p_count = kP != 0 ? kP : projection;
+  const std::size_t record_bytes = 4U + 2U * static_cast<std::size_t>(p_count);
+  std::uint32_t node[kTreeBatch] = {};
+  for (std::size_t step = 0; step <= kMaxDepth; ++step) {
+    std::uint32_t splits = 0;
+    for (std::size_t g = 0; g < kTreeBatch; ++g) {
+      const std::uint8_t* record = batch.nodes[g] + record_bytes * node[g];
+      const std::uint32_t link = detail::load_u16(record);
+      float sum = 0.0F;
+      if (kP == 2) {
+        sum = detail::weight_value(static_cast<std::int8_t>(record[6])) * scaled[record[4]] +
+              detail::weight_value(static_cast<std::int8_t>(record[7])) * scaled[record[5]];
+      } else {
+        for (std::uint32_t j = 0; j < p_count; ++j) {
+          sum += detail::weight_value(static_cast<std::int8_t>(record[4U + p_count + j])) * scaled[record[4U + j]];
+        }
+      }
+      const auto threshold = static_cast<std::int16_t>(detail::load_u16(record + 2));
+      const std::uint32_t next = sum > detail::threshold_value(threshold) ? link : node[g] + 1U;
+      const std::uint32_t split = (link & kLeafFlag) == 0U ? 1U : 0U;
+      node[g] = split != 0U ? next : node[g];
+      links[g] = link;
+      splits += split;
+    }
+    if (splits == 0) return;
+  }
+}
+
+}  // namespace
+
 Status CompactModel::predict(Span<const float> features, Span<float> distribution, std::uint32_t& label) const noexcept {
   if (!open_) return Status::not_initialized;
   if (features.size() != num_features_ || distribution.size() < num_classes_) return Status::invalid_argument;
@@ -207,24 +254,27 @@ Status CompactModel::predict(Span<const float> features, Span<float> distributio
   std::uint32_t votes[kMaxClasses] = {};
   const std::uint8_t* tree_nodes = p + l.nodes_at;
   const std::uint8_t* tree_leaves = p + l.leaves_at;
-  for (std::uint32_t t = 0; t < num_trees_; ++t) {
-    std::uint32_t node = 0;
-    std::uint32_t link = detail::load_u16(tree_nodes);
-    for (std::size_t steps = 0; (link & kLeafFlag) == 0U && steps <= kMaxDepth; ++steps) {
-      const std::uint8_t* record = tree_nodes + l.record_bytes * node;
-      float g = 0.0F;
-      for (std::uint32_t j = 0; j < projection_; ++j) {
-        g += detail::weight_value(static_cast<std::int8_t>(record[4U + projection_ + j])) * scaled[record[4U + j]];
-      }
-      const auto threshold = static_cast<std::int16_t>(detail::load_u16(record + 2));
-      node = g > detail::threshold_value(threshold) ? link : node + 1U;
-      link = detail::load_u16(tree_nodes + l.record_bytes * node);
+  for (std::uint32_t t = 0; t < num_trees_; t += kTreeBatch) {
+    const std::size_t count = num_trees_ - t < kTreeBatch ? num_trees_ - t : kTreeBatch;
+    TreeBatch batch{};
+    for (std::size_t g = 0; g < kTreeBatch; ++g) {  // slots past the last tree repeat the batch's first
+      batch.nodes[g] = g < count ? tree_nodes : batch.nodes[0];
+      batch.leaves[g] = g < count ? tree_leaves : batch.leaves[0];
+      if (g >= count) continue;
+      const std::uint8_t* tree_entry = p + l.trees_at + 4U * (t + g);
+      tree_nodes += l.record_bytes * detail::load_u16(tree_entry);
+      tree_leaves += l.leaf_bytes * detail::load_u16(tree_entry + 2);
     }
-    const std::uint8_t* leaf = tree_leaves + l.leaf_bytes * (link & ~kLeafFlag);
-    for (std::uint32_t k = 0; k < num_classes_; ++k) votes[k] += detail::load_u16(leaf + 2U * k);
-    const std::uint8_t* tree_entry = p + l.trees_at + 4U * t;
-    tree_nodes += l.record_bytes * detail::load_u16(tree_entry);
-    tree_leaves += l.leaf_bytes * detail::load_u16(tree_entry + 2);
+    std::uint32_t links[kTreeBatch];
+    if (projection_ == 2) {
+      walk_batch<2>(batch, projection_, scaled, links);
+    } else {
+      walk_batch<0>(batch, projection_, scaled, links);
+    }
+    for (std::size_t g = 0; g < count; ++g) {
+      const std::uint8_t* leaf = batch.leaves[g] + l.leaf_bytes * (links[g] & ~kLeafFlag);
+      for (std::uint32_t k = 0; k < num_classes_; ++k) votes[k] += detail::load_u16(leaf + 2U * k);
+    }
   }
   const float scale = 1.0F / (static_cast<float>(num_trees_) * static_cast<float>(kQuantOne));
   for (std::uint32_t k = 0; k < num_classes_; ++k) distribution[k] = static_cast<float>(votes[k]) * scale;

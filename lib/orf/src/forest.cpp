@@ -37,12 +37,14 @@ struct TreeSizes {
   std::size_t leaves;
   std::size_t label_counts;
   std::size_t tests;
+  std::size_t projected;  ///< tests x P: features and weights
   std::size_t test_counts;
 };
 
 TreeSizes tree_sizes(const ForestConfig& c) noexcept {
   const std::size_t leaves = detail::leaf_capacity(c);
   return TreeSizes{c.max_nodes_per_tree, leaves, leaves * c.num_classes, leaves * c.num_random_tests,
+                   leaves * c.num_random_tests * c.num_projection_features,
                    leaves * c.num_random_tests * 2U * c.num_classes};
 }
 
@@ -62,7 +64,8 @@ std::size_t Forest::required_bytes(const ForestConfig& c) noexcept {
   const TreeSizes s = tree_sizes(c);
   const std::size_t per_tree = Arena::bytes_for<detail::Node>(s.nodes) + Arena::bytes_for<detail::LeafHead>(s.leaves) +
                                Arena::bytes_for<std::uint32_t>(s.label_counts) +
-                               Arena::bytes_for<detail::RandomTest>(s.tests) +
+                               Arena::bytes_for<std::uint16_t>(s.projected) +
+                               Arena::bytes_for<float>(s.projected) + Arena::bytes_for<float>(s.tests) +
                                Arena::bytes_for<std::uint32_t>(s.test_counts);
   return Arena::bytes_for<Tree>(c.num_trees) + c.num_trees * per_tree + 6U * Arena::bytes_for<float>(c.num_features) +
          Arena::bytes_for<std::uint8_t>(c.max_nodes_per_tree);
@@ -80,7 +83,8 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   for (std::size_t t = 0; ok && t < config.num_trees; ++t) {
     Tree* tree = ::new (static_cast<void*>(trees_ + t)) Tree();
     ok = take(arena, tree->nodes, s.nodes) && take(arena, tree->leaves, s.leaves) &&
-         take(arena, tree->label_counts, s.label_counts) && take(arena, tree->tests, s.tests) &&
+         take(arena, tree->label_counts, s.label_counts) && take(arena, tree->test_features, s.projected) &&
+         take(arena, tree->test_weights, s.projected) && take(arena, tree->test_thresholds, s.tests) &&
          take(arena, tree->test_counts, s.test_counts);
   }
   if (!ok) return Status::capacity_exceeded;
@@ -177,22 +181,36 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
   float oob_votes[kMaxClasses] = {};
   bool any_oob = false;
   bool refused = false;
-  for (std::size_t t = 0; t < config_.num_trees; ++t) {
-    Tree& tree = trees_[t];
-    const std::uint32_t k = rng_.poisson(1.0);
-    if (k == 0) {
-      const std::uint32_t leaf = detail::find_leaf(tree, config_.num_projection_features, scaled);
-      detail::add_leaf_vote(tree, leaf, config_.num_classes, oob_votes);
-      ++tree.oob_samples;
-      if (detail::leaf_label(tree, leaf, config_.num_classes) != label) ++tree.oob_errors;
-      any_oob = true;
+  // Trees in chunks: the chunk's Poisson draws (in tree order, the forest stream's only
+  // use here), then its leaves found in lockstep batches, then the visits.
+  constexpr std::size_t kChunk = 4 * detail::kLeafBatch;
+  for (std::size_t start = 0; start < config_.num_trees; start += kChunk) {
+    const std::size_t count = config_.num_trees - start < kChunk ? config_.num_trees - start : kChunk;
+    std::uint32_t visits[kChunk];
+    std::uint32_t leaves[kChunk];
+    for (std::size_t i = 0; i < count; ++i) visits[i] = rng_.poisson(1.0);
+    for (std::size_t i = 0; i < count; i += detail::kLeafBatch) {
+      const std::size_t batch = count - i < detail::kLeafBatch ? count - i : detail::kLeafBatch;
+      detail::find_leaves(trees_ + start + i, batch, config_.num_projection_features, scaled, leaves + i);
     }
-    for (std::uint32_t i = 0; i < k; ++i) {
-      const detail::UpdateOutcome outcome = detail::update_tree(tree, context, scaled, label);
-      if (outcome == detail::UpdateOutcome::split) ++stats_.splits;
-      if (outcome == detail::UpdateOutcome::refused_pool_full) {
-        ++stats_.splits_refused_pool_full;
-        refused = true;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (visits[i] != 0) detail::prefetch_leaf(trees_[start + i], config_, leaves[i]);
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      Tree& tree = trees_[start + i];
+      if (visits[i] == 0) {
+        detail::add_leaf_vote(tree, leaves[i], config_.num_classes, oob_votes);
+        ++tree.oob_samples;
+        if (detail::leaf_label(tree, leaves[i], config_.num_classes) != label) ++tree.oob_errors;
+        any_oob = true;
+      }
+      for (std::uint32_t v = 0; v < visits[i]; ++v) {  // repeat visits walk on from the leaf reached
+        const detail::UpdateOutcome outcome = detail::update_tree(tree, context, scaled, label, leaves[i]);
+        if (outcome == detail::UpdateOutcome::split) ++stats_.splits;
+        if (outcome == detail::UpdateOutcome::refused_pool_full) {
+          ++stats_.splits_refused_pool_full;
+          refused = true;
+        }
       }
     }
   }
@@ -231,9 +249,11 @@ Status Forest::predict(Span<const float> features, Span<float> distribution, std
   float scaled[kMaxFeatures];
   scale(features.data(), scaled);
   float votes[kMaxClasses] = {};
-  for (std::size_t t = 0; t < config_.num_trees; ++t) {
-    const std::uint32_t leaf = detail::find_leaf(trees_[t], config_.num_projection_features, scaled);
-    detail::add_leaf_vote(trees_[t], leaf, config_.num_classes, votes);
+  for (std::size_t t = 0; t < config_.num_trees; t += detail::kLeafBatch) {
+    const std::size_t count = config_.num_trees - t < detail::kLeafBatch ? config_.num_trees - t : detail::kLeafBatch;
+    std::uint32_t leaves[detail::kLeafBatch];
+    detail::find_leaves(trees_ + t, count, config_.num_projection_features, scaled, leaves);
+    for (std::size_t g = 0; g < count; ++g) detail::add_leaf_vote(trees_[t + g], leaves[g], config_.num_classes, votes);
   }
   const float trees = static_cast<float>(config_.num_trees);
   for (std::size_t k = 0; k < config_.num_classes; ++k) distribution[k] = votes[k] / trees;

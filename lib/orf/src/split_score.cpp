@@ -30,14 +30,28 @@ double entropy_bits(const std::uint32_t* counts, std::uint32_t num_classes) noex
 
 double split_score(ScoreFormula formula, const std::uint32_t* left, const std::uint32_t* right,
                    std::uint32_t num_classes) noexcept {
+  ParentEntropy parent;
+  return split_score(formula, left, right, num_classes, parent);
+}
+
+double split_score(ScoreFormula formula, const std::uint32_t* left, const std::uint32_t* right,
+                   std::uint32_t num_classes, ParentEntropy& parent) noexcept {
   const std::uint64_t f = total(left, num_classes);
   const std::uint64_t t = total(right, num_classes);
   const std::uint64_t n = f + t;
   if (f == 0 || t == 0) return 0.0;  // a test that separates nothing gains nothing (exactly, not by rounding)
-  std::uint32_t both[kMaxClassesForScore];
-  for (std::uint32_t k = 0; k < num_classes; ++k) both[k] = left[k] + right[k];
+  bool same = parent.valid;
+  for (std::uint32_t k = 0; k < num_classes; ++k) {
+    const std::uint32_t both = left[k] + right[k];
+    same = same && parent.counts[k] == both;
+    parent.counts[k] = both;
+  }
+  if (!same) {
+    parent.bits = entropy_bits(parent.counts, num_classes);
+    parent.valid = true;
+  }
   const double dn = static_cast<double>(n);
-  const double h0 = entropy_bits(both, num_classes);
+  const double h0 = parent.bits;
   const double h1 = (static_cast<double>(t) * entropy_bits(right, num_classes) +
                      static_cast<double>(f) * entropy_bits(left, num_classes)) / dn;
   const double gain = h0 - h1;

@@ -21,4 +21,15 @@ double entropy_bits(const std::uint32_t* counts, std::uint32_t num_classes) noex
 double split_score(ScoreFormula formula, const std::uint32_t* left, const std::uint32_t* right,
                    std::uint32_t num_classes) noexcept;
 
+/// H0 of the last class counts scored, so the tests of one leaf (which all see the leaf's
+/// same counts) compute it once; recomputed whenever the counts differ.
+struct ParentEntropy {
+  std::uint32_t counts[kMaxClassesForScore] = {};
+  double bits = 0.0;
+  bool valid = false;
+};
+/// split_score() reusing (and updating) a cached H0.
+double split_score(ScoreFormula formula, const std::uint32_t* left, const std::uint32_t* right,
+                   std::uint32_t num_classes, ParentEntropy& parent) noexcept;
+
 }  // namespace otl::orf::detail

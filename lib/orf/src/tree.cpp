@@ -13,8 +13,9 @@ std::uint32_t tests_per_leaf(const TreeContext& c) noexcept { return c.config->n
 std::uint32_t* label_counts_of(const Tree& tree, std::uint32_t slot, std::uint32_t num_classes) noexcept {
   return tree.label_counts + static_cast<std::size_t>(slot) * num_classes;
 }
-RandomTest* tests_of(const Tree& tree, std::uint32_t slot, std::uint32_t num_tests) noexcept {
-  return tree.tests + static_cast<std::size_t>(slot) * num_tests;
+/// First entry of the leaf's test arrays with P values per test ([slot][P][N]).
+std::size_t projected_at(const ForestConfig& c, std::uint32_t slot) noexcept {
+  return static_cast<std::size_t>(slot) * c.num_projection_features * c.num_random_tests;
 }
 /// Counts of test i, side 0 (left) then side 1 (right), K each.
 std::uint32_t* test_counts_of(const Tree& tree, const TreeContext& c, std::uint32_t slot, std::uint32_t i) noexcept {
@@ -57,9 +58,10 @@ void init_leaf(Tree& tree, const TreeContext& c, std::uint32_t node, std::uint32
     sum += labels[k];
   }
   tree.leaves[slot] = LeafHead{0U, sum};
-  RandomTest* tests = tests_of(tree, slot, tests_per_leaf(c));
   for (std::uint32_t i = 0; i < tests_per_leaf(c); ++i) {
-    draw_test(tree.rng, c, tests[i]);
+    RandomTest test{};
+    draw_test(tree.rng, c, test);
+    store_leaf_test(tree, *c.config, slot, i, test);
     std::uint32_t* counts = test_counts_of(tree, c, slot, i);
     for (std::uint32_t k = 0; k < 2U * k_count; ++k) counts[k] = 0;
   }
@@ -76,9 +78,10 @@ bool is_pure(const Tree& tree, std::uint32_t slot, std::uint32_t num_classes) no
 std::uint32_t best_test(const Tree& tree, const TreeContext& c, std::uint32_t slot, double& best_score) noexcept {
   std::uint32_t best = 0;
   best_score = -1e10;
+  ParentEntropy parent;  // every test sees the leaf's same class counts: H0 is computed once
   for (std::uint32_t i = 0; i < tests_per_leaf(c); ++i) {
     const std::uint32_t* counts = test_counts_of(tree, c, slot, i);
-    const double s = split_score(c.config->score_formula, counts, counts + classes(c), classes(c));
+    const double s = split_score(c.config->score_formula, counts, counts + classes(c), classes(c), parent);
     if (s > best_score) {
       best_score = s;
       best = i;
@@ -98,14 +101,14 @@ void split_leaf(Tree& tree, const TreeContext& c, std::uint32_t node, std::uint3
     left_counts[k] = counts[k];
     right_counts[k] = counts[k_count + k];
   }
-  const RandomTest test = tests_of(tree, slot, tests_per_leaf(c))[best];
+  const RandomTest test = leaf_test(tree, *c.config, slot, best);
   const std::uint32_t child = tree.node_count;
   tree.node_count += 2;
   const std::uint32_t right_slot = tree.leaf_count++;
   Node& parent = tree.nodes[node];
   parent.is_leaf = 0;
   parent.child = child;
-  parent.test = test;
+  set_node_test(parent, test);
   init_leaf(tree, c, child, slot, depth + 1, left_counts);
   init_leaf(tree, c, child + 1, right_slot, depth + 1, right_counts);
 }
@@ -141,29 +144,127 @@ void plant_root(Tree& tree, const TreeContext& context) noexcept {
   init_leaf(tree, context, 0, 0, 0, nullptr);
 }
 
-std::uint32_t find_leaf(const Tree& tree, std::uint32_t projection, const float* scaled) noexcept {
-  std::uint32_t node = 0;
+std::uint32_t find_leaf(const Tree& tree, std::uint32_t projection, const float* scaled, std::uint32_t start) noexcept {
+  std::uint32_t node = start;
   while (tree.nodes[node].is_leaf == 0) {
     const Node& n = tree.nodes[node];
-    node = goes_right(n.test, projection, scaled) ? n.child + 1U : n.child;
+    node = node_goes_right(n, projection, scaled) ? n.child + 1U : n.child;
   }
   return node;
 }
 
-UpdateOutcome update_tree(Tree& tree, const TreeContext& c, const float* scaled, std::uint32_t label) noexcept {
+void find_leaves(const Tree* trees, std::size_t count, std::uint32_t projection, const float* scaled,
+                 std::uint32_t* leaves) noexcept {
+  // Branch-free steps: a tree that has reached its leaf stays there (a leaf's test is all
+  // zero, feature 0, so evaluating it reads in bounds and changes nothing).
+  const Node* pools[kLeafBatch];
+  std::uint32_t node[kLeafBatch];
+  for (std::size_t g = 0; g < kLeafBatch; ++g) {
+    pools[g] = trees[g < count ? g : 0].nodes;
+    node[g] = 0;
+  }
+  for (std::size_t step = 0; step <= kMaxDepth; ++step) {
+    std::uint32_t splits = 0;
+    for (std::size_t g = 0; g < kLeafBatch; ++g) {
+      const Node& n = pools[g][node[g]];
+      const std::uint32_t next = n.child + (node_goes_right(n, projection, scaled) ? 1U : 0U);
+      const std::uint32_t split = n.is_leaf == 0 ? 1U : 0U;
+      node[g] = split != 0U ? next : node[g];
+      splits += split;
+    }
+    if (splits == 0) break;
+  }
+  for (std::size_t g = 0; g < count; ++g) leaves[g] = node[g];
+}
+
+namespace {
+
+/// side[i] = K when the sample goes right at test i of the leaf, 0 when it goes left: the
+/// offset of its count within the test's [side][K] block (same float operations as
+/// goes_right() on the grid codes; a mask, not a branch, so the loop vectorises).
+void test_sides(const Tree& tree, const ForestConfig& c, std::uint32_t slot, const float* scaled,
+                std::uint32_t* side) noexcept {
+  const std::uint32_t right_offset = c.num_classes;
+  const std::uint32_t n = c.num_random_tests;
+  const std::uint32_t projection = c.num_projection_features;
+  const std::uint16_t* f = tree.test_features + projected_at(c, slot);
+  const float* w = tree.test_weights + projected_at(c, slot);
+  const float* theta = tree.test_thresholds + static_cast<std::size_t>(slot) * n;
+  if (projection == 2) {
+    const std::uint16_t* f1 = f + n;
+    const float* w1 = w + n;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      side[i] = w[i] * scaled[f[i]] + w1[i] * scaled[f1[i]] > theta[i] ? right_offset : 0U;
+    }
+    return;
+  }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    float g = 0.0F;
+    for (std::uint32_t j = 0; j < projection; ++j) g += w[j * n + i] * scaled[f[j * n + i]];
+    side[i] = g > theta[i] ? right_offset : 0U;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+void prefetch_bytes(const void* p, std::size_t bytes) noexcept {
+#if defined(__GNUC__)
+  const char* c = static_cast<const char*>(p);
+  for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(c + at);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+}  // namespace
+
+void prefetch_leaf(const Tree& tree, const ForestConfig& c, std::uint32_t leaf_node) noexcept {
+  const std::uint32_t slot = tree.nodes[leaf_node].child;
+  const std::size_t n = c.num_random_tests;
+  const std::size_t projected = n * c.num_projection_features;
+  prefetch_bytes(tree.test_features + projected_at(c, slot), projected * sizeof(std::uint16_t));
+  prefetch_bytes(tree.test_weights + projected_at(c, slot), projected * sizeof(float));
+  prefetch_bytes(tree.test_thresholds + slot * n, n * sizeof(float));
+  prefetch_bytes(tree.test_counts + slot * n * 2U * c.num_classes, n * 2U * c.num_classes * sizeof(std::uint32_t));
+}
+
+RandomTest leaf_test(const Tree& tree, const ForestConfig& c, std::uint32_t slot, std::uint32_t i) noexcept {
+  RandomTest test{};
+  const std::size_t at = projected_at(c, slot) + i;
+  for (std::uint32_t j = 0; j < c.num_projection_features; ++j) {
+    test.feature[j] = tree.test_features[at + static_cast<std::size_t>(j) * c.num_random_tests];
+    test.weight[j] = weight_grid(tree.test_weights[at + static_cast<std::size_t>(j) * c.num_random_tests]);
+  }
+  test.threshold = threshold_grid(tree.test_thresholds[static_cast<std::size_t>(slot) * c.num_random_tests + i]);
+  return test;
+}
+
+void store_leaf_test(Tree& tree, const ForestConfig& c, std::uint32_t slot, std::uint32_t i,
+                     const RandomTest& test) noexcept {
+  const std::size_t at = projected_at(c, slot) + i;
+  for (std::uint32_t j = 0; j < c.num_projection_features; ++j) {
+    tree.test_features[at + static_cast<std::size_t>(j) * c.num_random_tests] = test.feature[j];
+    tree.test_weights[at + static_cast<std::size_t>(j) * c.num_random_tests] = weight_value(test.weight[j]);
+  }
+  tree.test_thresholds[static_cast<std::size_t>(slot) * c.num_random_tests + i] = threshold_value(test.threshold);
+}
+
+UpdateOutcome update_tree(Tree& tree, const TreeContext& c, const float* scaled, std::uint32_t label,
+                          std::uint32_t& leaf) noexcept {
   const ForestConfig& config = *c.config;
-  const std::uint32_t node = find_leaf(tree, config.num_projection_features, scaled);
+  const std::uint32_t node = find_leaf(tree, config.num_projection_features, scaled, leaf);
+  leaf = node;
   const std::uint32_t slot = tree.nodes[node].child;
   // Locals, not config fields, in the loop: the count stores could alias them otherwise.
   const std::uint32_t num_tests = config.num_random_tests;
-  const std::uint32_t projection = config.num_projection_features;
-  const std::uint32_t right_offset = config.num_classes;
-  const std::uint32_t stride = 2U * right_offset;
-  const RandomTest* tests = tests_of(tree, slot, num_tests);
+  const std::uint32_t stride = 2U * config.num_classes;
+  std::uint32_t side[kMaxRandomTests];
+  test_sides(tree, config, slot, scaled, side);
   std::uint32_t* left = test_counts_of(tree, c, slot, 0) + label;  // test i: [2K i + label], right side + K
-  for (std::uint32_t i = 0; i < num_tests; ++i, left += stride) {
-    ++left[goes_right(tests[i], projection, scaled) ? right_offset : 0U];
-  }
+  for (std::uint32_t i = 0; i < num_tests; ++i, left += stride) ++left[side[i]];
   LeafHead& head = tree.leaves[slot];
   ++head.counter;
   ++label_counts_of(tree, slot, config.num_classes)[label];

@@ -25,6 +25,14 @@ constexpr std::int32_t kWeightMax = 127;
 
 inline float weight_value(std::int8_t q) noexcept { return static_cast<float>(q) * kWeightStep; }
 inline float threshold_value(std::int16_t q) noexcept { return static_cast<float>(q) * kThresholdStep; }
+/// Exact inverses of weight_value / threshold_value on their grids (leaves keep the float
+/// values the hot loop uses; the quantized ones are recovered for splits and checkpoints).
+/// weight_value(q) * 127 is within 3e-5 of q, so rounding recovers q; q / 4096 is exact.
+inline std::int8_t weight_grid(float w) noexcept {
+  const float v = w * 127.0F;
+  return static_cast<std::int8_t>(v < 0.0F ? v - 0.5F : v + 0.5F);
+}
+inline std::int16_t threshold_grid(float t) noexcept { return static_cast<std::int16_t>(t * 4096.0F); }
 
 struct RandomTest {
   std::uint16_t feature[kMaxProjectionFeatures];
@@ -47,22 +55,49 @@ inline bool goes_right(const RandomTest& test, std::uint32_t projection, const f
 
 struct Node {
   std::uint32_t child;  ///< split: left child (right = child + 1); leaf: leaf slot
-  RandomTest test;      ///< split nodes only
+  RandomTest test;      ///< split nodes only (all zero in a leaf); set with set_node_test()
   std::uint8_t depth;
   std::uint8_t is_leaf;
+  /// The test's weights and threshold as the floats the decision uses, so walks do not
+  /// convert grid codes at every node.
+  float weight[kMaxProjectionFeatures];
+  float threshold;
 };
+
+/// Sets the node's test and its float decision values.
+inline void set_node_test(Node& node, RandomTest test) noexcept {
+  node.test = test;
+  for (std::size_t j = 0; j < kMaxProjectionFeatures; ++j) node.weight[j] = weight_value(test.weight[j]);
+  node.threshold = threshold_value(test.threshold);
+}
+
+/// goes_right() of the node's test, from its float decision values (the same values).
+inline bool node_goes_right(const Node& node, std::uint32_t projection, const float* scaled) noexcept {
+  float g = 0.0F;
+  if (projection == 2) {
+    g = node.weight[0] * scaled[node.test.feature[0]] + node.weight[1] * scaled[node.test.feature[1]];
+  } else {
+    for (std::uint32_t j = 0; j < projection; ++j) g += node.weight[j] * scaled[node.test.feature[j]];
+  }
+  return g > node.threshold;
+}
 
 struct LeafHead {
   std::uint32_t counter;         ///< visits since creation
   std::uint32_t parent_counter;  ///< class counts inherited at creation
 };
 
+/// A leaf's N random tests are stored as structure-of-arrays so the per-visit loop over
+/// them reads contiguous features, weights and thresholds (and the weights and thresholds
+/// as the floats the decision uses, not their grid codes).
 struct Tree {
   Pcg32 rng{0};
   Node* nodes = nullptr;
   LeafHead* leaves = nullptr;
-  std::uint32_t* label_counts = nullptr;  ///< [slot][K], inherited + own
-  RandomTest* tests = nullptr;            ///< [slot][N]
+  std::uint32_t* label_counts = nullptr;     ///< [slot][K], inherited + own
+  std::uint16_t* test_features = nullptr;    ///< [slot][P][N]
+  float* test_weights = nullptr;             ///< [slot][P][N], weight_value() of the grid code
+  float* test_thresholds = nullptr;          ///< [slot][N], threshold_value() of the grid code
   std::uint32_t* test_counts = nullptr;   ///< [slot][N][side][K], side 0 = left (false), 1 = right (true)
   std::uint32_t node_count = 0;
   std::uint32_t leaf_count = 0;
@@ -82,12 +117,35 @@ enum class UpdateOutcome : std::uint8_t { learned, split, refused_pool_full };
 
 std::size_t leaf_capacity(const ForestConfig& config) noexcept;
 
+/// Asks the cache for the statistics a visit of the leaf node will touch (a hint only).
+void prefetch_leaf(const Tree& tree, const ForestConfig& config, std::uint32_t leaf_node) noexcept;
+
+/// Test i of leaf slot `slot`, as grid codes.
+RandomTest leaf_test(const Tree& tree, const ForestConfig& config, std::uint32_t slot, std::uint32_t i) noexcept;
+/// Stores test i of leaf slot `slot`.
+void store_leaf_test(Tree& tree, const ForestConfig& config, std::uint32_t slot, std::uint32_t i,
+                     const RandomTest& test) noexcept;
+
 /// Stores the tree's arrays (from the forest's arena) and plants the root leaf.
 void plant_root(Tree& tree, const TreeContext& context) noexcept;
-/// One visit of a (scaled) sample: leaf statistics, then the split rule.
-UpdateOutcome update_tree(Tree& tree, const TreeContext& context, const float* scaled, std::uint32_t label) noexcept;
-/// Index of the leaf node the sample reaches.
-std::uint32_t find_leaf(const Tree& tree, std::uint32_t projection, const float* scaled) noexcept;
+/// One visit of a (scaled) sample: leaf statistics, then the split rule.  `leaf` is where
+/// the walk to the sample's leaf starts (0, the root, or the leaf an earlier visit of the
+/// same sample reached: a split only changes the tree below it) and receives the leaf.
+UpdateOutcome update_tree(Tree& tree, const TreeContext& context, const float* scaled, std::uint32_t label,
+                          std::uint32_t& leaf) noexcept;
+inline UpdateOutcome update_tree(Tree& tree, const TreeContext& context, const float* scaled,
+                                 std::uint32_t label) noexcept {
+  std::uint32_t leaf = 0;
+  return update_tree(tree, context, scaled, label, leaf);
+}
+/// Index of the leaf node the sample reaches, walking down from `start` (default the root).
+std::uint32_t find_leaf(const Tree& tree, std::uint32_t projection, const float* scaled,
+                        std::uint32_t start = 0) noexcept;
+/// Leaf nodes reached by the sample in trees[0..count), count <= kLeafBatch, walked in
+/// lockstep so the trees' dependent load chains overlap.
+constexpr std::size_t kLeafBatch = 8;
+void find_leaves(const Tree* trees, std::size_t count, std::uint32_t projection, const float* scaled,
+                 std::uint32_t* leaves) noexcept;
 /// Adds the leaf's class frequencies to votes[K] (uniform for an empty leaf).
 void add_leaf_vote(const Tree& tree, std::uint32_t leaf_node, std::uint32_t num_classes, float* votes) noexcept;
 /// The leaf's own label: argmax of its class counts, ties to the lower id (0 when empty).
