@@ -40,6 +40,7 @@ int run_orf_predict(const Args& args);
 int run_model(const Args& args);
 int run_track(const Args& args);
 int run_cluster(const Args& args);
+int run_features(const Args& args);
 int run_synth(const Args& args);
 
 }  // namespace otl::cli

@@ -29,6 +29,25 @@ static const char* const kClusterUsage =
     "times; the last line is RESULT clusters=N points_in=N cluster_ms=X, where points_in counts\n"
     "the points handed to the clusterer and cluster_ms includes the volumetric filter if asked.\n";
 
+// `otl features` usage: the rows follow the rank order of `otl cluster --labels-out`.
+static const char* const kFeaturesUsage =
+    "usage: otl features FRAME.bin [the crop/cluster flags of otl cluster] [--convention paper|reference]\n"
+    "                    [--csv FILE | --libsvm FILE]\n"
+    "crop/cluster flags: [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]\n"
+    "                    [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop]\n"
+    "                    [--preprocess none|paper] [--volumetric]   (otl cluster --help)\n"
+    "\n"
+    "Clusters the frame exactly as otl cluster does, then computes the 61-float descriptor\n"
+    "(otl::features, docs/design/features.md) of every kept cluster on the points handed to the\n"
+    "clusterer, sensor at the origin.  One row per kept cluster, row r = rank r of\n"
+    "otl cluster --labels-out (kept clusters ordered by smallest input point index).\n"
+    "  --convention   paper (default) or reference (the released research code's f3, f4, f6)\n"
+    "  --csv FILE     header rank,f1,...,f61, then one line per cluster\n"
+    "  --libsvm FILE  one line per cluster: -1 1:v1 ... 61:v61 (label -1: unknown)\n"
+    "A cluster the descriptor refuses (fewer than 5 points) gets a row of zeros and a warning.\n"
+    "Files are written atomically.  Prints clusters, described, too few points and the\n"
+    "extraction time; the last line is RESULT clusters=N described=N.\n";
+
 const std::vector<Command>& commands() {
   // Later commands (cluster, features, orf-curve, track, synth, replay, model) add a row here.
   static const std::vector<Command> table = {
@@ -100,6 +119,8 @@ const std::vector<Command>& commands() {
        run_track, false},
       {"cluster", "cluster one velodyne frame (otl::cluster) and report counts and timings", kClusterUsage, run_cluster,
        false},
+      {"features", "61-D descriptor of every cluster of one frame (CSV or LIBSVM rows)", kFeaturesUsage,
+       run_features, false},
       {"synth", "write a synthetic KITTI-format drive with ground truth and simulated detections",
        otl::synth::usage(), run_synth, false},
   };
