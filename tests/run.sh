@@ -27,6 +27,11 @@ toolchain_of() {
   esac
 }
 
+# ccache (when installed): paths relative to the checkout, so any clone of the same sources
+# hits the cache; the sloppiness lets it cache the precompiled catch.hpp users.
+export CCACHE_BASEDIR="$ROOT"
+export CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
+
 mkdir -p "$ROOT/build/logs"
 failed=0
 total_passed=0
