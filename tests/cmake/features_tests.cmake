@@ -36,7 +36,8 @@ if(COMMAND otl_report_skips)
   otl_report_skips(otl_features_tests)
 endif()
 
-if(CMAKE_NM)
+# Sanitizer builds reference __asan_stack_malloc_* from every function: not a heap use.
+if(CMAKE_NM AND NOT OTL_SANITIZE)
   add_test(NAME otl_features_no_heap_symbols
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:otl_features>
             -P ${CMAKE_CURRENT_LIST_FILE})
