@@ -69,4 +69,4 @@ add_test(NAME otl_lib_hygiene_detects_violations
   COMMAND ${CMAKE_COMMAND} -DLIB_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/hygiene_violations
           -P ${CMAKE_CURRENT_SOURCE_DIR}/lib_hygiene.cmake)
 set_tests_properties(otl_lib_hygiene_detects_violations PROPERTIES
-  PASS_REGULAR_EXPRESSION "iostream.*operator new.*exceptions or heap.*through otl/core/eigen.hpp")
+  PASS_REGULAR_EXPRESSION "iostream.*operator new.*exceptions or heap.*through otl/core/eigen.hpp.*std containers")

@@ -1,7 +1,9 @@
 # ctest: lib/ stays plain freestanding C++ (docs/architecture.md).  Fails on
 #   - an Eigen include anywhere but lib/core/include/otl/core/eigen.hpp (eigen_assert routing),
 #   - a nanoflann include anywhere but the KD-tree translation unit,
-#   - iostream/fstream/cstdio/thread/mutex includes, throw, new/delete/malloc calls.
+#   - iostream/fstream/cstdio/thread/mutex includes, throw, new/delete/malloc calls,
+#   - heap-owning standard containers (std::vector, std::string, ...), even in init code:
+#     lib/ storage comes from an otl::Arena over a caller-owned buffer.
 #   -DLIB_DIR=<source>/lib
 cmake_minimum_required(VERSION 3.25)
 file(GLOB_RECURSE sources ${LIB_DIR}/*.hpp ${LIB_DIR}/*.cpp)
@@ -24,6 +26,10 @@ foreach(file ${sources})
     endif()
     if(code MATCHES "(^|[^_a-zA-Z])(throw|malloc|calloc|realloc)([^_a-zA-Z]|$)" AND NOT rel STREQUAL "cluster/src/kdtree_index.cpp")
       string(APPEND problems "lib/${rel}:${n}: no exceptions or heap in lib/: ${code}\n")
+    endif()
+    if(code MATCHES "std::(vector|string|map|multimap|set|unordered_[a-z]+|list|deque|function|shared_ptr|unique_ptr)[^a-z_]"
+       OR code MATCHES "#include[ ]*<(vector|string|map|set|unordered_map|unordered_set|list|deque|functional|memory)>")
+      string(APPEND problems "lib/${rel}:${n}: no heap-owning std containers in lib/ (use otl::Arena storage): ${code}\n")
     endif()
     if(code MATCHES "(^|[=(,;:{ ])new[ ]+[A-Za-z_:<>]+[ ]*[\\[({;]" AND NOT code MATCHES "::new[ ]*\\(")
       string(APPEND problems "lib/${rel}:${n}: no operator new in lib/ (placement new only): ${code}\n")

@@ -4,7 +4,7 @@ namespace otl::cluster {
 
 std::size_t KdTreeClusterer::required_bytes(const ClusterConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
-  return detail::Assembler::required_bytes(config) + 3 * Arena::bytes_for<std::uint32_t>(n) +
+  return detail::Assembler::required_bytes(config) + 5 * Arena::bytes_for<std::uint32_t>(n) +
          Arena::bytes_for<float>(2 * n);
 }
 
@@ -19,7 +19,10 @@ Status KdTreeClusterer::init(const ClusterConfig& config, Arena& arena) noexcept
   ring_order_ = arena.allocate<std::uint32_t>(n);
   local_label_ = arena.allocate<std::uint32_t>(n);
   xy_ = arena.allocate<float>(2 * n);
-  if (labels_ == nullptr || ring_order_ == nullptr || local_label_ == nullptr || xy_ == nullptr) {
+  scratch_.queue = arena.allocate<std::uint32_t>(n);
+  scratch_.found = arena.allocate<std::uint32_t>(n);
+  if (labels_ == nullptr || ring_order_ == nullptr || local_label_ == nullptr || xy_ == nullptr ||
+      scratch_.queue == nullptr || scratch_.found == nullptr) {
     return Status::capacity_exceeded;
   }
   initialized_ = true;
@@ -55,7 +58,7 @@ Status KdTreeClusterer::cluster(PointView points, ClusterSet& out) noexcept {
     const std::uint32_t count = ring_begin[r + 1] - begin;
     if (count == 0) continue;
     const Status status = detail::kdtree_components(xy_ + 2 * static_cast<std::size_t>(begin), count,
-                                                    detail::ring_tolerance(config_, r), local_label_ + begin);
+                                                    detail::ring_tolerance(config_, r), scratch_, local_label_ + begin);
     if (status != Status::ok) {
       out.clear();
       out.set_status(status);

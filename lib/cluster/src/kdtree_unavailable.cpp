@@ -7,7 +7,7 @@ namespace otl::cluster {
 bool kdtree_available() noexcept { return false; }
 
 namespace detail {
-Status kdtree_components(const float* /*xy*/, std::uint32_t /*count*/, float /*tolerance*/,
+Status kdtree_components(const float* /*xy*/, std::uint32_t /*count*/, float /*tolerance*/, const KdTreeScratch& /*scratch*/,
                          std::uint32_t* /*component*/) noexcept {
   return Status::invalid_config;
 }

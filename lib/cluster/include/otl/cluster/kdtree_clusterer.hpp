@@ -3,7 +3,9 @@
 // nanoflann 1.4.3 radius searches and a breadth-first region growing, as PCL does.
 //
 // Host-side second method and cross-check, NOT allocation-free: building the nanoflann
-// index and the search buffers use the heap (bounded by the point count) on every call.
+// index uses the heap (bounded by the point count) on every call, because nanoflann 1.4.3
+// cannot build into caller storage.  Everything else (region-growing queue, search
+// results, labels) comes from the arena at init().
 // nanoflann lives in one private translation unit built with exceptions; anything it
 // throws is caught there and returned as a status (std::bad_alloc -> capacity_exceeded,
 // anything else -> numerical_failure).  Non-finite points never reach nanoflann (it
@@ -20,6 +22,14 @@
 #include "otl/core/geometry.hpp"
 
 namespace otl::cluster {
+
+namespace detail {
+/// Region-growing buffers of the KD-tree method, caller-owned (from the arena at init).
+struct KdTreeScratch {
+  std::uint32_t* queue = nullptr;  ///< breadth-first queue of one component
+  std::uint32_t* found = nullptr;  ///< exact neighbours of one query point
+};
+}  // namespace detail
 
 class KdTreeClusterer {
  public:
@@ -39,13 +49,16 @@ class KdTreeClusterer {
   std::uint32_t* ring_order_ = nullptr;  // admitted points grouped by ring
   std::uint32_t* local_label_ = nullptr; // per entry of ring_order_
   float* xy_ = nullptr;                  // per entry of ring_order_
+  detail::KdTreeScratch scratch_;        // region growing, max_input_points each
   bool initialized_ = false;
 };
 
 namespace detail {
 /// Connected components of the count points xy[2k], xy[2k+1] under the neighbour
-/// predicate; component[k] = smallest k of its component.  Defined in the nanoflann TU.
-Status kdtree_components(const float* xy, std::uint32_t count, float tolerance, std::uint32_t* component) noexcept;
+/// predicate; component[k] = smallest k of its component.  scratch holds count entries
+/// in each buffer.  Defined in the nanoflann TU.
+Status kdtree_components(const float* xy, std::uint32_t count, float tolerance, const KdTreeScratch& scratch,
+                         std::uint32_t* component) noexcept;
 }  // namespace detail
 
 }  // namespace otl::cluster

@@ -5,3 +5,5 @@ int* f() { return new int[3]; }
 void g() { throw 1; }
 void h(void* p) { ::new (p) int(1); }
 #include <Eigen/Dense>
+#include <vector>
+std::vector<int> grows;
