@@ -48,6 +48,7 @@ endif()
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(OtlFlags)
+include(OtlModule)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 

@@ -1,8 +1,7 @@
-# One static library per module; otl::otl is the umbrella.  Dependencies run one way:
+# One static library per module (otl_add_module, cmake/OtlModule.cmake); otl::otl is the
+# umbrella.  Dependencies run one way:
 #   core <- {cluster, features, orf, track} <- label <- pipeline
-# A module joins the build (and the umbrella) by existing: lib/<module>/CMakeLists.txt
-# defines otl_<module> and appends it to OTL_MODULE_TARGETS with PARENT_SCOPE.
-set(OTL_MODULE_TARGETS otl_core)
+# A module joins the build (and the umbrella) by existing: lib/<module>/CMakeLists.txt.
 add_subdirectory(core)
 foreach(module cluster features orf track label pipeline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
@@ -10,8 +9,9 @@ foreach(module cluster features orf track label pipeline)
   endif()
 endforeach()
 
+get_property(_otl_modules GLOBAL PROPERTY OTL_MODULE_TARGETS)
 add_library(otl_all INTERFACE)
 set_target_properties(otl_all PROPERTIES EXPORT_NAME otl)
-target_link_libraries(otl_all INTERFACE ${OTL_MODULE_TARGETS})
+target_link_libraries(otl_all INTERFACE ${_otl_modules})
 add_library(otl::otl ALIAS otl_all)
-set(OTL_INSTALL_TARGETS ${OTL_MODULE_TARGETS} otl_all PARENT_SCOPE)
+set(OTL_INSTALL_TARGETS ${_otl_modules} otl_all PARENT_SCOPE)

@@ -8,25 +8,20 @@ endif()
 option(OTL_ENABLE_KDTREE "Build the nanoflann KD-tree clusterer (host only: uses exceptions and the heap)"
        ${_otl_kdtree_default})
 
-add_library(otl_cluster STATIC
-  src/config.cpp
-  src/cell_hash.cpp
-  src/cluster_set.cpp
-  src/cluster_geometry.cpp
-  src/assembler.cpp
-  src/grid_clusterer.cpp
-  src/kdtree_clusterer.cpp
-  src/clusterer.cpp
-  src/preprocess.cpp
-  src/volumetric.cpp
-  src/self_test.cpp)
-add_library(otl::cluster ALIAS otl_cluster)
-set_target_properties(otl_cluster PROPERTIES EXPORT_NAME cluster OUTPUT_NAME otl_cluster)
-target_include_directories(otl_cluster PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(otl_cluster PUBLIC otl_core)
-otl_apply_flags(otl_cluster LIB)
+otl_add_module(cluster
+  SOURCES
+    src/config.cpp
+    src/cell_hash.cpp
+    src/cluster_set.cpp
+    src/cluster_geometry.cpp
+    src/assembler.cpp
+    src/grid_clusterer.cpp
+    src/kdtree_clusterer.cpp
+    src/clusterer.cpp
+    src/preprocess.cpp
+    src/volumetric.cpp
+    src/self_test.cpp
+  DEPENDS otl::core)
 
 if(OTL_ENABLE_KDTREE)
   find_package(nanoflann 1.4 REQUIRED)
@@ -39,6 +34,3 @@ if(OTL_ENABLE_KDTREE)
 else()
   target_sources(otl_cluster PRIVATE src/kdtree_unavailable.cpp)
 endif()
-
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(OTL_MODULE_TARGETS ${OTL_MODULE_TARGETS} otl_cluster PARENT_SCOPE)
