@@ -56,3 +56,22 @@ TEST_CASE("timestamps: raw format to seconds", "[kitti][oxts]") {
     check_error(parsed.error(), path, 2, "bad timestamp");
   }
 }
+
+TEST_CASE("oxts: velodyne poses of tracking 0000 follow the recorded speed", "[kitti][oxts][data]") {
+  OTL_KITTI_DATA_OR_SKIP(data);
+  auto oxts = otl::kitti::read_oxts(data + "/tracking/training/oxts/0000.txt");
+  auto calib = otl::kitti::read_calibration(data + "/tracking/training/calib/0000.txt");
+  REQUIRE(oxts.ok());
+  REQUIRE(calib.ok());
+  const std::vector<otl::RigidTransform> poses = otl::kitti::velodyne_poses(oxts.value(), calib.value(), 100);
+  REQUIRE(poses.size() == oxts.value().size());
+  CHECK(poses[100].translation.norm() < 1e-3F);
+  CHECK((poses[100].rotation - otl::Mat3f::Identity()).norm() < 1e-5F);
+  for (std::size_t i = 101; i < 130; ++i) {
+    // 10 Hz: the sensor moves forward_speed * 0.1 s between records.
+    const float step = (poses[i].translation - poses[i - 1].translation).norm();
+    const double expected = 0.1 * oxts.value()[i].forward_speed_mps();
+    CHECK(step == Approx(expected).margin(0.05 + 0.1 * expected));
+  }
+  CHECK(otl::kitti::velodyne_poses(oxts.value(), calib.value(), oxts.value().size()).empty());
+}

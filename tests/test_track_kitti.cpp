@@ -39,31 +39,6 @@ std::vector<GtObject> gt_objects(const std::vector<otl::kitti::Label>& labels, c
   return out;
 }
 
-/// Velodyne -> world pose per oxts record (KITTI devkit: Mercator at the first latitude,
-/// roll/pitch/yaw), relative to record `origin`.  TEST-ONLY: `otl track --ego oxts` has the same
-/// conversion in examples/otl/cmd_track.cpp; otl::kitti has no pose helper yet.
-std::vector<otl::RigidTransform> velodyne_poses(const std::vector<otl::kitti::OxtsRecord>& oxts,
-                                                const otl::kitti::Calibration& calib, std::size_t origin) {
-  const double deg = 3.14159265358979323846 / 180.0;
-  const double scale = std::cos(oxts.front().latitude_deg() * deg);
-  std::vector<Eigen::Matrix4d> world;
-  for (const otl::kitti::OxtsRecord& r : oxts) {
-    Eigen::Matrix4d imu = Eigen::Matrix4d::Identity();
-    imu.topRightCorner<3, 1>() = Eigen::Vector3d(scale * r.longitude_deg() * deg * 6378137.0,
-                                                 scale * 6378137.0 * std::log(std::tan((90.0 + r.latitude_deg()) * deg / 2.0)),
-                                                 r.altitude_m());
-    imu.topLeftCorner<3, 3>() = Eigen::Matrix3d(Eigen::AngleAxisd(r.yaw_rad(), Eigen::Vector3d::UnitZ()) *
-                                                Eigen::AngleAxisd(r.pitch_rad(), Eigen::Vector3d::UnitY()) *
-                                                Eigen::AngleAxisd(r.roll_rad(), Eigen::Vector3d::UnitX()));
-    world.push_back(imu * calib.imu_to_velo.inverse());
-  }
-  std::vector<otl::RigidTransform> poses;
-  for (const Eigen::Matrix4d& t : world) {
-    poses.push_back(otl::RigidTransform::from_matrix((world[origin].inverse() * t).topRows<3>().cast<float>()));
-  }
-  return poses;
-}
-
 struct Continuity {
   int frames = 0;
   int majority = 0;
@@ -137,7 +112,7 @@ TEST_CASE("KITTI tracking 0000 frames 100-129, gt-centres: long tracks keep one 
     auto oxts = otl::kitti::read_oxts(dir + "/oxts/0000.txt");
     REQUIRE(oxts.ok());
     REQUIRE(oxts.value().size() >= 130);
-    const std::vector<otl::RigidTransform> poses = velodyne_poses(oxts.value(), calib.value(), 100);
+    const std::vector<otl::RigidTransform> poses = otl::kitti::velodyne_poses(oxts.value(), calib.value(), 100);
     check_continuity(run_sequence(gt, 100, 129, &poses), "world frame");
   }
 }

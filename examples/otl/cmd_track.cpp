@@ -22,6 +22,7 @@
 #include "command.hpp"
 #include "otl/kitti/calibration.hpp"
 #include "otl/kitti/labels.hpp"
+#include "otl/kitti/oxts.hpp"
 #include "otl/kitti/sequence.hpp"
 #include "otl/track/tracker.hpp"
 
@@ -156,39 +157,6 @@ bool read_pointrcnn_boxes(const std::string& path, const kitti::Calibration& cal
   return true;
 }
 
-/// Velodyne -> world poses from the oxts records (KITTI devkit: Mercator at the first record's
-/// latitude, roll/pitch/yaw), relative to the first frame's pose.
-std::vector<otl::RigidTransform> oxts_poses(const kitti::Sequence& seq, const kitti::Calibration& calib) {
-  const double deg = 3.14159265358979323846 / 180.0;
-  const double earth_radius_m = 6378137.0;
-  const kitti::Mat4d imu_from_velo = calib.imu_to_velo.inverse();
-  std::vector<kitti::Mat4d> velo_world;
-  const double scale = seq.oxts.empty() ? 1.0 : std::cos(seq.oxts.front().latitude_deg() * deg);
-  for (const kitti::OxtsRecord& r : seq.oxts) {
-    kitti::Mat4d imu = kitti::Mat4d::Identity();
-    imu(0, 3) = scale * r.longitude_deg() * deg * earth_radius_m;
-    imu(1, 3) = scale * earth_radius_m * std::log(std::tan((90.0 + r.latitude_deg()) * deg / 2.0));
-    imu(2, 3) = r.altitude_m();
-    imu.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(r.yaw_rad(), Eigen::Vector3d::UnitZ()) *
-                                 Eigen::AngleAxisd(r.pitch_rad(), Eigen::Vector3d::UnitY()) *
-                                 Eigen::AngleAxisd(r.roll_rad(), Eigen::Vector3d::UnitX()))
-                                    .toRotationMatrix();
-    velo_world.push_back(imu * imu_from_velo);
-  }
-  std::vector<otl::RigidTransform> poses;
-  const int first = seq.frames.empty() ? 0 : seq.frames.front().index;
-  if (static_cast<int>(velo_world.size()) <= first) return poses;
-  const kitti::Mat4d origin = velo_world[static_cast<std::size_t>(first)].inverse();
-  for (const kitti::Mat4d& t : velo_world) {
-    const kitti::Mat4d rel = origin * t;
-    otl::RigidTransform pose;
-    pose.rotation = rel.topLeftCorner<3, 3>().cast<float>();
-    pose.translation = rel.topRightCorner<3, 1>().cast<float>();
-    poses.push_back(pose);
-  }
-  return poses;
-}
-
 struct OutputObject {
   std::uint32_t id = 0;
   otl::Box3 box;  ///< velodyne frame
@@ -319,7 +287,10 @@ int run_track(const Args& args) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return kExitFailure;
   }
-  const std::vector<otl::RigidTransform> poses = o.ego ? oxts_poses(seq, calib) : std::vector<otl::RigidTransform>{};
+  // Poses relative to the first frame, so the world frame starts at the sensor.
+  const auto first_frame = static_cast<std::size_t>(seq.frames.empty() ? 0 : seq.frames.front().index);
+  const std::vector<otl::RigidTransform> poses =
+      o.ego ? kitti::velodyne_poses(seq.oxts, calib, first_frame) : std::vector<otl::RigidTransform>{};
   if (o.ego && poses.size() <= static_cast<std::size_t>(seq.frames.back().index)) {
     std::fprintf(stderr, "%s: --ego oxts needs an oxts record for every frame\n", o.dir.c_str());
     return kExitFailure;

@@ -1,5 +1,6 @@
 #include "otl/kitti/oxts.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "text.hpp"
@@ -99,6 +100,35 @@ std::string format_oxts(const OxtsRecord& record) {
   }
   out += '\n';
   return out;
+}
+
+std::vector<RigidTransform> velodyne_poses(const std::vector<OxtsRecord>& oxts, const Calibration& calib,
+                                           std::size_t origin) {
+  std::vector<RigidTransform> poses;
+  if (origin >= oxts.size()) return poses;
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kEarthRadiusM = 6378137.0;
+  const Mat4d imu_from_velo = calib.imu_to_velo.inverse();
+  const double scale = std::cos(oxts.front().latitude_deg() * kDeg);
+  std::vector<Mat4d> velo_world;
+  velo_world.reserve(oxts.size());
+  for (const OxtsRecord& r : oxts) {
+    Mat4d imu = Mat4d::Identity();
+    imu(0, 3) = scale * r.longitude_deg() * kDeg * kEarthRadiusM;
+    imu(1, 3) = scale * kEarthRadiusM * std::log(std::tan((90.0 + r.latitude_deg()) * kDeg / 2.0));
+    imu(2, 3) = r.altitude_m();
+    imu.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(r.yaw_rad(), Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(r.pitch_rad(), Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(r.roll_rad(), Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+    velo_world.push_back(imu * imu_from_velo);
+  }
+  const Mat4d world_to_origin = velo_world[origin].inverse();
+  poses.reserve(velo_world.size());
+  for (const Mat4d& t : velo_world) {
+    poses.push_back(RigidTransform::from_matrix((world_to_origin * t).topRows<3>().cast<float>()));
+  }
+  return poses;
 }
 
 }  // namespace otl::kitti

@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "otl/core/geometry.hpp"
+#include "otl/kitti/calibration.hpp"
 #include "otl/kitti/error.hpp"
 
 namespace otl::kitti {
@@ -39,6 +41,13 @@ Expected<std::vector<OxtsRecord>> read_oxts(const std::string& path);
 /// Seconds since 1970-01-01 00:00 (UTC as written; KITTI does not store a zone).
 Expected<std::vector<double>> parse_timestamps(std::string_view text, const std::string& name);
 Expected<std::vector<double>> read_timestamps(const std::string& path);
+
+/// Velodyne -> world pose of every record (KITTI devkit: Mercator projection at the first
+/// record's latitude, yaw-pitch-roll attitude, through calib.imu_to_velo), expressed
+/// relative to the pose of record `origin`, so that pose[origin] is the identity.  Empty
+/// when origin is not a record.
+std::vector<RigidTransform> velodyne_poses(const std::vector<OxtsRecord>& oxts, const Calibration& calib,
+                                           std::size_t origin);
 
 /// "%.15g" of the 30 values, space separated, with a newline (for sample writers).
 std::string format_oxts(const OxtsRecord& record);
