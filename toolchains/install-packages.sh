@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages otl needs, only those that are missing.
-#   toolchains/install-packages.sh host   compilers, CMake, Ninja, Eigen, nanoflann, Catch2
+#   toolchains/install-packages.sh host   compilers, CMake, Ninja, Eigen, nanoflann, Catch2, stb (replay pictures)
 #   toolchains/install-packages.sh all    host + clang/libFuzzer + ARM cross compilers + qemu
 # Runs apt-get update first (a fresh machine's package lists are empty).  Needs root.
 set -euo pipefail
 
-HOST_PACKAGES=(cmake ninja-build g++ ccache libeigen3-dev libnanoflann-dev catch2)
+HOST_PACKAGES=(cmake ninja-build g++ ccache libeigen3-dev libnanoflann-dev catch2 libstb-dev)
 ALL_PACKAGES=("${HOST_PACKAGES[@]}" clang-14 libclang-rt-14-dev
   crossbuild-essential-arm64 crossbuild-essential-armhf qemu-user
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib picolibc-arm-none-eabi)
