@@ -1,0 +1,11 @@
+otl_add_module(label
+  SOURCES
+    src/classes.cpp
+    src/camera.cpp
+    src/annotator.cpp
+    src/discriminator.cpp
+    src/sample_batch.cpp
+    src/sample_selector.cpp
+    src/size_template.cpp
+    src/self_test.cpp
+  DEPENDS otl::core otl::cluster otl::track)
