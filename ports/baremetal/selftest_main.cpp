@@ -14,6 +14,7 @@
 #include "otl/core/self_test.hpp"
 #include "otl/core/span.hpp"
 #include "otl/features/self_test.hpp"
+#include "otl/label/self_test.hpp"
 #include "otl/orf/self_test.hpp"
 #include "otl/track/tracker.hpp"
 
@@ -72,12 +73,22 @@ const CheckName kFeaturesChecks[] = {
     {otl::features::kSelfTestBadInput, "too few points and NaN reported"},
 };
 
+const CheckName kLabelChecks[] = {
+    {otl::label::kLabelSelfTestProjection, "cube projected to its rectangle"},
+    {otl::label::kLabelSelfTestClipping, "near-plane clipping"},
+    {otl::label::kLabelSelfTestAnnotator, "two clusters, one detection"},
+    {otl::label::kLabelSelfTestDiscriminator, "track accepted, pending sample emitted"},
+    {otl::label::kLabelSelfTestSelector, "seeded class balance"},
+    {otl::label::kLabelSelfTestSizeTemplate, "size templates"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
     {"orf", &otl::orf::self_test, kOrfChecks},
     {"track", &otl::track::self_test, kTrackChecks},
     {"cluster", &otl::cluster::self_test, kClusterChecks},
     {"features", &otl::features::self_test, kFeaturesChecks},
+    {"label", &otl::label::self_test, kLabelChecks},
 };
 
 int g_assert_failures = 0;

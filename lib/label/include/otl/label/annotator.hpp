@@ -101,6 +101,7 @@ struct AnnotatorStats {
   std::uint32_t detections_used = 0;          ///< usable detections (score, class and box valid)
   std::uint32_t detections_below_score = 0;   ///< score <= min_detection_score
   std::uint32_t detections_malformed = 0;     ///< non-finite, class out of range or empty/invalid box
+  std::uint32_t detections_non_finite = 0;    ///< of the malformed: a NaN/Inf box or score
   std::uint32_t detections_over_capacity = 0; ///< beyond max_detections, not looked at
   std::uint32_t clusters_in_image = 0;
   std::uint32_t clusters_behind_camera = 0;
@@ -135,8 +136,8 @@ class Annotator {
   /// clusters.size() is untouched).  Refused calls (nothing written): not_initialized,
   /// invalid_argument (out.size() < clusters.size(), or a camera that fails validate()).
   /// Otherwise every cluster is annotated and the status is the most severe condition met
-  /// (the tracker's order): non_finite_input (a cluster or detection was skipped as
-  /// non-finite), capacity_exceeded (clusters, detections or candidates over their cap: what
+  /// (the tracker's order): non_finite_input (a cluster box or a detection was NaN/Inf and
+  /// skipped; other malformed detections are skipped and counted only), capacity_exceeded (clusters, detections or candidates over their cap: what
   /// fitted was matched, the rest counted), ok.  Allocation-free.
   Status annotate(Span<const cluster::Cluster> clusters, Span<const Detection2D> detections,
                   const CameraModel& camera, Span<Annotation> out) noexcept;

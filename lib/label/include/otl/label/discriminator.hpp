@@ -157,8 +157,9 @@ class Discriminator {
   /// allows (see the header comment).  Refused (nothing changes): not_initialized,
   /// invalid_argument (features.size() or out.feature_count() != feature_count, or out not
   /// initialised), non_finite_input (a feature is NaN/Inf: counted, no evidence, not kept).
-  /// Otherwise: non_finite_input (invalid evidence score, counted; the sample is kept without
-  /// evidence), capacity_exceeded (track table full: observation dropped; pending buffer full:
+  /// Otherwise: non_finite_input (NaN/Inf evidence score: counted in invalid_evidence, the
+  /// sample is kept without evidence; a score outside [0, 1] or a class id other than
+  /// kUnknownClass / 0..kClassCount-1 is handled the same way but only counted), capacity_exceeded (track table full: observation dropped; pending buffer full:
   /// oldest dropped; batch full: samples deferred), ok.  Allocation-free; O(max_tracks +
   /// pending * feature_count).
   Status observe(std::uint32_t track_id, std::uint32_t frame, std::uint32_t cluster, const Annotation& annotation,
@@ -190,7 +191,9 @@ class Discriminator {
     std::uint32_t id = 0;
     bool in_use = false;
     bool ever_accepted = false;
-    std::int32_t accepted_class = kUnknownClass;
+    std::int32_t accepted_class = kUnknownClass;  ///< current decision (kUnknownClass: not accepted now)
+    std::int32_t last_label = kUnknownClass;      ///< last accepted class, for label_changes
+    float accepted_probability = 0.0F;            ///< P of accepted_class
     float log_odds[kClassCount] = {0.0F, 0.0F, 0.0F};
     std::uint32_t pending_head = 0;   ///< ring index of the oldest pending sample
     std::uint32_t pending_count = 0;
@@ -206,7 +209,9 @@ class Discriminator {
   std::size_t slot_of(const TrackState& track) const noexcept;
   bool add_evidence(TrackState& track, const Annotation& annotation) noexcept;
   void decide(TrackState& track) noexcept;
-  void pend(TrackState& track, std::uint32_t frame, std::uint32_t cluster, Span<const float> features) noexcept;
+  /// Appends a sample; false when the buffer was full and its oldest sample was dropped.
+  bool pend(TrackState& track, std::uint32_t frame, std::uint32_t cluster, Span<const float> features) noexcept;
+  /// Emits the pending samples oldest first; false when the batch filled up first.
   bool flush_pending(TrackState& track, SampleBatch& out) noexcept;
   float* pending_features(std::size_t slot, std::uint32_t ring_index) noexcept;
   void release(TrackState& track) noexcept;
