@@ -10,7 +10,8 @@ add_library(otl_kitti STATIC
   src/oxts.cpp
   src/detections.cpp
   src/sequence.cpp
-  src/dataset.cpp)
+  src/dataset.cpp
+  src/ground_truth.cpp)
 add_library(otl::kitti ALIAS otl_kitti)
 target_include_directories(otl_kitti
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
