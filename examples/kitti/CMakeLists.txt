@@ -11,10 +11,11 @@ add_library(otl_kitti STATIC
   src/detections.cpp
   src/sequence.cpp
   src/dataset.cpp
-  src/ground_truth.cpp)
+  src/ground_truth.cpp
+  src/label_input.cpp)
 add_library(otl::kitti ALIAS otl_kitti)
 target_include_directories(otl_kitti
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(otl_kitti PUBLIC otl::core otl::port_posix)
+target_link_libraries(otl_kitti PUBLIC otl::core otl::label otl::port_posix)
 otl_apply_flags(otl_kitti)

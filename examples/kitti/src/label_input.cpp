@@ -1,0 +1,41 @@
+#include "otl/kitti/label_input.hpp"
+
+#include "otl/label/classes.hpp"
+
+namespace otl::kitti {
+
+label::CameraModel camera_model(const Calibration& calibration, float image_width_px, float image_height_px) {
+  label::CameraModel camera;
+  camera.velo_to_camera = calibration.velo_to_rect();
+  camera.projection = calibration.projection[2].cast<float>();
+  camera.image_width_px = image_width_px;
+  camera.image_height_px = image_height_px;
+  return camera;
+}
+
+std::int32_t class_id(DetectionClass cls) noexcept {
+  switch (cls) {
+    case DetectionClass::car: return 0;
+    case DetectionClass::pedestrian: return 1;
+    case DetectionClass::cyclist: return 2;
+    case DetectionClass::other: break;
+  }
+  return label::kUnknownClass;
+}
+
+std::vector<label::Detection2D> to_label_detections(const std::vector<Detection>& detections) {
+  std::vector<label::Detection2D> out;
+  out.reserve(detections.size());
+  for (const Detection& d : detections) {
+    const std::int32_t id = class_id(d.cls);
+    if (id == label::kUnknownClass) continue;
+    label::Detection2D det;
+    det.box = d.box;
+    det.class_id = id;
+    det.score = d.score;
+    out.push_back(det);
+  }
+  return out;
+}
+
+}  // namespace otl::kitti

@@ -1,0 +1,449 @@
+// Pipeline::step(): one frame through every stage.  The order of the stages and what each
+// one owns is docs/design/pipeline.md's data-flow section.
+
+#include "otl/pipeline/pipeline.hpp"
+
+#include <cmath>
+
+#include "otl/cluster/volumetric.hpp"
+#include "otl/features/extractor.hpp"
+#include "otl/label/size_template.hpp"
+
+namespace otl::pipeline {
+namespace {
+
+constexpr std::size_t kK = label::kClassCount;
+
+/// Severity order of the statuses a processed frame can end with (higher wins).
+int severity(Status s) noexcept {
+  switch (s) {
+    case Status::ok: return 0;
+    case Status::capacity_exceeded: return 1;
+    case Status::invalid_argument: return 2;
+    case Status::non_finite_input: return 3;
+    case Status::numerical_failure: return 4;
+    default: return 5;
+  }
+}
+
+bool finite_pose(const RigidTransform& t) noexcept { return t.rotation.allFinite() && t.translation.allFinite(); }
+
+std::size_t argmax(const float* v, std::size_t n) noexcept {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (v[i] > v[best]) best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+const char* stage_name(std::size_t stage) noexcept {
+  static const char* const kNames[StageTimes::kCount] = {"preprocess", "cluster", "describe", "predict", "annotate",
+                                                         "track", "discriminate", "learn", "total"};
+  return stage < StageTimes::kCount ? kNames[stage] : "?";
+}
+
+std::size_t Pipeline::required_bytes(const PipelineConfig& c) noexcept {
+  const std::size_t f = c.forest.num_features;
+  const std::size_t clusters = c.cluster.max_clusters;
+  const std::size_t tracks = c.tracker.max_tracks;
+  const std::uint32_t batch = c.discriminator.max_samples_per_frame;
+  return cluster::Preprocessor::required_bytes(c.preprocess) + cluster::Clusterer::required_bytes(c.cluster) +
+         cluster::ClusterSet::required_bytes(clusters, c.cluster.max_input_points) +
+         label::Annotator::required_bytes(c.annotator) + track::Tracker::required_bytes(c.tracker) +
+         label::Discriminator::required_bytes(c.discriminator) + orf::Forest::required_bytes(c.forest) +
+         2 * label::SampleBatch::required_bytes(batch, c.forest.num_features) +
+         Arena::bytes_for<PointXYZI>(c.preprocess.max_input_points) + Arena::bytes_for<ClusterOutput>(clusters) +
+         Arena::bytes_for<float>(clusters * f) + Arena::bytes_for<label::Annotation>(clusters) +
+         Arena::bytes_for<track::Measurement>(clusters) + Arena::bytes_for<track::TrackOutput>(tracks) +
+         Arena::bytes_for<TrackOutput>(tracks) + 2 * Arena::bytes_for<std::uint32_t>(tracks) +
+         Arena::bytes_for<float>(tracks * kK);
+}
+
+Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockNs clock) noexcept {
+  initialized_ = false;
+  if (config.validate() != Status::ok) return Status::invalid_config;
+  config_ = config;
+  clock_ = clock;
+  const std::size_t f = config.forest.num_features;
+  const std::size_t clusters = config.cluster.max_clusters;
+  const std::size_t tracks = config.tracker.max_tracks;
+  const std::uint32_t batch = config.discriminator.max_samples_per_frame;
+  const Status parts[] = {
+      preprocessor_.init(config.preprocess, arena),
+      clusterer_.init(config.cluster, arena),
+      cluster_set_.init(arena, clusters, config.cluster.max_input_points),
+      annotator_.init(config.annotator, arena),
+      tracker_.init(config.tracker, arena),
+      discriminator_.init(config.discriminator, arena),
+      selector_.init(config.selection),
+      forest_.init(config.forest, arena),
+      emitted_.init(arena, batch, config.forest.num_features),
+      kept_.init(arena, batch, config.forest.num_features),
+      points_.init(arena, config.preprocess.max_input_points),
+      clusters_.init(arena, clusters),
+      feature_rows_.init(arena, clusters * f),
+      annotations_.init(arena, clusters),
+      measurements_.init(arena, clusters),
+      track_outputs_.init(arena, tracks),
+      tracks_.init(arena, tracks),
+      live_ids_.init(arena, tracks),
+      slot_ids_.init(arena, tracks),
+      slot_votes_.init(arena, tracks * kK),
+  };
+  for (const Status s : parts) {
+    if (s != Status::ok) return s == Status::invalid_config ? s : Status::capacity_exceeded;
+  }
+  feature_rows_.resize(clusters * f);
+  slot_ids_.resize(tracks);
+  slot_votes_.resize(tracks * kK);
+  for (std::uint32_t& id : slot_ids_) id = 0;
+  has_time_ = false;
+  kept_learned_ = true;
+  learning_enabled_ = true;
+  counters_ = RunCounters{};
+  status_ = Status::ok;
+  initialized_ = true;
+  return Status::ok;
+}
+
+std::uint32_t Pipeline::now_us() const noexcept {
+  return clock_ == nullptr ? 0U : static_cast<std::uint32_t>(clock_() / 1000U);
+}
+
+void Pipeline::lap(StageTimes::Stage stage, std::uint32_t& since) noexcept {
+  const std::uint32_t now = now_us();
+  times_.us[stage] = now - since;
+  since = now;
+}
+
+void Pipeline::raise(std::uint32_t flag, Status status) noexcept {
+  flags_ |= flag;
+  if (severity(status) > severity(status_)) status_ = status;
+}
+
+Status Pipeline::check_frame(const Frame& frame) const noexcept {
+  if (!std::isfinite(frame.timestamp_s)) return Status::non_finite_input;
+  if (frame.sensor_to_world != nullptr && !finite_pose(*frame.sensor_to_world)) return Status::non_finite_input;
+  if (has_time_ && !(frame.timestamp_s > last_time_s_)) return Status::time_not_increasing;
+  return Status::ok;
+}
+
+Status Pipeline::step(const Frame& frame) noexcept {
+  if (!initialized_) return Status::not_initialized;
+  flags_ = 0;
+  status_ = Status::ok;
+  times_ = StageTimes{};
+  const Status refused = check_frame(frame);
+  if (refused != Status::ok) {
+    flags_ = kFrameRefused;
+    status_ = refused;
+    ++counters_.frames_refused;
+    ++counters_.flag_counts[0];
+    return status_;
+  }
+  if (!kept_learned_ && learning_enabled_) {
+    counters_.samples_lost += kept_.size();
+    raise(kFrameUnlearnedDropped, Status::ok);
+  }
+  has_time_ = true;
+  last_time_s_ = frame.timestamp_s;
+  frame_index_ = frame.index;
+  ++counters_.frames;
+  emitted_.clear();
+  kept_.clear();
+  kept_learned_ = false;
+
+  const std::uint32_t start = now_us();
+  std::uint32_t since = start;
+  segment(frame, since);
+  describe_and_predict(since);
+  annotate(frame);
+  lap(StageTimes::annotate, since);
+  run_tracker(frame);
+  lap(StageTimes::track, since);
+  if (config_.wiring == Wiring::full) {
+    discriminate(frame);
+  } else {
+    label_clusters_directly(frame);
+  }
+  select_samples();
+  predict_tracks();
+  lap(StageTimes::discriminate, since);
+  if (config_.learn_mode == LearnMode::in_step) learn_kept();
+  lap(StageTimes::learn, since);
+  times_.us[StageTimes::total] = now_us() - start;
+  finish_frame();
+  return status_;
+}
+
+Status Pipeline::learn() noexcept {
+  if (!initialized_) return Status::not_initialized;
+  if (kept_learned_) return Status::ok;
+  const std::uint32_t since = now_us();
+  const Status s = learn_kept();
+  times_.us[StageTimes::learn] = now_us() - since;
+  return s;
+}
+
+void Pipeline::segment(const Frame& frame, std::uint32_t& since) noexcept {
+  if (frame.points.empty()) raise(kFrameEmpty, Status::ok);
+  if (config_.preprocess_enabled) {
+    const Status s = preprocessor_.run(frame.points, points_, Span<std::uint32_t>());
+    const cluster::PreprocessStats& ps = preprocessor_.stats();
+    if (ps.over_capacity_points > 0) raise(kFramePointsCapped, Status::capacity_exceeded);
+    if (ps.non_finite_points > 0) raise(kFrameNonFinitePoints, Status::ok);
+    if (s != Status::ok && s != Status::empty_input && s != Status::capacity_exceeded) raise(0, s);
+    cloud_ = PointView(points_.data(), points_.size());
+  } else {
+    cloud_ = frame.points;
+  }
+  lap(StageTimes::preprocess, since);
+
+  clusters_.clear();
+  const Status s = clusterer_.cluster(cloud_, cluster_set_);
+  const cluster::ClusterStats& cs = cluster_set_.stats();
+  if (cs.over_capacity_points > 0) raise(kFramePointsCapped, Status::capacity_exceeded);
+  if (cs.non_finite_points > 0) raise(kFrameNonFinitePoints, Status::ok);
+  if (cs.capacity_clusters > 0) raise(kFrameClusterCap, Status::capacity_exceeded);
+  if (s != Status::ok && s != Status::empty_input && s != Status::capacity_exceeded &&
+      s != Status::non_finite_input) {
+    raise(0, s);
+  }
+  if (config_.volumetric_enabled) cluster::apply_volumetric_filter(config_.volumetric, cluster_set_);
+  for (const cluster::Cluster& c : cluster_set_.clusters()) {
+    ClusterOutput out;
+    out.cluster = c;
+    clusters_.push_back(out);  // capacities equal: cannot fail
+  }
+  counters_.clusters += clusters_.size();
+  lap(StageTimes::cluster, since);
+}
+
+Span<const std::uint32_t> Pipeline::cluster_indices(std::size_t cluster) const noexcept {
+  if (cluster >= clusters_.size()) return {};
+  return cluster_set_.indices(clusters_[cluster].cluster);
+}
+
+Span<const float> Pipeline::features(std::size_t cluster) const noexcept {
+  const std::size_t f = config_.forest.num_features;
+  if (cluster >= clusters_.size()) return {};
+  return Span<const float>(feature_rows_.data() + cluster * f, f);
+}
+
+void Pipeline::describe_and_predict(std::uint32_t& since) noexcept {
+  const std::size_t f = config_.forest.num_features;
+  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+    ClusterOutput& c = clusters_[i];
+    Span<float> row(feature_rows_.data() + i * f, f);
+    c.descriptor_status = features::extract(config_.features, cloud_, cluster_set_.indices(c.cluster),
+                                            Vec3f::Zero(), row);
+    if (c.descriptor_status != Status::ok) raise(kFrameDescriptorRejected, Status::ok);
+  }
+  lap(StageTimes::describe, since);
+  if (forest_.stats().samples_learned > 0) {
+    for (std::size_t i = 0; i < clusters_.size(); ++i) {
+      ClusterOutput& c = clusters_[i];
+      if (c.descriptor_status != Status::ok) continue;
+      std::uint32_t label = 0;
+      if (forest_.predict(features(i), Span<float>(c.distribution, kK), label) != Status::ok) continue;
+      c.predicted_class = static_cast<std::int32_t>(label);
+      c.confidence = c.distribution[label];
+    }
+  }
+  lap(StageTimes::predict, since);
+}
+
+void Pipeline::annotate(const Frame& frame) noexcept {
+  annotations_.clear();
+  annotations_.resize(clusters_.size());
+  if (config_.wiring == Wiring::volumetric_only || frame.camera == nullptr) return;
+  if (frame.camera->validate() != Status::ok) {
+    raise(kFrameBadCamera, Status::invalid_argument);
+    return;
+  }
+  const label::AnnotatorStats before = annotator_.stats();
+  const Status s = annotator_.annotate(cluster_set_.clusters(), frame.detections, *frame.camera,
+                                       annotations_.span());
+  const label::AnnotatorStats& after = annotator_.stats();
+  if (after.detections_malformed > before.detections_malformed) raise(kFrameBadDetections, Status::ok);
+  if (s == Status::capacity_exceeded) raise(kFrameAnnotatorCap, s);
+  for (std::size_t i = 0; i < clusters_.size(); ++i) clusters_[i].annotation = annotations_[i];
+}
+
+void Pipeline::run_tracker(const Frame& frame) noexcept {
+  measurements_.clear();
+  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+    const ClusterOutput& c = clusters_[i];
+    track::Measurement m;
+    m.x_m = c.cluster.centroid.x();
+    m.y_m = c.cluster.centroid.y();
+    m.z_m = c.cluster.centroid.z();
+    m.box = c.cluster.box;
+    m.annotator_class = c.annotation.class_id;
+    m.annotator_score = c.annotation.class_id == label::kUnknownClass ? 1.0F : c.annotation.iou;
+    m.index = static_cast<std::uint32_t>(i);
+    measurements_.push_back(m);
+  }
+  // The tracker's frame number is the pipeline's own step count: unique even when the
+  // caller's frame indices repeat, so "associated this frame" is exact.
+  const auto step_number = static_cast<std::uint32_t>(counters_.frames);
+  const track::FrameInput input{frame.timestamp_s, step_number, measurements_.span(), frame.sensor_to_world};
+  Status s = tracker_.step(input, track_report_);
+  if (s == Status::invalid_argument) {  // a gap beyond max_dt_s: start tracking afresh
+    tracker_.reset();
+    live_ids_.clear();
+    discriminator_.retire_absent(live_ids_.span());
+    raise(kFrameTrackerRefused, Status::ok);
+    s = tracker_.step(input, track_report_);
+  }
+  if (track_report_.faults != 0) raise(kFrameTrackerFault, s);
+  live_ids_.clear();
+  for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
+    if (!tracker_.slot_alive(slot)) continue;
+    const track::Track& t = tracker_.track(slot);
+    live_ids_.push_back(t.id);
+    if (!t.history.empty() && t.history.back().frame == step_number) {
+      const std::uint32_t c = t.history.back().measurement_index;
+      if (c < clusters_.size()) clusters_[c].track_id = t.id;
+    }
+  }
+}
+
+void Pipeline::discriminate(const Frame& frame) noexcept {
+  const label::DiscriminatorStats before = discriminator_.stats();
+  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+    const ClusterOutput& c = clusters_[i];
+    if (c.track_id == 0 || c.descriptor_status != Status::ok) continue;
+    discriminator_.observe(c.track_id, frame.index, static_cast<std::uint32_t>(i), c.annotation, features(i),
+                           emitted_);
+  }
+  discriminator_.retire_absent(live_ids_.span());
+  // A long-unconfirmed track's pending window sliding (oldest dropped) is the designed
+  // bound, reported by the flag alone; a full track table or batch is a capacity problem.
+  const label::DiscriminatorStats& after = discriminator_.stats();
+  if (after.pending_dropped > before.pending_dropped) raise(kFrameSampleCap, Status::ok);
+  if (after.track_table_full > before.track_table_full || after.deferred > before.deferred) {
+    raise(kFrameSampleCap, Status::capacity_exceeded);
+  }
+}
+
+void Pipeline::label_clusters_directly(const Frame& frame) noexcept {
+  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+    ClusterOutput& c = clusters_[i];
+    std::int32_t cls = c.annotation.class_id;
+    float probability = c.annotation.detection_score;
+    if (config_.wiring == Wiring::volumetric_only) {
+      c.size_class = label::classify_by_size(c.cluster.box, config_.size_templates);
+      cls = c.size_class;
+      probability = 1.0F;
+    }
+    if (cls == label::kUnknownClass || c.descriptor_status != Status::ok) continue;
+    label::SampleInfo info;
+    info.track_id = c.track_id;
+    info.frame = frame.index;
+    info.cluster = static_cast<std::uint32_t>(i);
+    info.label = cls;
+    info.probability = probability;
+    if (emitted_.push(info, features(i)) != Status::ok) raise(kFrameSampleCap, Status::capacity_exceeded);
+  }
+}
+
+void Pipeline::select_samples() noexcept {
+  counters_.samples_emitted += emitted_.size();
+  if (emitted_.dropped() > 0) counters_.samples_lost += emitted_.dropped();
+  for (std::size_t i = 0; i < emitted_.size(); ++i) {
+    const label::SampleInfo& info = emitted_.info(i);
+    if (!selector_.keep(info.label)) continue;
+    selector_.count_learned(info.label);
+    kept_.push(info, emitted_.features(i));  // same capacity as emitted_: cannot fail
+    ++counters_.samples_kept;
+  }
+}
+
+void Pipeline::predict_tracks() noexcept {
+  // Per-slot vote: the sum of the learned distributions of the clusters the track was
+  // associated with, reset when the slot's id changes.
+  for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
+    if (!tracker_.slot_alive(slot)) continue;
+    const track::Track& t = tracker_.track(slot);
+    float* votes = slot_votes_.data() + slot * kK;
+    if (slot_ids_[slot] != t.id) {
+      slot_ids_[slot] = t.id;
+      for (std::size_t k = 0; k < kK; ++k) votes[k] = 0.0F;
+    }
+  }
+  for (const ClusterOutput& c : clusters_) {
+    if (c.track_id == 0 || c.predicted_class == label::kUnknownClass) continue;
+    for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
+      if (slot_ids_[slot] != c.track_id || !tracker_.slot_alive(slot)) continue;
+      for (std::size_t k = 0; k < kK; ++k) slot_votes_[slot * kK + k] += c.distribution[k];
+      break;
+    }
+  }
+  tracks_.clear();
+  if (tracker_.collect_output(track_outputs_) != Status::ok) raise(kFrameTrackerFault, Status::capacity_exceeded);
+  for (const track::TrackOutput& out : track_outputs_) {
+    TrackOutput t;
+    t.track = out;
+    const auto slot = static_cast<std::size_t>(out.track - &tracker_.track(0));
+    const track::Track& tr = *out.track;
+    if (!tr.history.empty() && tr.history.back().frame == static_cast<std::uint32_t>(counters_.frames)) {
+      t.cluster = static_cast<std::int32_t>(tr.history.back().measurement_index);
+    }
+    for (std::int32_t k = 0; k < static_cast<std::int32_t>(kK); ++k) {
+      const float p = discriminator_.probability(out.id, k);
+      if (p > t.probability) {
+        t.probability = p;
+        t.accepted_class = p > config_.discriminator.track_probability_min ? k : label::kUnknownClass;
+      }
+    }
+    const float* votes = slot_votes_.data() + slot * kK;
+    float sum = 0.0F;
+    for (std::size_t k = 0; k < kK; ++k) sum += votes[k];
+    if (sum > 0.0F) {
+      const std::size_t best = argmax(votes, kK);
+      t.predicted_class = static_cast<std::int32_t>(best);
+      t.confidence = votes[best] / sum;
+    }
+    tracks_.push_back(t);
+  }
+}
+
+Status Pipeline::learn_kept() noexcept {
+  kept_learned_ = true;
+  if (!learning_enabled_) return Status::ok;
+  Status first = Status::ok;
+  for (std::size_t i = 0; i < kept_.size(); ++i) {
+    const label::SampleInfo& info = kept_.info(i);
+    const Status s = forest_.update(kept_.features(i), static_cast<std::uint32_t>(info.label));
+    if (s == Status::ok) {
+      ++counters_.samples_learned[info.label];
+      continue;
+    }
+    if (first == Status::ok) first = s;
+    ++counters_.samples_lost;
+    raise(kFrameLearnRejected, Status::ok);
+  }
+  return first;
+}
+
+void Pipeline::finish_frame() noexcept {
+  for (std::size_t bit = 0; bit < 14; ++bit) {
+    if ((flags_ >> bit) & 1U) ++counters_.flag_counts[bit];
+  }
+}
+
+Status Pipeline::restore_checkpoint(ConstByteSpan checkpoint) noexcept {
+  if (!initialized_) return Status::not_initialized;
+  orf::ForestConfig saved;
+  const Status s = orf::Forest::read_checkpoint_config(checkpoint, saved);
+  if (s != Status::ok) return s;
+  if (saved.num_features != config_.forest.num_features || saved.num_classes != config_.forest.num_classes) {
+    return Status::invalid_config;
+  }
+  return forest_.restore_checkpoint(checkpoint);
+}
+
+}  // namespace otl::pipeline

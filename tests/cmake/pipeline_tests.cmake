@@ -1,0 +1,5 @@
+# Pipeline (lib/pipeline) tests.  Included from tests/CMakeLists.txt (paths relative to tests/).
+if(TARGET otl::pipeline)
+  otl_add_test(otl_pipeline_tests SOURCES test_pipeline_step.cpp LIBS otl::pipeline otl::alloc_counter)
+  otl_report_skips(otl_pipeline_tests)
+endif()
