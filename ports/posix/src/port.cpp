@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <ctime>
 
+#include <sys/resource.h>
+
 #include "otl/core/assert.hpp"
 
 namespace otl::posix {
@@ -20,6 +22,12 @@ std::uint64_t monotonic_time_us() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
+}
+
+long peak_rss_kb() noexcept {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return -1;
+  return usage.ru_maxrss;
 }
 
 void log(LogLevel level, const char* message) noexcept {

@@ -1,0 +1,200 @@
+#include "otl/report/html.hpp"
+
+#include <sys/stat.h>
+
+#include <cstdint>
+#include <cstring>
+
+#include "otl/posix/file.hpp"
+
+namespace otl::report {
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+HtmlReport::HtmlReport(std::string title) : title_(std::move(title)) {}
+
+void HtmlReport::add_heading(const std::string& text) { body_ += "<h2>" + html_escape(text) + "</h2>\n"; }
+
+void HtmlReport::add_paragraph(const std::string& text) { body_ += "<p>" + html_escape(text) + "</p>\n"; }
+
+namespace {
+
+std::string caption_tag(const std::string& caption) {
+  return caption.empty() ? std::string() : "<caption>" + html_escape(caption) + "</caption>\n";
+}
+
+std::string cell(const char* tag, const std::string& text) {
+  return std::string("<") + tag + ">" + html_escape(text) + "</" + tag + ">";
+}
+
+}  // namespace
+
+void HtmlReport::add_key_values(const std::string& caption, const std::vector<std::pair<std::string, std::string>>& rows) {
+  body_ += "<table class=\"numbers\">\n" + caption_tag(caption);
+  for (const auto& row : rows) body_ += "<tr>" + cell("th", row.first) + cell("td", row.second) + "</tr>\n";
+  body_ += "</table>\n";
+}
+
+void HtmlReport::add_matrix(const std::string& caption, const std::string& corner,
+                            const std::vector<std::string>& column_names, const std::vector<std::string>& row_names,
+                            const std::vector<std::vector<std::string>>& cells) {
+  body_ += "<table class=\"matrix\">\n" + caption_tag(caption) + "<tr>" + cell("th", corner);
+  for (const std::string& name : column_names) body_ += cell("th", name);
+  body_ += "</tr>\n";
+  for (std::size_t r = 0; r < cells.size(); ++r) {
+    body_ += "<tr>" + cell("th", r < row_names.size() ? row_names[r] : std::string());
+    for (const std::string& value : cells[r]) body_ += cell("td", value);
+    body_ += "</tr>\n";
+  }
+  body_ += "</table>\n";
+}
+
+void HtmlReport::add_image(const std::string& caption, const std::string& relative_path) {
+  images_.push_back(relative_path);
+  const std::string src = html_escape(relative_path);
+  body_ += "<figure>\n<a href=\"" + src + "\"><img src=\"" + src + "\" alt=\"" + html_escape(caption) +
+           "\"></a>\n<figcaption>" + html_escape(caption) + "</figcaption>\n</figure>\n";
+}
+
+std::string HtmlReport::html() const {
+  const std::string title = html_escape(title_);
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + title +
+         "</title>\n<style>\n"
+         "body { font-family: sans-serif; margin: 2em; max-width: 1200px; }\n"
+         "table { border-collapse: collapse; margin: 1em 0; }\n"
+         "th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right; }\n"
+         "th { background: #f0f0f0; }\n caption { font-weight: bold; text-align: left; }\n"
+         "figure { display: inline-block; margin: 0.5em; vertical-align: top; }\n"
+         "img { max-width: 100%; border: 1px solid #ccc; }\n"
+         "</style>\n</head>\n<body>\n<h1>" +
+         title + "</h1>\n" + body_ + "</body>\n</html>\n";
+}
+
+// ---- checking -------------------------------------------------------------------------------
+
+namespace {
+
+std::string decode_entities(const std::string& text) {
+  struct Entity {
+    const char* name;
+    char value;
+  };
+  const Entity entities[] = {{"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&#39;", '\''}, {"&apos;", '\''}};
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    bool decoded = false;
+    for (const Entity& e : entities) {
+      const std::size_t n = std::strlen(e.name);
+      if (text.compare(i, n, e.name) == 0) {
+        out += e.value;
+        i += n;
+        decoded = true;
+        break;
+      }
+    }
+    if (!decoded) out += text[i++];
+  }
+  return out;
+}
+
+/// True for "http:", "data:", "mailto:" ...: a scheme is letters followed by ':' before any '/'.
+bool has_scheme(const std::string& url) {
+  const std::size_t colon = url.find(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  for (std::size_t i = 0; i < colon; ++i) {
+    const char c = url[i];
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (i > 0 && ((c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.'));
+    if (!ok) return false;
+  }
+  return true;
+}
+
+bool is_local_reference(const std::string& url) {
+  return !url.empty() && url[0] != '#' && url.compare(0, 2, "//") != 0 && !has_scheme(url);
+}
+
+char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+
+/// Position after `name=` (case-insensitive, preceded by whitespace) at or after from.
+std::size_t find_attribute(const std::string& html, const char* name, std::size_t from) {
+  const std::size_t n = std::strlen(name);
+  for (std::size_t i = from; i + n + 1 < html.size(); ++i) {
+    if (i == 0 || (html[i - 1] != ' ' && html[i - 1] != '\n' && html[i - 1] != '\t' && html[i - 1] != '\r')) continue;
+    bool match = true;
+    for (std::size_t k = 0; k < n && match; ++k) match = lower(html[i + k]) == name[k];
+    std::size_t j = i + n;
+    while (match && j < html.size() && html[j] == ' ') ++j;
+    if (match && j < html.size() && html[j] == '=') return j + 1;
+  }
+  return std::string::npos;
+}
+
+/// The attribute value starting at pos (quoted or not); pos moves past it.
+std::string attribute_value(const std::string& html, std::size_t& pos) {
+  while (pos < html.size() && html[pos] == ' ') ++pos;
+  if (pos >= html.size()) return std::string();
+  const char quote = html[pos];
+  std::size_t end = 0;
+  if (quote == '"' || quote == '\'') {
+    end = html.find(quote, pos + 1);
+    if (end == std::string::npos) end = html.size();
+    std::string value = html.substr(pos + 1, end - pos - 1);
+    pos = end;
+    return value;
+  }
+  end = html.find_first_of(" \t\r\n>", pos);
+  if (end == std::string::npos) end = html.size();
+  std::string value = html.substr(pos, end - pos);
+  pos = end;
+  return value;
+}
+
+}  // namespace
+
+std::vector<std::string> referenced_files(const std::string& html) {
+  std::vector<std::string> files;
+  for (const char* name : {"src", "href"}) {
+    std::size_t pos = 0;
+    while ((pos = find_attribute(html, name, pos)) != std::string::npos) {
+      std::string url = decode_entities(attribute_value(html, pos));
+      if (!is_local_reference(url)) continue;
+      url = url.substr(0, url.find_first_of("?#"));
+      bool seen = false;
+      for (const std::string& f : files) seen = seen || f == url;
+      if (!seen && !url.empty()) files.push_back(url);
+    }
+  }
+  return files;
+}
+
+std::vector<std::string> missing_references(const std::string& html_path) {
+  std::vector<std::uint8_t> bytes;
+  std::string error;
+  if (!posix::read_file(html_path, bytes, error)) return {html_path};
+  const std::string html(bytes.begin(), bytes.end());
+  const std::size_t slash = html_path.rfind('/');
+  const std::string dir = slash == std::string::npos ? std::string() : html_path.substr(0, slash + 1);
+  std::vector<std::string> missing;
+  for (const std::string& file : referenced_files(html)) {
+    const std::string path = file[0] == '/' ? file : dir + file;
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) missing.push_back(file);
+  }
+  return missing;
+}
+
+}  // namespace otl::report
