@@ -16,6 +16,7 @@
 #include "otl/orf/compact_model.hpp"
 #include "otl/orf/forest.hpp"
 #include "otl/posix/file.hpp"
+#include "otl/report/metrics.hpp"
 
 namespace otl::cli {
 namespace {
@@ -234,36 +235,14 @@ struct HostForest {
 
 // ---- metrics -----------------------------------------------------------------------------
 
-struct Evaluation {
-  std::vector<std::vector<std::uint64_t>> confusion;  // [true][predicted]
-  double accuracy = 0.0;
-  double macro_f1 = 0.0;
-};
+using report::ConfusionMatrix;
 
-Evaluation score(const std::vector<std::uint32_t>& truth, const std::vector<std::uint32_t>& predicted,
-                 std::uint32_t classes) {
-  Evaluation e;
-  e.confusion.assign(classes, std::vector<std::uint64_t>(classes, 0));
-  std::uint64_t correct = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    ++e.confusion[truth[i]][predicted[i]];
-    correct += truth[i] == predicted[i] ? 1U : 0U;
-  }
-  e.accuracy = truth.empty() ? 0.0 : static_cast<double>(correct) / static_cast<double>(truth.size());
-  for (std::uint32_t k = 0; k < classes; ++k) {
-    std::uint64_t column = 0;
-    std::uint64_t row = 0;
-    for (std::uint32_t j = 0; j < classes; ++j) {
-      column += e.confusion[j][k];
-      row += e.confusion[k][j];
-    }
-    const double tp = static_cast<double>(e.confusion[k][k]);
-    const double precision = column == 0 ? 0.0 : tp / static_cast<double>(column);
-    const double recall = row == 0 ? 0.0 : tp / static_cast<double>(row);
-    e.macro_f1 += precision + recall > 0.0 ? 2.0 * precision * recall / (precision + recall) : 0.0;
-  }
-  e.macro_f1 /= classes;
-  return e;
+/// Confusion matrix [true][predicted] of a labelled test set (metrics in otl/report/metrics.hpp).
+ConfusionMatrix score(const std::vector<std::uint32_t>& truth, const std::vector<std::uint32_t>& predicted,
+                      std::uint32_t classes) {
+  ConfusionMatrix m(classes);
+  for (std::size_t i = 0; i < truth.size(); ++i) m.add(truth[i], predicted[i]);
+  return m;
 }
 
 template <class Model>
@@ -278,9 +257,9 @@ bool predict_all(const Model& model, const Dataset& test, std::uint32_t classes,
   return true;
 }
 
-void print_confusion(const Evaluation& e) {
+void print_confusion(const ConfusionMatrix& m) {
   std::printf("confusion (rows = true class, columns = predicted):\n");
-  for (const auto& row : e.confusion) {
+  for (const auto& row : m.rows()) {
     for (std::uint64_t v : row) std::printf(" %7llu", static_cast<unsigned long long>(v));
     std::printf("\n");
   }
@@ -367,7 +346,7 @@ struct CurveStep {
   std::size_t samples = 0;
   std::vector<double> accuracy;
   std::vector<double> macro_f1;
-  std::vector<std::vector<std::uint64_t>> confusion;  // summed over seeds
+  ConfusionMatrix confusion;  // summed over seeds
 };
 
 /// Learns samples [begin, end): the online pass, or E epochs over them.
@@ -391,9 +370,10 @@ std::string curve_json(const std::vector<CurveStep>& steps) {
     j << (s > 0 ? "," : "") << "{\"samples\":" << st.samples << ",\"acc_mean\":" << mean(st.accuracy)
       << ",\"acc_std\":" << stddev(st.accuracy) << ",\"macro_f1_mean\":" << mean(st.macro_f1)
       << ",\"macro_f1_std\":" << stddev(st.macro_f1) << ",\"confusion\":[";
-    for (std::size_t r = 0; r < st.confusion.size(); ++r) {
+    const std::vector<std::vector<std::uint64_t>> confusion = st.confusion.rows();
+    for (std::size_t r = 0; r < confusion.size(); ++r) {
       j << (r > 0 ? "," : "") << "[";
-      for (std::size_t c = 0; c < st.confusion[r].size(); ++c) j << (c > 0 ? "," : "") << st.confusion[r][c];
+      for (std::size_t c = 0; c < confusion[r].size(); ++c) j << (c > 0 ? "," : "") << confusion[r][c];
       j << "]";
     }
     j << "]}";
@@ -438,7 +418,7 @@ int run_orf_curve_impl(const Args& args) {
   for (std::uint64_t k = 1; k <= step_count && (k - 1) * step < train.size(); ++k) {
     CurveStep s;
     s.samples = static_cast<std::size_t>(std::min<std::uint64_t>(k * step, train.size()));
-    s.confusion.assign(c.num_classes, std::vector<std::uint64_t>(c.num_classes, 0));
+    s.confusion = ConfusionMatrix(c.num_classes);
     steps.push_back(s);
   }
   HostForest host;
@@ -456,12 +436,10 @@ int run_orf_curve_impl(const Args& args) {
       learn_step(host.forest, train, over_all ? 0 : learned, s.samples, per_step_epochs, order);
       learned = s.samples;
       predict_all(host.forest, test, c.num_classes, predicted, nullptr);
-      const Evaluation e = score(test.labels, predicted, c.num_classes);
-      s.accuracy.push_back(e.accuracy);
-      s.macro_f1.push_back(e.macro_f1);
-      for (std::size_t r = 0; r < e.confusion.size(); ++r) {
-        for (std::size_t col = 0; col < e.confusion[r].size(); ++col) s.confusion[r][col] += e.confusion[r][col];
-      }
+      const ConfusionMatrix m = score(test.labels, predicted, c.num_classes);
+      s.accuracy.push_back(report::accuracy(m));
+      s.macro_f1.push_back(report::macro_f1(m));
+      s.confusion.merge(m);
     }
   }
   std::printf("%8s  %-17s  %-17s\n", "samples", "accuracy", "macro-F1");
@@ -586,9 +564,9 @@ int run_orf_predict_impl(const Args& args) {
   std::vector<std::uint32_t> predicted;
   std::vector<float> confidence;
   predict_all(model, test, model.num_classes(), predicted, &confidence);
-  const Evaluation e = score(test.labels, predicted, model.num_classes());
-  std::printf("samples %zu  accuracy %.4f  macro-F1 %.4f\n", test.size(), e.accuracy, e.macro_f1);
-  print_confusion(e);
+  const ConfusionMatrix m = score(test.labels, predicted, model.num_classes());
+  std::printf("samples %zu  accuracy %.4f  macro-F1 %.4f\n", test.size(), report::accuracy(m), report::macro_f1(m));
+  print_confusion(m);
   if (const std::string* out = o.find("predictions")) {
     std::string text;
     char line[64];
