@@ -21,6 +21,7 @@
 
 #include "command.hpp"
 #include "otl/kitti/calibration.hpp"
+#include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/oxts.hpp"
 #include "otl/kitti/sequence.hpp"
@@ -97,15 +98,6 @@ std::int32_t annotator_class(kitti::ObjectType type) {
       return 2;
     default:
       return track::kUnknownClass;
-  }
-}
-
-const char* kitti_type(std::int32_t cls) {
-  switch (cls) {
-    case 0: return "Car";
-    case 1: return "Pedestrian";
-    case 2: return "Cyclist";
-    default: return "Misc";
   }
 }
 
@@ -187,29 +179,11 @@ std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl
   return objects;
 }
 
-/// One KITTI tracking results line: frame id type trunc occl alpha x1 y1 x2 y2 h w l x y z ry score.
 void write_result(std::FILE* f, int frame, const OutputObject& obj, const kitti::Calibration& calib) {
-  kitti::Label label;
-  kitti::set_label_box_from_velodyne(obj.box, calib, label);
-  otl::Vec3f corners[8];
-  obj.box.corners(corners);
-  const otl::Projection projection = calib.velo_to_image();
-  otl::Box2 b{1e9F, 1e9F, -1e9F, -1e9F};
-  for (const otl::Vec3f& c : corners) {
-    otl::Vec2f px;
-    if (!projection.project(c, px)) continue;
-    b.x1 = std::min(b.x1, px.x());
-    b.y1 = std::min(b.y1, px.y());
-    b.x2 = std::max(b.x2, px.x());
-    b.y2 = std::max(b.y2, px.y());
-  }
-  if (b.x1 > b.x2) b = otl::Box2{-1.0F, -1.0F, -1.0F, -1.0F};
-  const double alpha = track::wrap_angle(label.rotation_y - std::atan2(label.location.x(), label.location.z()));
-  std::fprintf(f, "%d %u %s -1 -1 %.6f %.2f %.2f %.2f %.2f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", frame, obj.id,
-               kitti_type(obj.cls), alpha, static_cast<double>(b.x1), static_cast<double>(b.y1),
-               static_cast<double>(b.x2), static_cast<double>(b.y2), label.dimensions.x(), label.dimensions.y(),
-               label.dimensions.z(), label.location.x(), label.location.y(), label.location.z(), label.rotation_y,
-               static_cast<double>(obj.score));
+  std::fputs(kitti::format_tracking_result(frame, static_cast<int>(obj.id), kitti::kitti_type_name(obj.cls), obj.box, obj.score,
+                                           calib)
+                 .c_str(),
+             f);
 }
 
 /// CLEAR-MOT counting (see the file comment).

@@ -42,5 +42,6 @@ int run_track(const Args& args);
 int run_cluster(const Args& args);
 int run_features(const Args& args);
 int run_synth(const Args& args);
+int run_replay(const Args& args);
 
 }  // namespace otl::cli

@@ -117,6 +117,20 @@ const std::vector<Command>& commands() {
        "ry score).  With labels present prints CLEAR-MOT counts: matching by bird's-eye centre distance\n"
        "<= 2 m (previous pairs kept first, then greedy), misses, false positives, ID switches, MOTA.\n",
        run_track, false},
+      {"replay", "replay a KITTI drive through the pipeline: learn on-line from the camera, evaluate, report",
+       "usage: otl replay DIR [--sequence 0000] [--layout tracking|raw|auto] [--detections FILE --format yolo|pointrcnn|kitti]\n"
+       "                  [--labels auto|none] [--wiring full|no-tracker|volumetric-only] [--model-in CHECKPOINT]\n"
+       "                  [--checkpoint-every N] [--out OUTDIR] [--seed S] [--frames A:B] [--eval DIR | --eval-split 0.2]\n"
+       "                  [--ablation] [--pictures 6] [--resume OUTDIR]\n"
+       "\n"
+       "DIR is a KITTI root, a tracking training dir or a raw drive (real, or written by otl synth).  Each\n"
+       "frame goes through otl::pipeline as on the ECU; the forest learns from the camera's pseudo-labels.\n"
+       "Unless --eval DIR is given the last 20 % of the frames are held out (never learned from) and the\n"
+       "final models are scored on their ground-truth-matched clusters, next to a forest taught by ground\n"
+       "truth on the same clusters.  OUTDIR gets model.otl, checkpoint.otl (atomic, every N frames and at\n"
+       "the end), samples.libsvm, tracks.txt, metrics.json, pictures and index.html (docs/replay.md).\n"
+       "Ctrl-C stops after the current frame and saves (exit 130); --resume continues a stopped run.\n",
+       run_replay, false},
       {"cluster", "cluster one velodyne frame (otl::cluster) and report counts and timings", kClusterUsage, run_cluster,
        false},
       {"features", "61-D descriptor of every cluster of one frame (CSV or LIBSVM rows)", kFeaturesUsage,

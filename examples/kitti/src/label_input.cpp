@@ -23,6 +23,15 @@ std::int32_t class_id(DetectionClass cls) noexcept {
   return label::kUnknownClass;
 }
 
+const char* kitti_type_name(std::int32_t class_id) noexcept {
+  switch (class_id) {
+    case 0: return "Car";
+    case 1: return "Pedestrian";
+    case 2: return "Cyclist";
+    default: return "Misc";
+  }
+}
+
 std::vector<label::Detection2D> to_label_detections(const std::vector<Detection>& detections) {
   std::vector<label::Detection2D> out;
   out.reserve(detections.size());

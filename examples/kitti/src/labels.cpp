@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "otl/kitti/label_input.hpp"
+#include "otl/label/camera.hpp"
 #include "text.hpp"
 
 namespace otl::kitti {
@@ -142,6 +144,21 @@ std::string format_tracking_label(const Label& label) {
                 static_cast<double>(label.box2.y1), static_cast<double>(label.box2.x2),
                 static_cast<double>(label.box2.y2), label.dimensions.x(), label.dimensions.y(), label.dimensions.z(),
                 label.location.x(), label.location.y(), label.location.z(), label.rotation_y);
+  return line;
+}
+
+std::string format_tracking_result(int frame, int track_id, const char* type, const otl::Box3& box, float score,
+                                   const Calibration& calibration) {
+  Label label;
+  set_label_box_from_velodyne(box, calibration, label);
+  if (!label::project_box(box, camera_model(calibration), 0.1F, label.box2)) label.box2 = otl::Box2{-1.0F, -1.0F, -1.0F, -1.0F};
+  const double alpha = std::remainder(label.rotation_y - std::atan2(label.location.x(), label.location.z()), 2.0 * M_PI);
+  char line[512];
+  std::snprintf(line, sizeof(line), "%d %d %s -1 -1 %.6f %.2f %.2f %.2f %.2f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n",
+                frame, track_id, type, alpha, static_cast<double>(label.box2.x1), static_cast<double>(label.box2.y1),
+                static_cast<double>(label.box2.x2), static_cast<double>(label.box2.y2), label.dimensions.x(),
+                label.dimensions.y(), label.dimensions.z(), label.location.x(), label.location.y(), label.location.z(),
+                label.rotation_y, static_cast<double>(score));
   return line;
 }
 

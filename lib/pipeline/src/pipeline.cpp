@@ -61,7 +61,7 @@ std::size_t Pipeline::required_bytes(const PipelineConfig& c) noexcept {
          Arena::bytes_for<float>(tracks * kK);
 }
 
-Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockNs clock) noexcept {
+Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock) noexcept {
   initialized_ = false;
   if (config.validate() != Status::ok) return Status::invalid_config;
   config_ = config;
@@ -109,7 +109,7 @@ Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockNs clock)
 }
 
 std::uint32_t Pipeline::now_us() const noexcept {
-  return clock_ == nullptr ? 0U : static_cast<std::uint32_t>(clock_() / 1000U);
+  return clock_ == nullptr ? 0U : static_cast<std::uint32_t>(clock_());
 }
 
 void Pipeline::lap(StageTimes::Stage stage, std::uint32_t& since) noexcept {

@@ -23,6 +23,9 @@ label::CameraModel camera_model(const Calibration& calibration, float image_widt
 /// car -> 0, pedestrian -> 1, cyclist -> 2 (label::class ids); other -> label::kUnknownClass.
 std::int32_t class_id(DetectionClass cls) noexcept;
 
+/// KITTI type name of a class id: "Car", "Pedestrian", "Cyclist"; "Misc" for anything else.
+const char* kitti_type_name(std::int32_t class_id) noexcept;
+
 /// The detections of the learned classes (class `other` left out), in file order.
 std::vector<label::Detection2D> to_label_detections(const std::vector<Detection>& detections);
 

@@ -63,4 +63,10 @@ bool box_contains(const otl::Box3& box, const otl::Vec3f& p) noexcept;
 /// One label line in the tracking layout (for tools that write sample data).
 std::string format_tracking_label(const Label& label);
 
+/// One KITTI tracking results line for a velodyne-frame box: "frame id type -1 -1 alpha
+/// x1 y1 x2 y2 h w l x y z ry score\n" (the image box is the box's projection into image_02,
+/// clipped; -1 -1 -1 -1 when it is not in front of the camera).
+std::string format_tracking_result(int frame, int track_id, const char* type, const otl::Box3& box, float score,
+                                   const Calibration& calibration);
+
 }  // namespace otl::kitti

@@ -7,7 +7,7 @@
 //
 //   std::vector<unsigned char> buffer(Pipeline::required_bytes(config));   // a static array on the ECU
 //   Arena arena(buffer.data(), buffer.size());
-//   Pipeline pipeline;  pipeline.init(config, arena, clock_ns);
+//   Pipeline pipeline;  pipeline.init(config, arena, posix::monotonic_time_us);
 //   per frame: Frame f{points, t_s, index, &pose, detections, &camera};  pipeline.step(f);
 //              read pipeline.result();  (deferred mode: pipeline.learn() before the next step)
 
@@ -34,8 +34,8 @@
 
 namespace otl::pipeline {
 
-/// A monotonic clock in nanoseconds (ports/posix provides one); nullptr: no timings.
-using ClockNs = std::uint64_t (*)();
+/// A monotonic clock in microseconds (ports/posix: posix::monotonic_time_us); nullptr: no timings.
+using ClockUs = std::uint64_t (*)();
 
 /// One LiDAR frame and what arrived with it.  Views only: nothing is kept after step().
 struct Frame {
@@ -118,7 +118,7 @@ class Pipeline {
 
   /// Validates config (invalid_config) and takes every buffer from arena
   /// (capacity_exceeded when it is too small); clock may be nullptr.
-  Status init(const PipelineConfig& config, Arena& arena, ClockNs clock = nullptr) noexcept;
+  Status init(const PipelineConfig& config, Arena& arena, ClockUs clock = nullptr) noexcept;
   bool initialized() const noexcept { return initialized_; }
   const PipelineConfig& config() const noexcept { return config_; }
 
@@ -151,6 +151,9 @@ class Pipeline {
   Span<const TrackOutput> tracks() const noexcept { return tracks_.span(); }
   /// The training samples of this frame after the class balance (learned in step or learn()).
   const label::SampleBatch& samples() const noexcept { return kept_; }
+  /// Every sample the label source produced this frame, before the class balance (what the
+  /// pseudo-label quality is scored on).
+  const label::SampleBatch& emitted_samples() const noexcept { return emitted_; }
   const StageTimes& times() const noexcept { return times_; }
   const cluster::PreprocessStats& preprocess_stats() const noexcept { return preprocessor_.stats(); }
   const cluster::ClusterStats& cluster_stats() const noexcept { return cluster_set_.stats(); }
@@ -191,7 +194,7 @@ class Pipeline {
   void finish_frame() noexcept;
 
   PipelineConfig config_{};
-  ClockNs clock_ = nullptr;
+  ClockUs clock_ = nullptr;
   bool initialized_ = false;
   bool learning_enabled_ = true;
   bool kept_learned_ = true;

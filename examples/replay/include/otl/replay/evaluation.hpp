@@ -1,0 +1,64 @@
+#pragma once
+// Scoring a replay against KITTI ground truth (issue 8's rule: a cluster holding >= 50 % of a
+// ground-truth box's points is that box's object; Car/Van -> car, Pedestrian/Person_sitting
+// -> pedestrian, Cyclist -> cyclist, other classes ignored).
+
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "otl/kitti/ground_truth.hpp"
+#include "otl/kitti/sequence.hpp"
+#include "otl/label/discriminator.hpp"
+#include "otl/pipeline/pipeline.hpp"
+#include "otl/report/metrics.hpp"
+
+namespace otl::replay {
+
+/// Ground truth of every cluster of the pipeline's last step (empty without labels).  KITTI
+/// labels cover the camera's field of view only: an unmatched cluster whose box does not
+/// project into the image, or lies at least half inside a DontCare region, has no ground
+/// truth (ignored_object), rather than being background.
+std::vector<kitti::ClusterTruth> truth_of_step(const pipeline::Pipeline& pipeline, const kitti::Frame& frame);
+
+/// report::kUnlabelled for background, the class otherwise; ignored objects -> false.
+bool truth_class(const kitti::ClusterTruth& truth, std::uint32_t& class_id) noexcept;
+
+/// Quality of the Label Generator's output.  Every (frame, cluster) with ground truth counts
+/// once; a sample emitted for it (possibly frames later, from a track's pending buffer) is
+/// its pseudo-label; a cluster of a learned class that never got one is a miss.
+class PseudoLabelScorer {
+ public:
+  /// The truths of one frame's clusters (call once per frame, before its samples).
+  void add_frame(std::uint32_t frame, const std::vector<kitti::ClusterTruth>& truths);
+  /// Samples the label source emitted (before the class balance).
+  void add_samples(const label::SampleBatch& samples);
+  /// The quality so far (clusters without a sample yet count as unlabelled).
+  report::PseudoLabelQuality quality() const;
+  std::uint64_t samples_without_truth() const noexcept { return samples_without_truth_; }
+
+ private:
+  using Key = std::pair<std::uint32_t, std::uint32_t>;  // frame, cluster
+  struct Entry {
+    std::uint32_t truth = report::kUnlabelled;
+    std::uint32_t pseudo_label = report::kUnlabelled;
+  };
+  std::map<Key, Entry> entries_;
+  std::uint64_t samples_without_truth_ = 0;
+};
+
+/// A labelled descriptor (a held-out cluster, or a training cluster for the teacher).
+struct LabelledRow {
+  std::vector<float> features;
+  std::uint32_t class_id = 0;
+};
+
+/// Appends the ground-truth-matched, described clusters of the pipeline's last step.
+void collect_labelled_rows(const pipeline::Pipeline& pipeline, const std::vector<kitti::ClusterTruth>& truths,
+                           std::vector<LabelledRow>& out);
+
+/// The forest's confusion matrix on rows (rows it refuses are counted as rejected).
+report::ConfusionMatrix score_forest(const orf::Forest& forest, const std::vector<LabelledRow>& rows);
+
+}  // namespace otl::replay

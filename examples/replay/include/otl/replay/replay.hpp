@@ -1,0 +1,48 @@
+#pragma once
+// `otl replay`: a KITTI drive through the whole pipeline as the ECU would run it, learning the
+// LiDAR classifier from the camera detector on the fly, scored against ground truth, with a
+// report (docs/replay.md).  Host code.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "otl/pipeline/pipeline_config.hpp"
+#include "otl/replay/source.hpp"
+
+namespace otl::replay {
+
+struct ReplayOptions {
+  std::string dir;
+  SourceOptions source;
+  pipeline::Wiring wiring = pipeline::Wiring::full;
+  std::string model_in;                ///< a checkpoint (`checkpoint.otl`) to continue learning from
+  std::uint32_t checkpoint_every = 0;  ///< frames between checkpoints; 0: at the end only
+  std::string out = "otl-replay";
+  std::uint64_t seed = 2021;
+  bool has_frames = false;             ///< --frames A:B given: frame numbers A <= n < B
+  int first_frame = 0;
+  int end_frame = 0;
+  std::string eval_dir;                ///< held-out drive; empty: the last eval_split of the frames
+  double eval_split = 0.2;
+  bool ablation = false;               ///< also run the other two wirings, side by side
+  std::uint32_t pictures = 6;          ///< bird's-eye views of evenly spaced frames
+  bool resume = false;                 ///< continue `out` from its last checkpoint
+  /// Testing aid: after this many frames (and the checkpoint due then), exit at once with
+  /// status 137 and no final save, as a SIGKILL would.  0: off.
+  std::uint32_t crash_after_frames = 0;
+  std::vector<std::string> args;       ///< the command line (saved for --resume)
+};
+
+/// Parses `otl replay` arguments; false with a one-line reason.
+bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& out, std::string& error);
+
+/// Runs the replay; returns the process exit code (0 ok, 1 bad data or I/O, 130 interrupted
+/// after saving).  Progress and warnings go to stderr, the summary to stdout.
+int run_replay(const ReplayOptions& options);
+
+/// The pipeline configuration a replay uses: the paper preset with the wiring and the seed
+/// (forest, class balance and RANSAC seeds derived from it).
+pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed);
+
+}  // namespace otl::replay

@@ -1,0 +1,103 @@
+#include "otl/replay/evaluation.hpp"
+
+#include "otl/kitti/label_input.hpp"
+#include "otl/label/camera.hpp"
+
+namespace otl::replay {
+namespace {
+
+constexpr float kNearPlaneM = 0.1F;
+
+/// At least half of the box lies inside one DontCare region.
+bool in_dont_care(const Box2& box, const std::vector<kitti::Label>& labels) {
+  for (const kitti::Label& l : labels) {
+    if (l.type != kitti::ObjectType::dont_care) continue;
+    if (intersection(box, l.box2).area() >= 0.5F * box.area()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<kitti::ClusterTruth> truth_of_step(const pipeline::Pipeline& pipeline, const kitti::Frame& frame) {
+  if (!frame.has_labels) return {};
+  std::vector<std::uint32_t> offsets{0};
+  std::vector<std::uint32_t> indices;
+  for (std::size_t i = 0; i < pipeline.clusters().size(); ++i) {
+    const Span<const std::uint32_t> members = pipeline.cluster_indices(i);
+    indices.insert(indices.end(), members.begin(), members.end());
+    offsets.push_back(static_cast<std::uint32_t>(indices.size()));
+  }
+  std::vector<kitti::ClusterTruth> truths =
+      kitti::match_clusters_to_labels(pipeline.cloud(), offsets, indices, frame.labels, *frame.calibration);
+  // KITTI annotates what the camera sees, minus DontCare regions: elsewhere a cluster has
+  // no ground truth, which is not the same as being background.
+  const label::CameraModel camera = kitti::camera_model(*frame.calibration);
+  for (std::size_t i = 0; i < truths.size(); ++i) {
+    if (truths[i].label >= 0) continue;
+    Box2 image_box;
+    const bool visible = label::project_box(pipeline.clusters()[i].cluster.box, camera, kNearPlaneM, image_box);
+    if (!visible || in_dont_care(image_box, frame.labels)) truths[i].ignored_object = true;
+  }
+  return truths;
+}
+
+bool truth_class(const kitti::ClusterTruth& truth, std::uint32_t& class_id) noexcept {
+  if (truth.ignored_object) return false;
+  class_id = truth.class_id < 0 ? report::kUnlabelled : static_cast<std::uint32_t>(truth.class_id);
+  return true;
+}
+
+void PseudoLabelScorer::add_frame(std::uint32_t frame, const std::vector<kitti::ClusterTruth>& truths) {
+  for (std::size_t c = 0; c < truths.size(); ++c) {
+    std::uint32_t cls = 0;
+    if (!truth_class(truths[c], cls)) continue;
+    entries_[Key{frame, static_cast<std::uint32_t>(c)}].truth = cls;
+  }
+}
+
+void PseudoLabelScorer::add_samples(const label::SampleBatch& samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const label::SampleInfo& info = samples.info(i);
+    const auto it = entries_.find(Key{info.frame, info.cluster});
+    if (it == entries_.end()) {
+      ++samples_without_truth_;  // frame without labels, or an ignored object
+      continue;
+    }
+    it->second.pseudo_label = static_cast<std::uint32_t>(info.label);
+  }
+}
+
+report::PseudoLabelQuality PseudoLabelScorer::quality() const {
+  report::PseudoLabelQuality q;
+  for (const auto& [key, entry] : entries_) {
+    if (entry.truth == report::kUnlabelled && entry.pseudo_label == report::kUnlabelled) continue;  // background
+    q.add(entry.truth, entry.pseudo_label);
+  }
+  return q;
+}
+
+void collect_labelled_rows(const pipeline::Pipeline& pipeline, const std::vector<kitti::ClusterTruth>& truths,
+                           std::vector<LabelledRow>& out) {
+  for (std::size_t c = 0; c < truths.size() && c < pipeline.clusters().size(); ++c) {
+    std::uint32_t cls = 0;
+    if (!truth_class(truths[c], cls) || cls == report::kUnlabelled) continue;
+    if (pipeline.clusters()[c].descriptor_status != Status::ok) continue;
+    const Span<const float> f = pipeline.features(c);
+    out.push_back(LabelledRow{std::vector<float>(f.begin(), f.end()), cls});
+  }
+}
+
+report::ConfusionMatrix score_forest(const orf::Forest& forest, const std::vector<LabelledRow>& rows) {
+  report::ConfusionMatrix m(forest.config().num_classes);
+  std::vector<float> distribution(forest.config().num_classes);
+  for (const LabelledRow& row : rows) {
+    std::uint32_t predicted = 0;
+    const Status s = forest.predict(Span<const float>(row.features.data(), row.features.size()),
+                                    Span<float>(distribution.data(), distribution.size()), predicted);
+    m.add(row.class_id, s == Status::ok ? predicted : report::kUnlabelled);
+  }
+  return m;
+}
+
+}  // namespace otl::replay

@@ -1,0 +1,146 @@
+// `otl replay` command line.
+
+#include <cstdint>
+#include <cstdlib>
+#include <initializer_list>
+#include <string>
+
+#include "otl/replay/replay.hpp"
+
+namespace otl::replay {
+namespace {
+
+bool parse_int(const std::string& text, long lo, long hi, long& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (end != text.c_str() + text.size() || v < lo || v > hi) return false;
+  out = v;
+  return true;
+}
+
+bool parse_wiring(const std::string& text, pipeline::Wiring& out) {
+  for (const pipeline::Wiring w :
+       {pipeline::Wiring::full, pipeline::Wiring::no_tracker, pipeline::Wiring::volumetric_only}) {
+    if (text == pipeline::to_string(w)) {
+      out = w;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool parse_frames(const std::string& text, ReplayOptions& o) {
+  const std::size_t colon = text.find(':');
+  long a = 0, b = 0;
+  if (colon == std::string::npos || !parse_int(text.substr(0, colon), 0, 9999999, a) ||
+      !parse_int(text.substr(colon + 1), 1, 10000000, b) || b <= a) {
+    return false;
+  }
+  o.has_frames = true;
+  o.first_frame = static_cast<int>(a);
+  o.end_frame = static_cast<int>(b);
+  return true;
+}
+
+bool one_of(const std::string& v, std::initializer_list<const char*> allowed) {
+  for (const char* a : allowed) {
+    if (v == a) return true;
+  }
+  return false;
+}
+
+bool parse_count(const std::string& text, long lo, long hi, std::uint32_t& out) {
+  long n = 0;
+  if (!parse_int(text, lo, hi, n)) return false;
+  out = static_cast<std::uint32_t>(n);
+  return true;
+}
+
+bool parse_split(const std::string& text, double& out) {
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && out >= 0.0 && out < 1.0;
+}
+
+/// Applies option a with its value; false when the value is bad.
+bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
+  long n = 0;
+  if (a == "--sequence") o.source.sequence = v;
+  if (a == "--layout") o.source.layout = v;
+  if (a == "--detections") o.source.detections = v;
+  if (a == "--format") o.source.format = v;
+  if (a == "--labels") o.source.labels = v == "auto";
+  if (a == "--model-in") o.model_in = v;
+  if (a == "--out") o.out = v;
+  if (a == "--eval") o.eval_dir = v;
+  if (a == "--resume") {
+    o.out = v;
+    o.resume = true;
+  }
+  if (a == "--layout") return one_of(v, {"tracking", "raw", "auto"});
+  if (a == "--format") return one_of(v, {"yolo", "pointrcnn", "kitti"});
+  if (a == "--labels") return one_of(v, {"auto", "none"});
+  if (a == "--wiring") return parse_wiring(v, o.wiring);
+  if (a == "--checkpoint-every") return parse_count(v, 0, 100000000, o.checkpoint_every);
+  if (a == "--pictures") return parse_count(v, 0, 1000, o.pictures);
+  if (a == "--crash-after-frames") return parse_count(v, 1, 100000000, o.crash_after_frames);
+  if (a == "--frames") return parse_frames(v, o);
+  if (a == "--eval-split") return parse_split(v, o.eval_split);
+  if (a == "--seed") {
+    if (!parse_int(v, 0, 0x7FFFFFFF, n)) return false;
+    o.seed = static_cast<std::uint64_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o, std::string& error) {
+  static const char* const kValued[] = {"--sequence", "--layout", "--detections", "--format", "--labels",
+                                        "--wiring", "--model-in", "--checkpoint-every", "--out", "--seed",
+                                        "--frames", "--eval", "--eval-split", "--pictures", "--resume",
+                                        "--crash-after-frames"};
+  o.args = args;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--ablation") {
+      o.ablation = true;
+      continue;
+    }
+    bool valued = false;
+    for (const char* v : kValued) valued = valued || a == v;
+    if (valued) {
+      if (i + 1 >= args.size()) {
+        error = "missing value for " + a;
+        return false;
+      }
+      const std::string& value = args[++i];
+      if (!apply(a, value, o)) {
+        error = "bad value '" + value + "' for " + a;
+        return false;
+      }
+      continue;
+    }
+    if (a.size() > 1 && a[0] == '-') {
+      error = "unknown option " + a;
+      return false;
+    }
+    if (!o.dir.empty()) {
+      error = "expected one DIR, got '" + o.dir + "' and '" + a + "'";
+      return false;
+    }
+    o.dir = a;
+  }
+  if (o.dir.empty() && !o.resume) {
+    error = "expected DIR (a KITTI root, tracking training dir or raw drive)";
+    return false;
+  }
+  if (!o.eval_dir.empty() && o.eval_split != 0.2) {
+    error = "--eval and --eval-split exclude each other";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace otl::replay

@@ -1,0 +1,698 @@
+// The replay engine: frames -> pipeline -> scores, files and pictures (docs/replay.md).
+
+#include "otl/replay/replay.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "otl/kitti/label_input.hpp"
+#include "otl/kitti/labels.hpp"
+#include "otl/kitti/velodyne.hpp"
+#include "otl/posix/file.hpp"
+#include "otl/posix/port.hpp"
+#include "otl/replay/evaluation.hpp"
+#include "otl/report/bev.hpp"
+#include "otl/report/json.hpp"
+#include "otl/report/progress.hpp"
+#include "run_state.hpp"
+
+namespace otl::replay {
+namespace {
+
+using detail::CurvePoint;
+using detail::RunSummary;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) { g_interrupted = 1; }
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitInterrupted = 130;
+constexpr int kExitKilled = 137;
+constexpr std::size_t kTrailLength = 30;
+constexpr const char* kResumeFile = "resume.state";
+constexpr char kResumeMagic[] = "OTLRESUME1\n";  // then per part: u64 LE size, bytes
+
+std::vector<std::uint8_t> pack(const std::vector<std::vector<std::uint8_t>>& parts) {
+  std::vector<std::uint8_t> out(kResumeMagic, kResumeMagic + sizeof(kResumeMagic) - 1);
+  for (const auto& part : parts) {
+    for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(part.size()) >> (8 * b)));
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
+}
+
+bool unpack(const std::vector<std::uint8_t>& in, std::vector<std::vector<std::uint8_t>>& parts) {
+  const std::size_t magic = sizeof(kResumeMagic) - 1;
+  if (in.size() < magic || !std::equal(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(magic), kResumeMagic)) {
+    return false;
+  }
+  std::size_t at = magic;
+  while (at < in.size()) {
+    if (in.size() - at < 8) return false;
+    std::uint64_t size = 0;
+    for (int b = 0; b < 8; ++b) size |= static_cast<std::uint64_t>(in[at + static_cast<std::size_t>(b)]) << (8 * b);
+    at += 8;
+    if (size > in.size() - at) return false;
+    parts.emplace_back(in.begin() + static_cast<std::ptrdiff_t>(at), in.begin() + static_cast<std::ptrdiff_t>(at + size));
+    at += static_cast<std::size_t>(size);
+  }
+  return true;
+}
+
+/// A pipeline (or forest) with the arena it lives in.
+struct OwnedPipeline {
+  explicit OwnedPipeline(const pipeline::PipelineConfig& config)
+      : bytes(pipeline::Pipeline::required_bytes(config)), buffer(new unsigned char[bytes]), arena(buffer.get(), bytes) {
+    status = p.init(config, arena, posix::monotonic_time_us);
+  }
+  std::size_t bytes;
+  std::unique_ptr<unsigned char[]> buffer;
+  Arena arena;
+  pipeline::Pipeline p;
+  Status status = Status::not_initialized;
+};
+
+struct OwnedForest {
+  explicit OwnedForest(const orf::ForestConfig& config)
+      : bytes(orf::Forest::required_bytes(config)), buffer(new unsigned char[bytes]), arena(buffer.get(), bytes) {
+    status = forest.init(config, arena);
+  }
+  std::size_t bytes;
+  std::unique_ptr<unsigned char[]> buffer;
+  Arena arena;
+  orf::Forest forest;
+  Status status = Status::not_initialized;
+};
+
+/// One frame's inputs, owning what the pipeline::Frame views.
+struct LoadedFrame {
+  std::vector<PointXYZI> points;
+  std::vector<label::Detection2D> detections;
+  label::CameraModel camera;
+  pipeline::Frame frame;
+};
+
+bool load_frame(const Source& source, std::size_t i, LoadedFrame& out, std::string& error) {
+  const kitti::Frame& f = source.sequence.frames[i];
+  auto cloud = kitti::read_velodyne(f.cloud_path);
+  if (!cloud) {
+    error = cloud.error().message;
+    return false;
+  }
+  out.points = cloud.take().points;
+  out.detections = kitti::to_label_detections(f.detections);
+  out.camera = camera_of(f);
+  out.frame = pipeline::Frame{};
+  out.frame.points = PointView(out.points.data(), out.points.size());
+  out.frame.timestamp_s = f.timestamp_s;
+  out.frame.index = static_cast<std::uint32_t>(f.index);
+  out.frame.sensor_to_world = source.poses.empty() ? nullptr : &source.poses[i];
+  out.frame.detections = Span<const label::Detection2D>(out.detections.data(), out.detections.size());
+  out.frame.camera = &out.camera;
+  return true;
+}
+
+std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
+
+bool write_text(const std::string& path, const std::string& text, std::string& error) {
+  return posix::write_file_atomic(path, text.data(), text.size(), error);
+}
+
+bool write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes, std::string& error) {
+  return posix::write_file_atomic(path, bytes.data(), bytes.size(), error);
+}
+
+template <class Writer>
+std::vector<std::uint8_t> serialize(std::size_t size, Writer&& write) {
+  std::vector<std::uint8_t> bytes(size);
+  std::size_t written = 0;
+  if (write(ByteSpan(bytes.data(), bytes.size()), written) != Status::ok) return {};
+  bytes.resize(written);
+  return bytes;
+}
+
+const char* kFlagNames[] = {"refused", "empty", "points_capped", "non_finite_points", "cluster_cap",
+                            "descriptor_rejected", "annotator_cap", "bad_detections", "bad_camera",
+                            "tracker_reset", "tracker_fault", "sample_cap", "unlearned_dropped", "learn_rejected"};
+static_assert(sizeof(kFlagNames) / sizeof(kFlagNames[0]) == 14, "one name per FrameFlag bit");
+
+/// Training / held-out frames: positions into a source's frames.
+struct Split {
+  std::vector<std::size_t> train;
+  std::vector<std::size_t> eval;
+};
+
+std::vector<std::size_t> frames_in_range(const Source& s, const ReplayOptions& o) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < s.sequence.frames.size(); ++i) {
+    const int index = s.sequence.frames[i].index;
+    if (!o.has_frames || (index >= o.first_frame && index < o.end_frame)) out.push_back(i);
+  }
+  return out;
+}
+
+class Run {
+ public:
+  Run(const ReplayOptions& o, const Source& train, const Source& eval, Split split, std::string out_dir,
+      bool main_run)
+      : o_(o), train_(train), eval_(eval), split_(std::move(split)), out_(std::move(out_dir)), main_(main_run),
+        config_(replay_pipeline_config(o.wiring, o.seed)) {}
+
+  int execute(RunSummary& summary);
+
+ private:
+  bool prepare(std::string& error);
+  bool restore(std::string& error);
+  void collect_eval_rows();
+  void process(std::size_t position, LoadedFrame& lf, bool replaying);
+  void count(Status status, std::uint32_t flags);
+  void score_prequential(const std::vector<kitti::ClusterTruth>& truths);
+  void teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying);
+  void append_samples();
+  void append_tracks(const kitti::Frame& f);
+  void update_trails(const pipeline::Frame& frame);
+  void draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error);
+  CurvePoint curve_point() const;
+  bool save(std::string& error);
+  void finish();
+
+  const ReplayOptions& o_;
+  const Source& train_;
+  const Source& eval_;
+  Split split_;
+  std::string out_;
+  bool main_;
+  pipeline::PipelineConfig config_;
+  std::unique_ptr<OwnedPipeline> pipeline_;
+  std::unique_ptr<OwnedForest> teacher_;
+  std::vector<LabelledRow> eval_rows_;
+  PseudoLabelScorer scorer_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> truth_of_;  // (frame, cluster) -> class
+  std::map<std::uint32_t, std::deque<Vec2f>> trails_;  // track id -> tracking-frame positions
+  std::string samples_text_;
+  std::string tracks_text_;
+  std::size_t frames_done_ = 0;
+  std::size_t resume_frames_ = 0;
+  std::vector<std::size_t> picture_positions_;
+  RunSummary s_;
+};
+
+bool Run::prepare(std::string& error) {
+  pipeline_ = std::make_unique<OwnedPipeline>(config_);
+  teacher_ = std::make_unique<OwnedForest>(config_.forest);
+  if (pipeline_->status != Status::ok || teacher_->status != Status::ok) {
+    error = "pipeline initialisation failed";
+    return false;
+  }
+  s_.wiring = o_.wiring;
+  s_.has_truth = train_.has_labels;
+  const std::size_t n = split_.train.size();
+  for (std::uint32_t k = 1; main_ && k <= o_.pictures && n > 0; ++k) {
+    picture_positions_.push_back(std::min(n - 1, static_cast<std::size_t>(k) * n / (o_.pictures + 1)));
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_, ec);
+  if (ec) {
+    error = out_ + ": cannot create (" + ec.message() + ")";
+    return false;
+  }
+  if (!o_.model_in.empty() && !o_.resume) {
+    std::vector<std::uint8_t> bytes;
+    if (!posix::read_file(o_.model_in, bytes, error)) return false;
+    const Status st = pipeline_->p.restore_checkpoint(ConstByteSpan(bytes.data(), bytes.size()));
+    if (st != Status::ok) {
+      error = o_.model_in + ": not a usable otl checkpoint for this configuration (" + to_string(st) + ")";
+      return false;
+    }
+  }
+  return !o_.resume || restore(error);
+}
+
+/// --resume: the forests from their checkpoints, the scores that depend on the forest at the
+/// time from resume.state; the frames before the checkpoint are replayed without learning.
+bool Run::restore(std::string& error) {
+  std::vector<std::uint8_t> file;
+  const std::string path = join(out_, kResumeFile);
+  if (!posix::read_file(path, file, error)) return false;
+  std::vector<std::vector<std::uint8_t>> parts;
+  if (!unpack(file, parts) || parts.size() != 3) {
+    error = path + ": not an otl replay resume file (damaged or from another version)";
+    return false;
+  }
+  report::Json state;
+  if (!report::parse_json(std::string(parts[0].begin(), parts[0].end()), state, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  Status st = pipeline_->p.restore_checkpoint(ConstByteSpan(parts[1].data(), parts[1].size()));
+  if (st == Status::ok) st = teacher_->forest.restore_checkpoint(ConstByteSpan(parts[2].data(), parts[2].size()));
+  const report::Json* done = state.find("frames_done");
+  const report::Json* preq = state.find("prequential");
+  const report::Json* curve = state.find("curve");
+  if (st != Status::ok || done == nullptr || preq == nullptr || curve == nullptr) {
+    error = path + ": damaged resume state (" + to_string(st) + ")";
+    return false;
+  }
+  resume_frames_ = static_cast<std::size_t>(done->as_uint());
+  for (std::size_t t = 0; t < preq->size(); ++t) {
+    for (std::size_t p = 0; p < preq->at(t).size(); ++p) {
+      s_.prequential.add(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(p), preq->at(t).at(p).as_uint());
+    }
+  }
+  for (std::size_t i = 0; i < curve->size(); ++i) {
+    const report::Json& c = curve->at(i);
+    const auto num = [&](const char* key) { return c.find(key) != nullptr ? c.find(key)->as_double() : 0.0; };
+    s_.curve.push_back(CurvePoint{static_cast<std::uint64_t>(num("frames")), static_cast<std::uint64_t>(num("samples")),
+                                  static_cast<std::uint64_t>(num("teacher_samples")), num("accuracy"),
+                                  num("macro_f1"), num("teacher_accuracy"), num("teacher_macro_f1")});
+  }
+  return true;
+}
+
+void Run::collect_eval_rows() {
+  if (!eval_.has_labels || split_.eval.empty()) return;
+  pipeline::PipelineConfig c = config_;
+  c.forest.num_trees = 1;  // never learns: only its clusters and descriptors are used
+  OwnedPipeline eval(c);
+  eval.p.set_learning_enabled(false);
+  for (const std::size_t i : split_.eval) {
+    LoadedFrame lf;
+    std::string error;
+    if (!load_frame(eval_, i, lf, error)) {
+      std::fprintf(stderr, "warning: %s (held-out frame skipped)\n", error.c_str());
+      continue;
+    }
+    if (eval.p.step(lf.frame) == Status::ok || !(eval.p.flags() & pipeline::kFrameRefused)) {
+      collect_labelled_rows(eval.p, truth_of_step(eval.p, eval_.sequence.frames[i]), eval_rows_);
+      ++s_.eval_frames;
+    }
+  }
+  s_.eval_rows = eval_rows_.size();
+}
+
+void Run::count(Status status, std::uint32_t flags) {
+  ++s_.status_counts[std::string("status_") + to_string(status)];
+  for (std::size_t bit = 0; bit < 14; ++bit) {
+    if ((flags >> bit) & 1U) ++s_.status_counts[std::string("flag_") + kFlagNames[bit]];
+  }
+}
+
+void Run::score_prequential(const std::vector<kitti::ClusterTruth>& truths) {
+  const auto clusters = pipeline_->p.clusters();
+  for (std::size_t c = 0; c < truths.size() && c < clusters.size(); ++c) {
+    std::uint32_t truth = 0;
+    if (!truth_class(truths[c], truth) || truth == report::kUnlabelled) continue;
+    if (clusters[c].predicted_class < 0) continue;  // nothing learned yet
+    s_.prequential.add(truth, static_cast<std::uint32_t>(clusters[c].predicted_class));
+  }
+}
+
+void Run::teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying) {
+  std::vector<LabelledRow> rows;
+  collect_labelled_rows(pipeline_->p, truths, rows);
+  if (replaying) return;
+  for (const LabelledRow& r : rows) {
+    teacher_->forest.update(Span<const float>(r.features.data(), r.features.size()), r.class_id);
+  }
+}
+
+void Run::append_samples() {
+  const label::SampleBatch& kept = pipeline_->p.samples();
+  char buffer[48];
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const label::SampleInfo& info = kept.info(i);
+    samples_text_ += std::to_string(info.label);
+    const Span<const float> f = kept.features(i);
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      std::snprintf(buffer, sizeof(buffer), " %zu:%.9g", k + 1, static_cast<double>(f[k]));
+      samples_text_ += buffer;
+    }
+    const auto truth = truth_of_.find({info.frame, info.cluster});
+    std::snprintf(buffer, sizeof(buffer), " # frame %u cluster %u track %u", info.frame, info.cluster, info.track_id);
+    samples_text_ += buffer;
+    samples_text_ += truth == truth_of_.end()       ? " truth unknown\n"
+                     : truth->second == report::kUnlabelled ? " truth none\n"
+                                                    : " truth " + std::to_string(truth->second) + "\n";
+  }
+}
+
+/// KITTI tracking results: the output tracks associated this frame, with their cluster's box.
+void Run::append_tracks(const kitti::Frame& f) {
+  const pipeline::Pipeline& p = pipeline_->p;
+  for (const pipeline::TrackOutput& t : p.tracks()) {
+    if (t.cluster < 0) continue;
+    const std::int32_t cls = t.accepted_class >= 0 ? t.accepted_class : t.predicted_class;
+    if (cls < 0) continue;  // neither the camera nor the learned classifier knows it yet
+    const char* type = kitti::kitti_type_name(cls);
+    const float score = t.accepted_class >= 0 ? t.probability : t.confidence;
+    tracks_text_ += kitti::format_tracking_result(f.index, static_cast<int>(t.track.id), type,
+                                                  p.clusters()[static_cast<std::size_t>(t.cluster)].cluster.box, score,
+                                                  *f.calibration);
+  }
+}
+
+void Run::update_trails(const pipeline::Frame& frame) {
+  std::map<std::uint32_t, std::deque<Vec2f>> alive;
+  for (const pipeline::TrackOutput& t : pipeline_->p.tracks()) {
+    std::deque<Vec2f>& trail = trails_[t.track.id];
+    trail.push_back(t.track.position);
+    if (trail.size() > kTrailLength) trail.pop_front();
+    alive[t.track.id] = trail;
+  }
+  trails_.swap(alive);
+  (void)frame;
+}
+
+void Run::draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error) {
+  const pipeline::Pipeline& p = pipeline_->p;
+  report::BevFrame bev;
+  bev.points = lf.frame.points;
+  for (const pipeline::ClusterOutput& c : p.clusters()) {
+    report::BevBox box;
+    box.box = c.cluster.box;
+    if (c.predicted_class >= 0) box.predicted_class = static_cast<std::uint32_t>(c.predicted_class);
+    if (c.annotation.class_id >= 0) box.pseudo_label = static_cast<std::uint32_t>(c.annotation.class_id);
+    bev.boxes.push_back(box);
+  }
+  const RigidTransform world_to_sensor =
+      lf.frame.sensor_to_world == nullptr ? RigidTransform{} : lf.frame.sensor_to_world->inverse();
+  for (const pipeline::TrackOutput& t : p.tracks()) {
+    report::BevTrack track;
+    track.id = t.track.id;
+    const std::int32_t cls = t.accepted_class >= 0 ? t.accepted_class : t.predicted_class;
+    if (cls >= 0) track.class_id = static_cast<std::uint32_t>(cls);
+    for (const Vec2f& w : trails_[t.track.id]) {
+      track.trail_m.push_back(world_to_sensor.apply(Vec3f(w.x(), w.y(), 0.0F)).head<2>());
+    }
+    bev.tracks.push_back(track);
+  }
+  const label::CameraModel& cam = lf.camera;
+  const float fx = cam.projection(0, 0);
+  if (fx > 0.0F) {
+    bev.draw_fov = true;
+    bev.fov_left_yaw_rad = std::atan(cam.projection(0, 2) / fx);
+    bev.fov_right_yaw_rad = -std::atan((cam.image_width_px - cam.projection(0, 2)) / fx);
+  }
+  bev.caption = train_.sequence.name + " frame " + std::to_string(f.index) + "  " + pipeline::to_string(o_.wiring);
+  report::BevImage image;
+  if (image.init(report::BevConfig{}) != Status::ok) return;
+  report::render(bev, image);
+  char name[32];
+  std::snprintf(name, sizeof(name), "bev_%06d.png", f.index);
+  if (image.write_png(join(out_, name), error)) s_.pictures.push_back(name);
+}
+
+CurvePoint Run::curve_point() const {
+  CurvePoint c;
+  c.frames = frames_done_;
+  c.samples = pipeline_->p.forest().stats().samples_learned;
+  c.teacher_samples = teacher_->forest.stats().samples_learned;
+  const report::ConfusionMatrix learned = score_forest(pipeline_->p.forest(), eval_rows_);
+  const report::ConfusionMatrix teacher = score_forest(teacher_->forest, eval_rows_);
+  c.accuracy = report::accuracy(learned);
+  c.macro_f1 = report::macro_f1(learned);
+  c.teacher_accuracy = report::accuracy(teacher);
+  c.teacher_macro_f1 = report::macro_f1(teacher);
+  return c;
+}
+
+bool Run::save(std::string& error) {
+  const pipeline::Pipeline& p = pipeline_->p;
+  const auto model = serialize(p.compact_model_bytes(),
+                               [&](ByteSpan out, std::size_t& n) { return p.write_compact_model(out, n); });
+  const auto checkpoint =
+      serialize(p.checkpoint_bytes(), [&](ByteSpan out, std::size_t& n) { return p.write_checkpoint(out, n); });
+  const orf::Forest& t = teacher_->forest;
+  const auto teacher =
+      serialize(t.checkpoint_bytes(), [&](ByteSpan out, std::size_t& n) { return t.write_checkpoint(out, n); });
+  if (model.empty() || checkpoint.empty() || teacher.empty()) {
+    error = "serialising the forest failed";
+    return false;
+  }
+  report::Json progress = report::Json::object();
+  progress.set("version", 1);
+  progress.set("args", report::Json::array_of(o_.args));
+  progress.set("frames_done", static_cast<std::uint64_t>(frames_done_));
+  progress.set("prequential", [&] {
+    report::Json rows = report::Json::array();
+    for (const auto& row : s_.prequential.rows()) rows.push(report::Json::array_of(row));
+    return rows;
+  }());
+  report::Json curve = report::Json::array();
+  for (const CurvePoint& c : s_.curve) {
+    report::Json point = report::Json::object();
+    point.set("frames", c.frames).set("samples", c.samples).set("teacher_samples", c.teacher_samples);
+    point.set("accuracy", c.accuracy).set("macro_f1", c.macro_f1);
+    point.set("teacher_accuracy", c.teacher_accuracy).set("teacher_macro_f1", c.teacher_macro_f1);
+    curve.push(point);
+  }
+  progress.set("curve", curve);
+  // resume.state holds the progress and both checkpoints in one atomic file, so a kill at
+  // any moment leaves a consistent state to resume from; the separate files are for users.
+  const std::string json = report::to_json(progress);
+  const std::vector<std::uint8_t> resume = pack({std::vector<std::uint8_t>(json.begin(), json.end()), checkpoint, teacher});
+  return write_bytes(join(out_, "checkpoint.otl"), checkpoint, error) &&
+         write_bytes(join(out_, "teacher.otl"), teacher, error) && write_bytes(join(out_, "model.otl"), model, error) &&
+         write_text(join(out_, "samples.libsvm"), samples_text_, error) &&
+         write_text(join(out_, "tracks.txt"), tracks_text_, error) &&
+         write_bytes(join(out_, kResumeFile), resume, error);
+}
+
+void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
+  pipeline::Pipeline& p = pipeline_->p;
+  const std::size_t i = split_.train[position];
+  const kitti::Frame& f = train_.sequence.frames[i];
+  p.set_learning_enabled(!replaying);
+  const Status status = p.step(lf.frame);
+  count(status, p.flags());
+  if ((p.flags() & pipeline::kFrameRefused) != 0U) {
+    std::fprintf(stderr, "warning: %s: frame refused (%s)\n", f.cloud_path.c_str(), to_string(status));
+    return;
+  }
+  for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
+    s_.stage_ms[st].push_back(static_cast<double>(p.times().us[st]) / 1000.0);
+  }
+  const std::vector<kitti::ClusterTruth> truths = truth_of_step(p, f);
+  for (std::size_t c = 0; c < truths.size(); ++c) {
+    std::uint32_t cls = 0;
+    if (truth_class(truths[c], cls)) truth_of_[{lf.frame.index, static_cast<std::uint32_t>(c)}] = cls;
+  }
+  scorer_.add_frame(lf.frame.index, truths);
+  scorer_.add_samples(p.emitted_samples());
+  if (!replaying) score_prequential(truths);
+  teach(truths, replaying);
+  append_samples();
+  append_tracks(f);
+  update_trails(lf.frame);
+}
+
+void Run::finish() {
+  const pipeline::Pipeline& p = pipeline_->p;
+  s_.frames = frames_done_;
+  for (std::size_t k = 0; k < label::kClassCount; ++k) {
+    s_.samples_learned[k] = p.selector().learned(static_cast<std::int32_t>(k));
+  }
+  s_.teacher_samples = teacher_->forest.stats().samples_learned;
+  s_.pseudo_labels = scorer_.quality();
+  s_.learned = score_forest(p.forest(), eval_rows_);
+  s_.teacher = score_forest(teacher_->forest, eval_rows_);
+}
+
+int Run::execute(RunSummary& summary) {
+  std::string error;
+  if (!prepare(error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  collect_eval_rows();
+  const std::size_t n = split_.train.size();
+  const std::size_t curve_every = std::max<std::size_t>(1, n / 10);
+  report::ProgressReporter progress = report::ProgressReporter::for_stderr(main_ ? 10 : 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (g_interrupted != 0) {
+      s_.interrupted = true;
+      break;
+    }
+    LoadedFrame lf;
+    if (!load_frame(train_, split_.train[k], lf, error)) {
+      std::fprintf(stderr, "warning: %s (frame skipped)\n", error.c_str());
+      ++s_.frames_skipped;
+      ++s_.status_counts["frames_skipped"];
+      ++frames_done_;
+      continue;
+    }
+    const bool replaying = k < resume_frames_;
+    process(k, lf, replaying);
+    ++frames_done_;
+    if (!replaying) {
+      if (std::find(picture_positions_.begin(), picture_positions_.end(), k) != picture_positions_.end()) {
+        if (!error.empty()) error.clear();
+        draw(lf, train_.sequence.frames[split_.train[k]], error);
+        if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
+      }
+      if (!eval_rows_.empty() && (frames_done_ % curve_every == 0 || frames_done_ == n)) s_.curve.push_back(curve_point());
+      if (o_.checkpoint_every > 0 && frames_done_ % o_.checkpoint_every == 0 && !save(error)) {
+        std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+        return kExitFailure;
+      }
+    }
+    if (o_.crash_after_frames != 0 && frames_done_ == o_.crash_after_frames) {
+      std::fflush(nullptr);
+      ::_exit(kExitKilled);
+    }
+    if (main_) {
+      progress.update(report::ProgressState{frames_done_, n, pipeline_->p.forest().stats().samples_learned,
+                                            pipeline_->p.tracks().size()},
+                      posix::monotonic_time_us());
+    }
+  }
+  if (main_) progress.finish(posix::monotonic_time_us());
+  if (!eval_rows_.empty() && (s_.curve.empty() || s_.curve.back().frames != frames_done_)) {
+    s_.curve.push_back(curve_point());
+  }
+  finish();
+  if (!save(error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  summary = std::move(s_);
+  return summary.interrupted ? kExitInterrupted : kExitOk;
+}
+
+report::Json source_json(const ReplayOptions& o, const Source& train, const Split& split) {
+  report::Json j = report::Json::object();
+  j.set("dir", o.dir).set("kind", kitti::to_string(train.sequence.kind)).set("sequence", train.sequence.name);
+  j.set("detector", train.detector).set("detections", train.detections_path);
+  j.set("train_frames", static_cast<std::uint64_t>(split.train.size()));
+  j.set("eval_frames", static_cast<std::uint64_t>(split.eval.size()));
+  j.set("eval", o.eval_dir.empty() ? "last " + report::json_number(o.eval_split * 100.0) + " % of the frames" : o.eval_dir);
+  j.set("ground_truth", train.has_labels).set("ego_poses", !train.poses.empty());
+  j.set("seed", o.seed).set("wiring", pipeline::to_string(o.wiring));
+  return j;
+}
+
+/// Re-reads the options a resumed run was started with.
+bool resume_options(const ReplayOptions& given, ReplayOptions& out, std::string& error) {
+  std::vector<std::uint8_t> bytes;
+  const std::string path = join(given.out, kResumeFile);
+  if (!posix::read_file(path, bytes, error)) return false;
+  std::vector<std::vector<std::uint8_t>> parts;
+  report::Json state;
+  if (!unpack(bytes, parts) || parts.empty() ||
+      !report::parse_json(std::string(parts[0].begin(), parts[0].end()), state, error)) {
+    error = path + ": not an otl replay resume file (damaged or from another version)";
+    return false;
+  }
+  const report::Json* args = state.find("args");
+  if (args == nullptr || !args->is_array()) {
+    error = path + ": no saved arguments";
+    return false;
+  }
+  std::vector<std::string> saved;
+  for (std::size_t i = 0; i < args->size(); ++i) saved.push_back(args->at(i).as_string());
+  if (!parse_replay_options(saved, out, error)) {
+    error = path + ": saved arguments: " + error;
+    return false;
+  }
+  out.out = given.out;
+  out.resume = true;
+  out.crash_after_frames = given.crash_after_frames;
+  return true;
+}
+
+}  // namespace
+
+pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed) {
+  pipeline::PipelineConfig c = pipeline::PipelineConfig::paper();
+  c.wiring = wiring;
+  c.forest.seed = seed;
+  c.selection.seed = seed + 1U;
+  c.preprocess.ground_seed = seed + 2U;
+  return c;
+}
+
+int run_replay(const ReplayOptions& given) {
+  ReplayOptions o = given;
+  std::string error;
+  if (given.resume && !resume_options(given, o, error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  auto train = open_source(o.dir, o.source);
+  if (!train) {
+    std::fprintf(stderr, "%s\n", train.error().message.c_str());
+    return kExitFailure;
+  }
+  Split split;
+  Source eval_source;
+  const Source* eval = &train.value();
+  split.train = frames_in_range(train.value(), o);
+  if (!o.eval_dir.empty()) {
+    auto opened = open_source(o.eval_dir, o.source);
+    if (!opened) {
+      std::fprintf(stderr, "%s\n", opened.error().message.c_str());
+      return kExitFailure;
+    }
+    eval_source = opened.take();
+    eval = &eval_source;
+    for (std::size_t i = 0; i < eval_source.sequence.frames.size(); ++i) split.eval.push_back(i);
+  } else if (train.value().has_labels) {
+    const auto held = static_cast<std::size_t>(std::floor(static_cast<double>(split.train.size()) * o.eval_split + 0.5));
+    split.eval.assign(split.train.end() - static_cast<std::ptrdiff_t>(held), split.train.end());
+    split.train.resize(split.train.size() - held);
+  }
+  if (split.train.empty()) {
+    std::fprintf(stderr, "otl replay: %s: no frames to learn from (--frames %d:%d)\n", o.dir.c_str(), o.first_frame,
+                 o.end_frame);
+    return kExitFailure;
+  }
+  g_interrupted = 0;
+  std::signal(SIGINT, on_interrupt);
+  RunSummary main;
+  int code = Run(o, train.value(), *eval, split, o.out, true).execute(main);
+  if (code != kExitOk && code != kExitInterrupted) return code;
+  std::vector<RunSummary> ablation;
+  if (o.ablation && code == kExitOk) {
+    for (const pipeline::Wiring w :
+         {pipeline::Wiring::full, pipeline::Wiring::no_tracker, pipeline::Wiring::volumetric_only}) {
+      if (w == o.wiring) {
+        ablation.push_back(main);
+        continue;
+      }
+      ReplayOptions variant = o;
+      variant.wiring = w;
+      variant.resume = false;
+      variant.crash_after_frames = 0;
+      variant.checkpoint_every = 0;
+      RunSummary s;
+      const int c = Run(variant, train.value(), *eval, split, join(join(o.out, "ablation"), pipeline::to_string(w)),
+                        false)
+                        .execute(s);
+      if (c != kExitOk) return c;
+      ablation.push_back(std::move(s));
+    }
+  }
+  const std::string title = "otl replay: " + train.value().sequence.name + " (" + pipeline::to_string(o.wiring) + ")";
+  if (!detail::write_report(o.out, title, source_json(o, train.value(), split), main, ablation, posix::peak_rss_kb(),
+                            error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  std::printf("otl replay: %llu frames, %llu samples learned; report %s\n",
+              static_cast<unsigned long long>(main.frames),
+              static_cast<unsigned long long>(main.samples_learned[0] + main.samples_learned[1] +
+                                              main.samples_learned[2]),
+              join(o.out, "index.html").c_str());
+  return code;
+}
+
+}  // namespace otl::replay

@@ -1,0 +1,110 @@
+// The pipeline on the real shared KITTI tracking sequence 0000 (frames 100..129) with its
+// YOLOv8 detections (yolov8s_coco_filtered: person -> pedestrian, car -> car, bicycle ->
+// cyclist), scored against the ground-truth boxes: issue 9's pseudo-label precision bar
+// for cars, with the paper's thresholds.  Recall at the paper thresholds and at 0.5 for
+// every class is printed for docs/design/label.md.  SKIPs without the data.
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "otl/kitti/label_input.hpp"
+#include "otl/kitti/velodyne.hpp"
+#include "otl/pipeline/pipeline.hpp"
+#include "otl/replay/evaluation.hpp"
+#include "otl/replay/source.hpp"
+
+namespace {
+
+std::string data_dir() {
+  const char* env = std::getenv("OTL_DATA_DIR");
+  return env != nullptr ? env : OTL_DEFAULT_DATA_DIR;
+}
+
+struct Run {
+  otl::report::PseudoLabelQuality quality;
+  std::uint64_t learned = 0;
+  std::uint64_t frames = 0;
+};
+
+Run run_sequence(const otl::replay::Source& source, const otl::pipeline::PipelineConfig& config) {
+  const std::size_t bytes = otl::pipeline::Pipeline::required_bytes(config);
+  std::unique_ptr<unsigned char[]> buffer(new unsigned char[bytes]);
+  otl::Arena arena(buffer.get(), bytes);
+  otl::pipeline::Pipeline p;
+  REQUIRE(p.init(config, arena) == otl::Status::ok);
+  otl::replay::PseudoLabelScorer scorer;
+  Run run;
+  for (std::size_t i = 0; i < source.sequence.frames.size(); ++i) {
+    const otl::kitti::Frame& f = source.sequence.frames[i];
+    auto cloud = otl::kitti::read_velodyne(f.cloud_path);
+    REQUIRE(cloud.ok());
+    const auto detections = otl::kitti::to_label_detections(f.detections);
+    const otl::label::CameraModel camera = otl::replay::camera_of(f);
+    otl::pipeline::Frame frame;
+    frame.points = otl::PointView(cloud.value().points.data(), cloud.value().points.size());
+    frame.timestamp_s = f.timestamp_s;
+    frame.index = static_cast<std::uint32_t>(f.index);
+    frame.sensor_to_world = source.poses.empty() ? nullptr : &source.poses[i];
+    frame.detections = otl::Span<const otl::label::Detection2D>(detections.data(), detections.size());
+    frame.camera = &camera;
+    const otl::Status s = p.step(frame);
+    CHECK((s == otl::Status::ok || s == otl::Status::capacity_exceeded));
+    scorer.add_frame(frame.index, otl::replay::truth_of_step(p, f));
+    scorer.add_samples(p.emitted_samples());
+  }
+  run.quality = scorer.quality();
+  run.learned = p.forest().stats().samples_learned;
+  run.frames = p.counters().frames;
+  return run;
+}
+
+void print(const char* name, const Run& run) {
+  std::printf("%s: frames %llu, learned %llu\n", name, static_cast<unsigned long long>(run.frames),
+              static_cast<unsigned long long>(run.learned));
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    const auto s = run.quality.scores(k);
+    std::printf("  %-10s labelled %4llu  precision %.3f  recall %.3f  (truth %llu)\n",
+                otl::report::class_name(k), static_cast<unsigned long long>(run.quality.labelled(k)), s.precision,
+                s.recall, static_cast<unsigned long long>(s.support));
+  }
+  std::printf("  pseudo-label matrix (rows truth car/ped/cyc/none, columns label car/ped/cyc/none):\n");
+  for (const auto& row : run.quality.matrix().rows()) {
+    std::printf("   ");
+    for (const auto v : row) std::printf(" %5llu", static_cast<unsigned long long>(v));
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+TEST_CASE("pipeline on KITTI 0000 with YOLOv8: car pseudo-labels >= 90 % precise at the paper thresholds",
+          "[pipeline][kitti]") {
+  otl::replay::SourceOptions options;
+  auto source = otl::replay::open_source(data_dir(), options);
+  if (!source) {
+    WARN("SKIP: no KITTI tracking data at " << data_dir() << " (" << source.error().message << ")");
+    return;
+  }
+  REQUIRE(source.value().detector == "yolov8s_coco_filtered");
+  REQUIRE(source.value().sequence.frames.size() == 30);
+
+  const otl::pipeline::PipelineConfig paper = otl::pipeline::PipelineConfig::paper();
+  const Run at_paper = run_sequence(source.value(), paper);
+  print("paper thresholds (car 0.7, pedestrian 0.5, cyclist 0.5)", at_paper);
+  const auto car = at_paper.quality.scores(0);
+  CHECK(at_paper.quality.labelled(0) >= 20);
+  CHECK(car.precision >= 0.90);
+  CHECK(car.recall > 0.0);
+  CHECK(at_paper.learned > 0);
+
+  otl::pipeline::PipelineConfig loose = paper;
+  for (float& t : loose.annotator.iou_threshold) t = 0.5F;
+  const Run at_half = run_sequence(source.value(), loose);
+  print("IoU 0.5 for every class", at_half);
+  CHECK(at_half.quality.scores(0).recall >= car.recall);
+}
