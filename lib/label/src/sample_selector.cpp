@@ -51,13 +51,19 @@ float SampleSelector::keep_probability(std::int32_t class_id) const noexcept {
     case Balance::adaptive:
       break;
   }
-  // n_min over the classes offered so far (the asking class counts as offered).
-  std::uint64_t n_min = state_.learned[index_of(class_id)];
+  // n_min and o_min over the classes offered so far (the asking class counts as offered).
+  const std::size_t asking = index_of(class_id);
+  std::uint64_t n_min = state_.learned[asking];
+  std::uint64_t o_min = state_.offered[asking];
   for (std::size_t c = 0; c < kClassCount; ++c) {
-    if (state_.offered[c] > 0 && state_.learned[c] < n_min) n_min = state_.learned[c];
+    if (state_.offered[c] == 0) continue;
+    if (state_.learned[c] < n_min) n_min = state_.learned[c];
+    if (state_.offered[c] < o_min) o_min = state_.offered[c];
   }
+  if (o_min == 0) return 1.0F;  // nothing offered yet (keep_probability() asked before any keep())
   const float allowed = config_.adaptive_warmup + config_.adaptive_ratio * static_cast<float>(n_min);
-  const float q = allowed / (static_cast<float>(state_.learned[index_of(class_id)]) + 1.0F);
+  const float rate_match = static_cast<float>(o_min) / static_cast<float>(state_.offered[asking]);
+  const float q = allowed / (static_cast<float>(state_.learned[asking]) + 1.0F) * rate_match;
   return q < 1.0F ? q : 1.0F;
 }
 

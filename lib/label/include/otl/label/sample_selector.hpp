@@ -7,14 +7,22 @@
 //   Balance::fixed     with probability keep_probability[c]; the reference preset (ITSC
 //                      commit 260d43c) is {car 1/16, pedestrian 1/2, cyclist 1}.
 //   Balance::adaptive  (default) with probability
-//                        q_c = min(1, (adaptive_warmup + adaptive_ratio * n_min) / (n_c + 1)),
-//                      n_c = samples of class c learned so far (count_learned()), n_min = the
-//                      smallest n over the classes offered at least once so far.
-//                      A class is never throttled below the warm-up, and only against classes
-//                      that have actually appeared, so a class that has not been seen yet does
-//                      not hold the others back, and a class that appears late is kept at q = 1
-//                      while the others wait for it: learned counts stay within about
-//                      adaptive_ratio * n_min + adaptive_warmup of each other.
+//                        q_c = min(1, (adaptive_warmup + adaptive_ratio * n_min) / (n_c + 1)
+//                                     * o_min / o_c),
+//                      n_c = samples of class c learned so far (count_learned()), o_c = samples
+//                      of class c offered so far, n_min and o_min = the smallest n and o over
+//                      the classes offered at least once.  o_min / o_c matches the classes'
+//                      arrival rates (for a 16:2:1 stream it tends to the reference's 1/16,
+//                      1/2, 1); the first factor is a feedback on the learned counts: a class
+//                      ahead of the rarest one by more than the warm-up is slowed further, one
+//                      behind is sped up.  In a stationary stream dn_c/dn_min = (W + r n_min) /
+//                      n_c, so with adaptive_ratio r = 1 the learned counts settle at about
+//                      n_c ~ n_min + W (a larger r allows n_c ~ sqrt(r) n_min).  Only classes
+//                      that have actually appeared enter the minima, so a class not seen yet
+//                      holds nobody back (with one class only, q = 1 for all its samples); the
+//                      rarest class is always kept (q >= 1).
+//                      Known limit: the counts are totals since init(), so a class that appears
+//                      late throttles the others until it has caught up with their history.
 // kUnknownClass (or any id outside 0..kClassCount-1) is never kept and counted apart.
 // Deterministic: same seed and same call sequence -> same decisions on every platform
 // (integer PCG32 + float arithmetic only).  state()/restore() let a checkpoint resume the
