@@ -41,6 +41,7 @@ int run_model(const Args& args);
 int run_track(const Args& args);
 int run_cluster(const Args& args);
 int run_features(const Args& args);
+int run_dataset(const Args& args);
 int run_synth(const Args& args);
 
 }  // namespace otl::cli

@@ -48,6 +48,25 @@ static const char* const kFeaturesUsage =
     "Files are written atomically.  Prints clusters, described, too few points and the\n"
     "extraction time; the last line is RESULT clusters=N described=N.\n";
 
+// `otl dataset` usage: how the KITTI-derived learning-curve streams are made (docs/benchmarks.md).
+static const char* const kDatasetUsage =
+    "usage: otl dataset (--tracking DIR [--sequence 0000] | --object DIR | --synth DIR [--sequence 0000])\n"
+    "                   --out FILE.libsvm [the crop/cluster flags of otl cluster] [--convention paper|reference]\n"
+    "                   [--frames A:B]\n"
+    "crop/cluster flags: [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]\n"
+    "                    [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop]\n"
+    "                    [--preprocess none|paper] [--volumetric]   (otl cluster --help)\n"
+    "\n"
+    "For every frame (with --frames, those numbered A..B inclusive): clusters it as otl cluster does,\n"
+    "describes every kept cluster (otl features), matches the clusters to the frame's ground-truth\n"
+    "boxes (a cluster holding >= 50 % of a box's points takes its class: Car/Van 0, Pedestrian/\n"
+    "Person_sitting 1, Cyclist 2) and writes one LIBSVM row \"class 1:v1 ... 61:v61\" per matched\n"
+    "cluster, in frame order then cluster rank order.  Unmatched clusters, clusters on Truck/Tram/Misc\n"
+    "boxes and clusters the descriptor refuses are skipped and counted.  --tracking reads a KITTI\n"
+    "tracking training dir, --object an object training dir, --synth a drive written by otl synth\n"
+    "(tracking layout).  The file is written atomically.  Prints the counts per class; the last line\n"
+    "is RESULT frames=N rows=N car=N pedestrian=N cyclist=N.  Bad input: file:line: what, exit 1.\n";
+
 const std::vector<Command>& commands() {
   // Later commands (cluster, features, orf-curve, track, synth, replay, model) add a row here.
   static const std::vector<Command> table = {
@@ -121,6 +140,8 @@ const std::vector<Command>& commands() {
        false},
       {"features", "61-D descriptor of every cluster of one frame (CSV or LIBSVM rows)", kFeaturesUsage,
        run_features, false},
+      {"dataset", "labelled LIBSVM rows from the ground-truth-matched clusters of KITTI(-format) frames",
+       kDatasetUsage, run_dataset, false},
       {"synth", "write a synthetic KITTI-format drive with ground truth and simulated detections",
        otl::synth::usage(), run_synth, false},
   };

@@ -1,0 +1,199 @@
+// otl dataset: a labelled LIBSVM stream from the clusters of KITTI(-format) frames.  Every
+// frame goes through the `otl cluster` step (cluster_frame.hpp), the 61-float descriptor
+// (otl::features::extract_batch) and the ground-truth matching (otl::kitti ground_truth.hpp);
+// each cluster matched to a car, pedestrian or cyclist box becomes one row "class 1:v .. 61:v".
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cluster_frame.hpp"
+#include "command.hpp"
+#include "otl/features/extractor.hpp"
+#include "otl/features/feature_layout.hpp"
+#include "otl/kitti/ground_truth.hpp"
+#include "otl/kitti/sequence.hpp"
+#include "otl/posix/file.hpp"
+
+namespace otl::cli {
+namespace {
+
+constexpr const char* kName = "dataset";
+
+enum class Source { none, tracking, object, synth };
+
+struct DatasetOptions {
+  ClusterFrameOptions frame;
+  features::FeatureConfig features;
+  Source source = Source::none;
+  std::string dir;
+  std::string sequence = "0000";
+  std::string out;
+  long first_frame = 0;           ///< --frames A:B, inclusive
+  long last_frame = 0x7FFFFFFF;
+};
+
+/// "A:B" with 0 <= A <= B.
+bool parse_range(const std::string& text, long& first, long& last) {
+  const std::size_t colon = text.find(':');
+  return colon != std::string::npos && parse_count(text.substr(0, colon), 0, 0x7FFFFFFF, first) &&
+         parse_count(text.substr(colon + 1), first, 0x7FFFFFFF, last);
+}
+
+/// One of the options of `otl dataset` itself at args[i]; -1 or the exit code of a usage error.
+int parse_own_option(const Args& args, std::size_t& i, DatasetOptions& o) {
+  const std::string a = args[i];
+  std::string value;
+  if (a == "--tracking" || a == "--object" || a == "--synth") {
+    if (o.source != Source::none) return usage_error(kName, "give one of --tracking, --object, --synth");
+    if (!take_value(args, i, value) || value.empty()) return usage_error(kName, "missing directory after " + a);
+    o.source = a == "--tracking" ? Source::tracking : a == "--object" ? Source::object : Source::synth;
+    o.dir = value;
+  } else if (a == "--sequence" || a == "--out") {
+    if (!take_value(args, i, value) || value.empty()) return usage_error(kName, "bad or missing value for " + a);
+    (a == "--out" ? o.out : o.sequence) = value;
+  } else if (a == "--convention") {
+    if (!take_value(args, i, value) || (value != "paper" && value != "reference")) {
+      return usage_error(kName, "bad or missing value for " + a);
+    }
+    o.features.convention = value == "paper" ? features::Convention::paper : features::Convention::reference;
+  } else if (a == "--frames") {
+    if (!take_value(args, i, value) || !parse_range(value, o.first_frame, o.last_frame)) {
+      return usage_error(kName, "--frames expects A:B with 0 <= A <= B");
+    }
+  } else {
+    return usage_error(kName, "unknown option " + a);
+  }
+  return -1;
+}
+
+/// Parses args into o; returns -1 when usable, else the exit code of the reported usage error.
+int parse(const Args& args, DatasetOptions& o) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    int exit_code = -1;
+    const FlagParse shared = parse_cluster_flag(kName, args, i, o.frame, exit_code);
+    if (shared == FlagParse::taken && !o.frame.frame.empty()) {
+      return usage_error(kName, "unexpected argument " + o.frame.frame);
+    }
+    if (shared == FlagParse::not_mine) exit_code = parse_own_option(args, i, o);
+    if (exit_code >= 0) return exit_code;
+  }
+  if (o.source == Source::none) return usage_error(kName, "expected --tracking DIR, --object DIR or --synth DIR");
+  if (o.out.empty()) return usage_error(kName, "expected --out FILE.libsvm");
+  ClusterFrameOptions shared = o.frame;
+  shared.frame = o.dir;  // the per-frame clouds come later; only the flags are checked here
+  return check_cluster_flags(kName, shared);
+}
+
+/// What the command did, per frame summed.
+struct Counts {
+  std::size_t frames = 0;
+  std::size_t clusters = 0;
+  std::size_t rows[kitti::kLearningClassCount] = {0, 0, 0};
+  std::size_t ignored = 0;        ///< matched a Truck/Tram/Misc box
+  std::size_t unmatched = 0;      ///< no box
+  std::size_t not_described = 0;  ///< matched to a class, but the descriptor refused the cluster
+
+  std::size_t total_rows() const { return rows[0] + rows[1] + rows[2]; }
+};
+
+/// Nine significant digits: the text reads back as the same float (-0 is written as 0).
+void append_row(std::string& text, std::int32_t class_id, const float* values) {
+  char buffer[40];
+  text += std::to_string(class_id);
+  for (std::size_t j = 0; j < features::kFeatureCount; ++j) {
+    const float v = values[j];
+    std::snprintf(buffer, sizeof buffer, " %zu:%.9g", features::libsvm_index(j), v == 0.0F ? 0.0 : static_cast<double>(v));
+    text += buffer;
+  }
+  text += '\n';
+}
+
+/// Clusters, describes and matches one frame, appending its rows.  kExitOk or kExitFailure.
+int add_frame(const DatasetOptions& o, const kitti::Frame& f, std::string& text, Counts& counts) {
+  ClusterFrameOptions options = o.frame;
+  options.frame = f.cloud_path;
+  ClusteredFrame clustered;
+  if (cluster_frame(kName, options, 1, clustered) != kExitOk) return kExitFailure;
+  const std::size_t count = clustered.cluster_count();
+  std::vector<float> rows(count * features::kFeatureCount, 0.0F);
+  std::vector<Status> row_status(count, Status::ok);
+  const PointView points(clustered.points.data(), clustered.points.size());
+  const features::BatchSummary summary = features::extract_batch(
+      o.features, points, Span<const std::uint32_t>(clustered.indices.data(), clustered.indices.size()),
+      Span<const std::uint32_t>(clustered.offsets.data(), clustered.offsets.size()), Vec3f::Zero(),
+      Span<float>(rows.data(), rows.size()), Span<Status>(row_status.data(), row_status.size()));
+  if (summary.status != Status::ok) {
+    std::fprintf(stderr, "%s: descriptor extraction failed: %s\n", f.cloud_path.c_str(), to_string(summary.status));
+    return kExitFailure;
+  }
+  const std::vector<kitti::ClusterTruth> truth =
+      kitti::match_clusters_to_labels(points, clustered.offsets, clustered.indices, f.labels, *f.calibration);
+  for (std::size_t k = 0; k < count; ++k) {
+    const kitti::ClusterTruth& t = truth[k];
+    if (t.ignored_object) {
+      ++counts.ignored;
+    } else if (t.class_id < 0) {
+      ++counts.unmatched;
+    } else if (row_status[k] != Status::ok) {
+      ++counts.not_described;
+    } else {
+      append_row(text, t.class_id, &rows[k * features::kFeatureCount]);
+      ++counts.rows[t.class_id];
+    }
+  }
+  ++counts.frames;
+  counts.clusters += count;
+  return kExitOk;
+}
+
+kitti::Expected<kitti::Sequence> open_source(const DatasetOptions& o) {
+  if (o.source == Source::object) return kitti::open_object_benchmark(o.dir);
+  return kitti::open_tracking_sequence(o.dir, o.sequence);  // synth drives use the tracking layout
+}
+
+void print_counts(const DatasetOptions& o, const Counts& c) {
+  std::printf("%zu frames, %zu clusters: %zu rows (car %zu, pedestrian %zu, cyclist %zu); skipped %zu unmatched, "
+              "%zu on ignored boxes (Truck/Tram/Misc), %zu not described\n",
+              c.frames, c.clusters, c.total_rows(), c.rows[0], c.rows[1], c.rows[2], c.unmatched, c.ignored,
+              c.not_described);
+  std::printf("wrote %s (%s convention)\n", o.out.c_str(), features::to_string(o.features.convention));
+  std::printf("RESULT frames=%zu rows=%zu car=%zu pedestrian=%zu cyclist=%zu\n", c.frames, c.total_rows(), c.rows[0],
+              c.rows[1], c.rows[2]);
+}
+
+}  // namespace
+
+int run_dataset(const Args& args) {
+  DatasetOptions o;
+  const int usage = parse(args, o);
+  if (usage >= 0) return usage;
+  const auto sequence = open_source(o);
+  if (!sequence) {
+    std::fprintf(stderr, "%s\n", sequence.error().message.c_str());
+    return kExitFailure;
+  }
+  std::string text;
+  Counts counts;
+  for (const kitti::Frame& f : sequence.value().frames) {
+    if (f.index < o.first_frame || f.index > o.last_frame) continue;
+    if (!f.has_labels) {
+      std::fprintf(stderr, "%s: frame %d has no ground-truth labels\n", o.dir.c_str(), f.index);
+      return kExitFailure;
+    }
+    if (add_frame(o, f, text, counts) != kExitOk) return kExitFailure;
+  }
+  if (counts.frames == 0) {
+    std::fprintf(stderr, "%s: no frames in %ld:%ld\n", o.dir.c_str(), o.first_frame, o.last_frame);
+    return kExitFailure;
+  }
+  std::string error;
+  if (!posix::write_file_atomic(o.out, text.data(), text.size(), error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return kExitFailure;
+  }
+  print_counts(o, counts);
+  return kExitOk;
+}
+
+}  // namespace otl::cli
