@@ -183,6 +183,10 @@ int run_dataset(const Args& args) {
     }
     if (add_frame(o, f, text, counts) != kExitOk) return kExitFailure;
   }
+  if (sequence.value().frames.empty()) {
+    std::fprintf(stderr, "%s: no velodyne frames\n", o.dir.c_str());
+    return kExitFailure;
+  }
   if (counts.frames == 0) {
     std::fprintf(stderr, "%s: no frames in %ld:%ld\n", o.dir.c_str(), o.first_frame, o.last_frame);
     return kExitFailure;
