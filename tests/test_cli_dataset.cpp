@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,11 +34,10 @@ using otl::cli::run_dataset;
 using otl::features::kFeatureCount;
 using otl::kitti::test::ScratchDir;
 
+/// The whole file ("" when it cannot be read).
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 /// Redirects file descriptor 2 into a file until finish().
