@@ -196,10 +196,12 @@ std::string confusion_svg(const ConfusionMatrix& matrix, const std::vector<std::
   const auto width = static_cast<std::uint32_t>(left + cell * static_cast<double>(k) + 30.0);
   const auto height = static_cast<std::uint32_t>(top + cell * static_cast<double>(k) + 50.0);
   const auto name = [&](std::size_t i) { return i < class_names.size() ? class_names[i] : std::to_string(i); };
-  std::string out = svg_open(std::max(width, 260U), height);
+  std::string out = svg_open(std::max(width, 300U), height);
   out += text_at(left + 0.5 * cell * static_cast<double>(k), 22.0, title, "middle", " font-size=\"15\" font-weight=\"bold\"");
   out += text_at(left + 0.5 * cell * static_cast<double>(k), 46.0, "predicted", "middle", " font-style=\"italic\"");
-  out += text_at(14.0, top - 8.0, "true", "start", " font-style=\"italic\"");
+  const double mid_rows = top + 0.5 * cell * static_cast<double>(k);
+  out += text_at(16.0, mid_rows, "true", "middle",
+                 " font-style=\"italic\" transform=\"rotate(-90 16 " + fmt(mid_rows) + ")\"");
   for (std::size_t r = 0; r < k; ++r) {
     const double y = top + cell * static_cast<double>(r);
     out += text_at(left - 8.0, y + 0.5 * cell + 4.0, name(r), "end");
@@ -219,8 +221,9 @@ std::string confusion_svg(const ConfusionMatrix& matrix, const std::vector<std::
                      share > 0.5 ? " fill=\"white\"" : " fill=\"black\"");
     }
   }
-  out += text_at(left, top + cell * static_cast<double>(k) + 24.0,
-                 "rows: true class, columns: predicted; shade = share of the row", "start", " font-size=\"10\"");
+  const double below = top + cell * static_cast<double>(k);
+  out += text_at(10.0, below + 22.0, "rows: true class, columns: predicted", "start", " font-size=\"10\"");
+  out += text_at(10.0, below + 36.0, "shade: share of the true class's row", "start", " font-size=\"10\"");
   return out + "</svg>\n";
 }
 
