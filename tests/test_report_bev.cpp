@@ -179,7 +179,7 @@ TEST_CASE("text renders pixels inside its box only", "[report][bev]") {
   CHECK(other.rgb() != image.rgb());
 }
 
-TEST_CASE("track trail, id, field of view and hostile geometry", "[report][bev]") {
+TEST_CASE("track trail id field of view and hostile geometry", "[report][bev]") {
   BevImage image = blank();
   BevTrack t;
   t.id = 7;

@@ -25,7 +25,7 @@ TEST_CASE("html escaping", "[report][html]") {
   CHECK(html_escape("") == "");
 }
 
-TEST_CASE("html report: title, tables and images, all text escaped", "[report][html]") {
+TEST_CASE("html report: title tables and images all text escaped", "[report][html]") {
   HtmlReport report("otl replay <0000>");
   report.add_heading("Numbers & more");
   report.add_paragraph("held-out: last 20 %");

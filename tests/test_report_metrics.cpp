@@ -21,7 +21,7 @@ ConfusionMatrix hand_matrix() {
 
 }  // namespace
 
-TEST_CASE("confusion matrix counts, sums and rows", "[report][metrics]") {
+TEST_CASE("confusion matrix counts sums and rows", "[report][metrics]") {
   const ConfusionMatrix m = hand_matrix();
   CHECK(m.total() == 13);
   CHECK(m.correct() == 8);
@@ -36,7 +36,7 @@ TEST_CASE("confusion matrix counts, sums and rows", "[report][metrics]") {
   CHECK(rows[2] == std::vector<std::uint64_t>{1, 1, 0});
 }
 
-TEST_CASE("accuracy, per-class scores and macro-F1 match the hand computation", "[report][metrics]") {
+TEST_CASE("accuracy per-class scores and macro-F1 match the hand computation", "[report][metrics]") {
   const ConfusionMatrix m = hand_matrix();
   CHECK(accuracy(m) == Approx(8.0 / 13.0).epsilon(1e-15));
   const ClassScores car = class_scores(m, kCar);
@@ -77,7 +77,7 @@ TEST_CASE("empty matrices and out-of-range ids", "[report][metrics]") {
   CHECK(macro_f1(ConfusionMatrix(0)) == 0.0);
 }
 
-TEST_CASE("merge adds counts; a different K is rejected, not mixed", "[report][metrics]") {
+TEST_CASE("merge adds counts - a different K is rejected not mixed", "[report][metrics]") {
   ConfusionMatrix sum(3);
   sum.merge(hand_matrix());
   sum.merge(hand_matrix());

@@ -61,7 +61,7 @@ TEST_CASE("progress on a non-terminal: a log line every N frames and at the end"
   CHECK(progress.lines_written() == 3);
 }
 
-TEST_CASE("progress with an unknown total; finish shows the last state once", "[report][progress]") {
+TEST_CASE("progress with an unknown total - finish shows the last state once", "[report][progress]") {
   CapturedStream f;
   ProgressConfig c = terminal_config(false);
   c.log_every_frames = 0;
@@ -74,7 +74,7 @@ TEST_CASE("progress with an unknown total; finish shows the last state once", "[
   CHECK(f.contents() == "frame 7  3.5 frames/s  samples 70  tracks 3\n");
 }
 
-TEST_CASE("progress on a terminal: one bar redrawn with carriage returns, throttled", "[report][progress]") {
+TEST_CASE("progress on a terminal: one bar redrawn with carriage returns throttled", "[report][progress]") {
   CapturedStream f;
   ProgressConfig c = terminal_config(true);
   c.bar_width = 10;

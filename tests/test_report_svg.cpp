@@ -40,7 +40,7 @@ TEST_CASE("the tiny XML checker catches what it should", "[report][svg]") {
   CHECK(test::is_well_formed_xml("<svg>a &amp; b &#39;</svg>", "svg", why));
 }
 
-TEST_CASE("line chart: every series, axes, legend, well-formed", "[report][svg]") {
+TEST_CASE("line chart: every series axes legend well-formed", "[report][svg]") {
   const std::string svg = line_chart_svg(learning_curve());
   std::string why;
   INFO(why);
@@ -56,7 +56,7 @@ TEST_CASE("line chart: every series, axes, legend, well-formed", "[report][svg]"
   CHECK(svg.find(">400</text>") != std::string::npos);  // x ticks from the data
 }
 
-TEST_CASE("line chart: gaps, escaping, empty charts", "[report][svg]") {
+TEST_CASE("line chart: gaps escaping empty charts", "[report][svg]") {
   LineChart chart = learning_curve();
   chart.series[0].y[2] = NAN;  // a gap splits the polyline
   chart.series[1].name = "acc <held-out> & \"quoted\"";
@@ -99,7 +99,7 @@ TEST_CASE("nice ticks and their labels", "[report][svg]") {
   CHECK(tick_label(1e-17, 0.2) == "0.0");
 }
 
-TEST_CASE("confusion heat map: counts, class names, shading", "[report][svg]") {
+TEST_CASE("confusion heat map: counts class names shading", "[report][svg]") {
   ConfusionMatrix m(3);
   m.add(kCar, kCar, 50);
   m.add(kCar, kPedestrian, 3);
