@@ -1,0 +1,97 @@
+#include "otl/report/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace otl::report {
+
+namespace {
+
+std::string fixed4(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4f", v);
+  return buffer;
+}
+
+/// class_name() for the paper's classes, "class K" beyond them (keys must stay distinct).
+std::string key_of(std::uint32_t k) { return k < kPaperClasses ? class_name(k) : "class " + std::to_string(k); }
+
+Json confusion_rows(const ConfusionMatrix& m) {
+  Json rows = Json::array();
+  for (const std::vector<std::uint64_t>& row : m.rows()) rows.push(Json::array_of(row));
+  return rows;
+}
+
+}  // namespace
+
+Json evaluation_json(const ConfusionMatrix& m) {
+  Json per_class = Json::object();
+  for (std::uint32_t k = 0; k < m.classes(); ++k) {
+    const ClassScores s = class_scores(m, k);
+    per_class.set(key_of(k), Json::object()
+                                     .set("precision", s.precision)
+                                     .set("recall", s.recall)
+                                     .set("f1", s.f1)
+                                     .set("support", s.support));
+  }
+  return Json::object()
+      .set("samples", m.total())
+      .set("accuracy", accuracy(m))
+      .set("macro_f1", macro_f1(m))
+      .set("per_class", per_class)
+      .set("confusion", confusion_rows(m));
+}
+
+Json pseudo_label_json(const PseudoLabelQuality& q) {
+  Json precision = Json::object();
+  Json recall = Json::object();
+  Json labelled = Json::object();
+  Json unlabelled = Json::object();
+  for (std::uint32_t k = 0; k < q.classes(); ++k) {
+    const ClassScores s = q.scores(k);
+    precision.set(key_of(k), s.precision);
+    recall.set(key_of(k), s.recall);
+    labelled.set(key_of(k), q.labelled(k));
+    unlabelled.set(key_of(k), q.unlabelled_truth(k));
+  }
+  return Json::object()
+      .set("precision", precision)
+      .set("recall", recall)
+      .set("labelled", labelled)
+      .set("unlabelled_truth", unlabelled)
+      .set("confusion", confusion_rows(q.matrix()));
+}
+
+double percentile(std::vector<double> values, double q) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
+  if (values.empty() || !(q >= 0.0 && q <= 1.0)) return NAN;
+  std::sort(values.begin(), values.end());
+  // Nearest rank: the smallest value with at least q of the values at or below it.
+  const double rank = std::ceil(q * static_cast<double>(values.size()));
+  const std::size_t index = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
+  return values[std::min(index, values.size() - 1)];
+}
+
+Json timing_json(const std::vector<double>& durations_ms) {
+  return Json::object()
+      .set("count", durations_ms.size())
+      .set("median", percentile(durations_ms, 0.5))
+      .set("p99", percentile(durations_ms, 0.99))
+      .set("max", percentile(durations_ms, 1.0));
+}
+
+void add_confusion_table(HtmlReport& report, const std::string& caption, const ConfusionMatrix& m) {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> cells;
+  for (std::uint32_t k = 0; k < m.classes(); ++k) {
+    names.push_back(key_of(k));
+    std::vector<std::string> row;
+    for (std::uint32_t j = 0; j < m.classes(); ++j) row.push_back(std::to_string(m.count(k, j)));
+    cells.push_back(row);
+  }
+  report.add_matrix(caption + " (accuracy " + fixed4(accuracy(m)) + ", macro-F1 " + fixed4(macro_f1(m)) + ")",
+                    "true \\ predicted", names, names, cells);
+}
+
+}  // namespace otl::report

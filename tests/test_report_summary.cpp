@@ -1,0 +1,72 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "otl/report/summary.hpp"
+
+using namespace otl::report;
+
+TEST_CASE("evaluation_json carries the scores and the matrix", "[report][summary]") {
+  ConfusionMatrix m(3);
+  m.add(kCar, kCar, 5);
+  m.add(kCar, kPedestrian);
+  m.add(kPedestrian, kCar, 2);
+  m.add(kPedestrian, kPedestrian, 3);
+  m.add(kCyclist, kCar);
+  m.add(kCyclist, kPedestrian);
+  Json back;
+  std::string error;
+  REQUIRE(parse_json(to_json(evaluation_json(m)), back, error));
+  CHECK(back.find("samples")->as_uint() == 13);
+  CHECK(back.find("accuracy")->as_double() == accuracy(m));
+  CHECK(back.find("macro_f1")->as_double() == Approx(46.0 / 105.0));
+  const Json* car = back.find("per_class")->find("car");
+  REQUIRE(car != nullptr);
+  CHECK(car->find("precision")->as_double() == Approx(5.0 / 8.0));
+  CHECK(car->find("support")->as_uint() == 6);
+  CHECK(back.find("per_class")->find("cyclist")->find("f1")->as_double() == 0.0);
+  CHECK(back.find("confusion")->at(1).at(0).as_uint() == 2);
+  // Beyond the paper's classes the keys stay distinct.
+  CHECK(evaluation_json(ConfusionMatrix(5)).find("per_class")->size() == 5);
+}
+
+TEST_CASE("pseudo_label_json: per-class precision and recall", "[report][summary]") {
+  PseudoLabelQuality q(3);
+  q.add(kCar, kCar, 4);
+  q.add(kCar, kUnlabelled, 6);
+  q.add(kUnlabelled, kCar);
+  const Json j = pseudo_label_json(q);
+  CHECK(j.find("precision")->find("car")->as_double() == Approx(0.8));
+  CHECK(j.find("recall")->find("car")->as_double() == Approx(0.4));
+  CHECK(j.find("labelled")->find("car")->as_uint() == 5);
+  CHECK(j.find("unlabelled_truth")->find("car")->as_uint() == 6);
+  CHECK(j.find("recall")->find("pedestrian")->as_double() == 0.0);
+  CHECK(j.find("confusion")->size() == 4);
+}
+
+TEST_CASE("percentiles by nearest rank and the timing summary", "[report][summary]") {
+  std::vector<double> v;
+  for (int i = 100; i >= 1; --i) v.push_back(i);
+  CHECK(percentile(v, 0.5) == 50.0);
+  CHECK(percentile(v, 0.99) == 99.0);
+  CHECK(percentile(v, 1.0) == 100.0);
+  CHECK(percentile(v, 0.0) == 1.0);
+  CHECK(percentile({3.0, NAN, 1.0}, 0.5) == 1.0);
+  CHECK(std::isnan(percentile({}, 0.5)));
+  CHECK(std::isnan(percentile(v, 1.5)));
+  CHECK(to_json(timing_json({})) == "{\n  \"count\": 0,\n  \"median\": null,\n  \"p99\": null,\n  \"max\": null\n}\n");
+  const Json t = timing_json({2.0, 4.0, 3.0});
+  CHECK(t.find("median")->as_double() == 3.0);
+  CHECK(t.find("max")->as_double() == 4.0);
+}
+
+TEST_CASE("add_confusion_table writes the counts with class names", "[report][summary]") {
+  ConfusionMatrix m(3);
+  m.add(kCar, kCar, 9);
+  m.add(kCyclist, kPedestrian, 2);
+  HtmlReport report("r");
+  add_confusion_table(report, "held-out", m);
+  const std::string html = report.html();
+  CHECK(html.find("held-out (accuracy 0.8182, macro-F1 0.3333)") != std::string::npos);
+  CHECK(html.find("<th>cyclist</th><td>0</td><td>2</td><td>0</td>") != std::string::npos);
+}
