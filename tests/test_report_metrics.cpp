@@ -1,25 +1,11 @@
 #include <catch2/catch.hpp>
 
 #include "otl/report/metrics.hpp"
+#include "test_report_support.hpp"
 
 using namespace otl::report;
 
-namespace {
-
-/// truth car: 5 car, 1 pedestrian; truth pedestrian: 2 car, 3 pedestrian;
-/// truth cyclist: 1 car, 1 pedestrian (cyclist is never predicted).
-ConfusionMatrix hand_matrix() {
-  ConfusionMatrix m(3);
-  m.add(kCar, kCar, 5);
-  m.add(kCar, kPedestrian);
-  m.add(kPedestrian, kCar, 2);
-  for (int i = 0; i < 3; ++i) m.add(kPedestrian, kPedestrian);
-  m.add(kCyclist, kCar);
-  m.add(kCyclist, kPedestrian);
-  return m;
-}
-
-}  // namespace
+using otl::report::test::hand_matrix;
 
 TEST_CASE("confusion matrix counts sums and rows", "[report][metrics]") {
   const ConfusionMatrix m = hand_matrix();

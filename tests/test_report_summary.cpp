@@ -3,17 +3,12 @@
 #include <cmath>
 
 #include "otl/report/summary.hpp"
+#include "test_report_support.hpp"
 
 using namespace otl::report;
 
 TEST_CASE("evaluation_json carries the scores and the matrix", "[report][summary]") {
-  ConfusionMatrix m(3);
-  m.add(kCar, kCar, 5);
-  m.add(kCar, kPedestrian);
-  m.add(kPedestrian, kCar, 2);
-  m.add(kPedestrian, kPedestrian, 3);
-  m.add(kCyclist, kCar);
-  m.add(kCyclist, kPedestrian);
+  const ConfusionMatrix m = test::hand_matrix();
   Json back;
   std::string error;
   REQUIRE(parse_json(to_json(evaluation_json(m)), back, error));

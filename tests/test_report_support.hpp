@@ -10,7 +10,23 @@
 
 #include <catch2/catch.hpp>
 
+#include "otl/report/metrics.hpp"
+
 namespace otl::report::test {
+
+/// The hand-computed case of the metric tests: truth car: 5 car, 1 pedestrian; truth
+/// pedestrian: 2 car, 3 pedestrian; truth cyclist: 1 car, 1 pedestrian (cyclist is never
+/// predicted).  Accuracy 8/13, F1 car 5/7, pedestrian 3/5, cyclist 0, macro-F1 46/105.
+inline ConfusionMatrix hand_matrix() {
+  ConfusionMatrix m(3);
+  m.add(kCar, kCar, 5);
+  m.add(kCar, kPedestrian);
+  m.add(kPedestrian, kCar, 2);
+  m.add(kPedestrian, kPedestrian, 3);
+  m.add(kCyclist, kCar);
+  m.add(kCyclist, kPedestrian);
+  return m;
+}
 
 inline std::string temp_dir() {
   char pattern[] = "/tmp/otl_report_XXXXXX";
