@@ -1,10 +1,11 @@
 #pragma once
-// Private building blocks of the descriptor.  extract() makes these passes over a cluster:
+// Private building blocks of the descriptor.  extract() makes three passes over a cluster:
 //   1. compute_first_moments: checks every index and value; count, centroid, minimum
 //      range, z range, intensity range and mean;
-//   2. IntensityAccumulator (histogram, deviation) and SliceAccumulator (per-slice
-//      moments, from which the cluster scatter follows by the parallel-axis theorem);
-//   3. SliceAccumulator again, for the slice extents along the slice axes.
+//   2. SliceAccumulator::accumulate: per-slice moments (from which the cluster scatter
+//      follows by the parallel-axis theorem), feeding IntensityAccumulator (histogram,
+//      deviation) in the same loop;
+//   3. SliceAccumulator::accumulate_extents: the slice extents along the slice axes.
 // Each part owns one block of the 61 values and writes it.
 
 #include <cmath>
@@ -89,14 +90,14 @@ class IntensityAccumulator {
 class SliceAccumulator {
  public:
   explicit SliceAccumulator(const FirstMoments& moments) noexcept;
-  /// Pass 2 (its own loop): slice moments.
-  void accumulate(const ClusterView& cluster) noexcept;
+  /// Pass 2: slice moments, and `intensity` fed in the same loop.
+  void accumulate(const ClusterView& cluster, IntensityAccumulator& intensity) noexcept;
   /// The whole cluster's scatter about `centroid`: each slice's own scatter plus
   /// n_k (μ_k − c)(μ_k − c)ᵀ (parallel-axis theorem), so no separate pass is needed.
   Sym3 cluster_scatter(const Vec3f& centroid) const noexcept;
   /// Slice axes; false when no slice has 3 points or the cluster is flat (no pass 3).
   bool find_axes() noexcept;
-  /// Pass 3 (its own loop): extents along the axes.
+  /// Pass 3: extents along the axes.
   void accumulate_extents(const ClusterView& cluster) noexcept;
   /// 20 values.
   void write(float* out) const noexcept;
@@ -108,8 +109,10 @@ class SliceAccumulator {
   /// Moments of one slice, shifted by its first point (offsets stay slice-sized, so the
   /// one-pass scatter loses no more precision than a two-pass one would).
   struct Moments {
-    std::size_t count = 0;
-    PointXYZI first;
+    std::uint32_t count = 0;
+    float first_x = 0.0F;
+    float first_y = 0.0F;
+    float first_z = 0.0F;
     float sx = 0.0F;
     float sy = 0.0F;
     float sz = 0.0F;
@@ -135,19 +138,22 @@ class SliceAccumulator {
   };
 
   /// Slice k holds z in [z_min + k h, z_min + (k + 1) h); the top point goes to the top slice.
-  std::size_t slice_of(float z) const noexcept {
-    const float k = (z - z_min_m_) / height_m_;  // >= 0 since z >= z_min
+  /// The definition with its division, of the offset z − z_min (>= 0); the loops evaluate
+  /// it only when a point leaves the current slice's exact bounds.
+  std::size_t slice_of_offset(float offset) const noexcept {
+    const float k = offset / height_m_;
     return k >= kTopSlice ? kSliceCount - 1 : static_cast<std::size_t>(k);
   }
+  /// The smallest offset o with slice_of_offset(o) >= k, for 1 <= k < kSliceCount.
+  float lowest_offset_in_or_above(std::size_t k) const noexcept;
   bool described(std::size_t k) const noexcept { return moments_[k].count >= kMinimumSlicePoints; }
-  /// Calls add_point(run, p, slice) for every point, with run = runs[slice] held in a
-  /// local while consecutive points stay in one slice.
-  template <class Run, class AddPoint>
-  void for_each_point(const ClusterView& cluster, Run* runs, AddPoint add_point) const noexcept;
 
   float z_min_m_;
   float height_m_;
   bool flat_;  // z_max == z_min: every point in slice 0 (for the moments), f5 all zeros
+  /// Exact slice bounds on the offset: slice_of_offset(o) == k iff lower_offset_m_[k] <= o <
+  /// lower_offset_m_[k + 1] (slice_of_offset is non-decreasing); [0] = 0, [kSliceCount] = +∞.
+  float lower_offset_m_[kSliceCount + 1];
   Moments moments_[kSliceCount];
   Axes axes_[kSliceCount];
   Extents extents_[kSliceCount];

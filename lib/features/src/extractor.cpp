@@ -50,9 +50,8 @@ Status describe(const FeatureConfig& config, PointView points, Span<const std::u
   const Status status = detail::compute_first_moments(cluster, sensor_origin, moments);
   if (status != Status::ok) return status;
   detail::IntensityAccumulator intensity(moments);
-  for (std::size_t i = 0; i < cluster.size(); ++i) intensity.add(cluster[i]);
   detail::SliceAccumulator slices(moments);
-  slices.accumulate(cluster);
+  slices.accumulate(cluster, intensity);
   if (slices.find_axes()) slices.accumulate_extents(cluster);
   out[kIndexNumPoints] = static_cast<float>(moments.count);
   out[kIndexMinRange] = moments.min_range_m;

@@ -1,6 +1,7 @@
 #include "otl/features/symmetric_eigen3.hpp"
 
 #include <cmath>
+#include <cstddef>
 
 namespace otl::features::detail {
 namespace {
@@ -88,17 +89,8 @@ float sign_fix(const Work& w, int column) noexcept {
   return w.v[largest][column] < 0.0F ? -1.0F : 1.0F;
 }
 
-}  // namespace
-
-SymmetricEigen3 symmetric_eigen3(const Sym3& m) noexcept {
-  Work w = start(m);
-  // Once every off-diagonal entry is exactly 0 the remaining sweeps are no-ops, so
-  // stopping there returns the same bits as running all kJacobiSweeps.
-  for (int sweep = 0; sweep < kJacobiSweeps && !diagonal(w); ++sweep) {
-    rotate(w, 0, 1);
-    rotate(w, 0, 2);
-    rotate(w, 1, 2);
-  }
+/// Sorted, sign-fixed result of a finished Work.
+SymmetricEigen3 result_of(const Work& w) noexcept {
   int order[3];
   decreasing_order(w, order);
   float sign[3];
@@ -113,6 +105,35 @@ SymmetricEigen3 symmetric_eigen3(const Sym3& m) noexcept {
   const auto residual = [&](int i, int j) { return sign[i] * sign[j] * w.a[order[i]][order[j]]; };
   out.rotated = Sym3{out.values(0), residual(0, 1), residual(0, 2), out.values(1), residual(1, 2), out.values(2)};
   return out;
+}
+
+}  // namespace
+
+SymmetricEigen3 symmetric_eigen3(const Sym3& m) noexcept {
+  SymmetricEigen3 out;
+  symmetric_eigen3_batch(&m, 1, &out);
+  return out;
+}
+
+void symmetric_eigen3_batch(const Sym3* matrices, std::size_t count, SymmetricEigen3* out) noexcept {
+  for (std::size_t begin = 0; begin < count; begin += kEigenBatch) {
+    const std::size_t n = count - begin < kEigenBatch ? count - begin : kEigenBatch;
+    Work w[kEigenBatch];
+    for (std::size_t i = 0; i < n; ++i) w[i] = start(matrices[begin + i]);
+    // Every matrix gets the same sweeps until all are diagonal: a sweep of a matrix that
+    // is already exactly diagonal changes nothing (every rotation is the no-op clear), so
+    // each result has the bits of its own early-stopping solve, while the independent
+    // solves of the batch overlap in the pipeline instead of waiting on one sqrt chain.
+    for (int sweep = 0; sweep < kJacobiSweeps; ++sweep) {
+      bool all_diagonal = true;
+      for (std::size_t i = 0; i < n; ++i) all_diagonal = all_diagonal && diagonal(w[i]);
+      if (all_diagonal) break;
+      for (std::size_t i = 0; i < n; ++i) rotate(w[i], 0, 1);
+      for (std::size_t i = 0; i < n; ++i) rotate(w[i], 0, 2);
+      for (std::size_t i = 0; i < n; ++i) rotate(w[i], 1, 2);
+    }
+    for (std::size_t i = 0; i < n; ++i) out[begin + i] = result_of(w[i]);
+  }
 }
 
 }  // namespace otl::features::detail

@@ -8,6 +8,8 @@
 //     first such component on a tie), so the sign is fixed.
 // Exposed (in detail) because the tests check it against a double-precision oracle.
 
+#include <cstddef>
+
 #include "otl/core/geometry.hpp"
 
 namespace otl::features::detail {
@@ -36,5 +38,12 @@ struct SymmetricEigen3 {
 constexpr int kJacobiSweeps = 8;
 
 SymmetricEigen3 symmetric_eigen3(const Sym3& a) noexcept;
+
+/// Matrices solved together by symmetric_eigen3_batch (longer batches run in chunks).
+constexpr std::size_t kEigenBatch = 10;
+
+/// out[i] = symmetric_eigen3(matrices[i]) bit for bit, for i < count; the solves run
+/// interleaved, which hides most of each rotation's sqrt and division latency.
+void symmetric_eigen3_batch(const Sym3* matrices, std::size_t count, SymmetricEigen3* out) noexcept;
 
 }  // namespace otl::features::detail
