@@ -57,26 +57,36 @@ Sym3 reference_covariance(const Sym3& pca_scatter, const Vec3f& c, float inverse
   return out;
 }
 
-}  // namespace
+/// Pass 1 proper: count, centroid, ranges, intensity mean, in one loop.  With Validation
+/// `checked` every point is checked as it is reached (the first bad one decides the status);
+/// with `deferred` only the indices are, and `sums_finite` / the coordinate bounds tell
+/// afterwards whether a check could have failed (a NaN or Inf anywhere makes a shifted sum
+/// non-finite; a finite coordinate past the bound shows in the x, y, z extremes).
+enum class Validation { checked, deferred };
 
-Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, FirstMoments& moments) noexcept {
-  if (cluster.indices.data()[0] >= cluster.points.size()) return Status::out_of_bounds;
+template <Validation kValidation>
+Status first_moments_loop(const ClusterView& cluster, const Vec3f& origin, FirstMoments& m, bool& trusted) noexcept {
   // Sums relative to the first point (the shifted-data algorithm): the offsets are
   // object-sized, not range-sized, so float sums keep their precision 100 m away.
-  const PointXYZI shift = cluster[0];
+  const PointXYZI shift = cluster.points.data()[cluster.indices.data()[0]];
   float dx = 0.0F;
   float dy = 0.0F;
   float dz = 0.0F;
   float di = 0.0F;
   float min_range_sq = INFINITY;
-  FirstMoments m;
+  float x_min = shift.x;
+  float x_max = shift.x;
+  float y_min = shift.y;
+  float y_max = shift.y;
   m.z_min_m = m.z_max_m = shift.z;
   m.intensity_min = m.intensity_max = shift.intensity;
   for (std::uint32_t index : cluster.indices) {
     if (index >= cluster.points.size()) return Status::out_of_bounds;
     const PointXYZI& p = cluster.points.data()[index];
-    const Status point_status = check_point(p);
-    if (point_status != Status::ok) return point_status;
+    if (kValidation == Validation::checked) {
+      const Status point_status = check_point(p);
+      if (point_status != Status::ok) return point_status;
+    }
     dx += p.x - shift.x;
     dy += p.y - shift.y;
     dz += p.z - shift.z;
@@ -85,6 +95,12 @@ Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, Fi
     const float ry = p.y - origin.y();
     const float rz = p.z - origin.z();
     min_range_sq = min_of(min_range_sq, rx * rx + ry * ry + rz * rz);
+    if (kValidation == Validation::deferred) {
+      x_min = min_of(x_min, p.x);
+      x_max = max_of(x_max, p.x);
+      y_min = min_of(y_min, p.y);
+      y_max = max_of(y_max, p.y);
+    }
     m.z_min_m = min_of(m.z_min_m, p.z);
     m.z_max_m = max_of(m.z_max_m, p.z);
     m.intensity_min = min_of(m.intensity_min, p.intensity);
@@ -95,6 +111,28 @@ Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, Fi
   m.centroid = Vec3f(shift.x + dx * inverse_count, shift.y + dy * inverse_count, shift.z + dz * inverse_count);
   m.intensity_mean = shift.intensity + di * inverse_count;
   m.min_range_m = std::sqrt(min_range_sq);
+  trusted = kValidation == Validation::checked ||
+            (is_finite_value(dx) && is_finite_value(dy) && is_finite_value(dz) && is_finite_value(di) &&
+             within_bound(x_min) && within_bound(x_max) && within_bound(y_min) && within_bound(y_max) &&
+             within_bound(m.z_min_m) && within_bound(m.z_max_m));
+  return Status::ok;
+}
+
+}  // namespace
+
+Status compute_first_moments(const ClusterView& cluster, const Vec3f& origin, FirstMoments& moments) noexcept {
+  if (cluster.indices.data()[0] >= cluster.points.size()) return Status::out_of_bounds;
+  // The common case checks the values once, after the loop; only a cluster that may hold a
+  // bad value (or whose intensity sum overflowed) is walked again with every point checked,
+  // which returns the first bad point's status or, if there is none, the same moments.
+  FirstMoments m;
+  bool trusted = false;
+  // A bad index stops the fast loop too; the checked walk then decides between it and a
+  // bad value at an earlier point.
+  if (first_moments_loop<Validation::deferred>(cluster, origin, m, trusted) != Status::ok || !trusted) {
+    const Status checked = first_moments_loop<Validation::checked>(cluster, origin, m, trusted);
+    if (checked != Status::ok) return checked;
+  }
   moments = m;
   return Status::ok;
 }

@@ -60,18 +60,21 @@ Status compute_first_moments(const ClusterView& cluster, const Vec3f& sensor_ori
 void write_shape_tensors(const FirstMoments& moments, const Sym3& scatter, Convention convention,
                          float* out) noexcept;
 
-/// f6: histogram over [I_min, I_max], standard deviation, mean.
+/// f6: histogram over [I_min, I_max], standard deviation, mean.  A value type (the
+/// statistics it needs are copied in), so a loop can hold it in a local whose fields stay
+/// in registers.
 class IntensityAccumulator {
  public:
   explicit IntensityAccumulator(const FirstMoments& moments) noexcept;
   void add(const PointXYZI& p) noexcept {
-    const float deviation = p.intensity - moments_.intensity_mean;
+    const float deviation = p.intensity - mean_;
     squared_deviation_ += deviation * deviation;
     if (!(bin_width_ > 0.0F)) return;  // constant intensity: binned in write()
     // bin(I) = min(24, floor((I − I_min) / ((I_max − I_min) / 25))), the width first as in
     // the reference, so values on bin edges land where the reference puts them.
-    const float k = (p.intensity - moments_.intensity_min) / bin_width_;  // >= 0
-    ++counts_[k >= kTopBin ? kHistogramBins - 1 : static_cast<std::size_t>(k)];
+    const float k = (p.intensity - minimum_) / bin_width_;  // >= 0
+    // (0 <= k < 24 converts through int32: one instruction, unlike a float -> size_t cast.)
+    ++counts_[k >= kTopBin ? kHistogramBins - 1 : static_cast<std::size_t>(static_cast<std::int32_t>(k))];
   }
   /// 27 values.
   void write(Convention convention, float* out) const noexcept;
@@ -79,7 +82,9 @@ class IntensityAccumulator {
  private:
   static constexpr float kTopBin = static_cast<float>(kHistogramBins - 1);
 
-  const FirstMoments& moments_;
+  std::size_t count_;
+  float mean_;
+  float minimum_;
   float bin_width_;
   float squared_deviation_ = 0.0F;
   std::uint32_t counts_[kHistogramBins] = {};
@@ -124,6 +129,62 @@ class SliceAccumulator {
     float min2 = INFINITY;
     float max2 = -INFINITY;
   };
+  /// The slices' Moments and Extents, stored one array per field.  The loops keep the
+  /// current slice in scalar locals and load / store single fields on a slice change; with
+  /// one struct per slice the compiler packs the locals into vector registers to copy the
+  /// struct, and then shuffles them on every point.
+  struct MomentArrays {
+    std::uint32_t count[kSliceCount] = {};
+    float first_x[kSliceCount] = {};
+    float first_y[kSliceCount] = {};
+    float first_z[kSliceCount] = {};
+    float sx[kSliceCount] = {};
+    float sy[kSliceCount] = {};
+    float sz[kSliceCount] = {};
+    float xx[kSliceCount] = {};
+    float xy[kSliceCount] = {};
+    float xz[kSliceCount] = {};
+    float yy[kSliceCount] = {};
+    float yz[kSliceCount] = {};
+    float zz[kSliceCount] = {};
+
+    Moments load(std::size_t k) const noexcept {
+      return Moments{count[k], first_x[k], first_y[k], first_z[k], sx[k], sy[k], sz[k],
+                     Sym3{xx[k], xy[k], xz[k], yy[k], yz[k], zz[k]}};
+    }
+    void store(std::size_t k, const Moments& m) noexcept {
+      count[k] = m.count;
+      first_x[k] = m.first_x;
+      first_y[k] = m.first_y;
+      first_z[k] = m.first_z;
+      sx[k] = m.sx;
+      sy[k] = m.sy;
+      sz[k] = m.sz;
+      xx[k] = m.scatter.xx;
+      xy[k] = m.scatter.xy;
+      xz[k] = m.scatter.xz;
+      yy[k] = m.scatter.yy;
+      yz[k] = m.scatter.yz;
+      zz[k] = m.scatter.zz;
+    }
+  };
+  struct ExtentArrays {
+    float min1[kSliceCount];
+    float max1[kSliceCount];
+    float min2[kSliceCount];
+    float max2[kSliceCount];
+
+    ExtentArrays() noexcept {
+      for (std::size_t k = 0; k < kSliceCount; ++k) store(k, Extents{});
+    }
+    Extents load(std::size_t k) const noexcept { return Extents{min1[k], max1[k], min2[k], max2[k]}; }
+    void store(std::size_t k, const Extents& e) noexcept {
+      min1[k] = e.min1;
+      max1[k] = e.max1;
+      min2[k] = e.min2;
+      max2[k] = e.max2;
+    }
+  };
   /// A slice's centroid and its scatter about it.
   struct Centred {
     Vec3f centroid;
@@ -142,11 +203,11 @@ class SliceAccumulator {
   /// it only when a point leaves the current slice's exact bounds.
   std::size_t slice_of_offset(float offset) const noexcept {
     const float k = offset / height_m_;
-    return k >= kTopSlice ? kSliceCount - 1 : static_cast<std::size_t>(k);
+    return k >= kTopSlice ? kSliceCount - 1 : static_cast<std::size_t>(static_cast<std::int32_t>(k));
   }
   /// The smallest offset o with slice_of_offset(o) >= k, for 1 <= k < kSliceCount.
   float lowest_offset_in_or_above(std::size_t k) const noexcept;
-  bool described(std::size_t k) const noexcept { return moments_[k].count >= kMinimumSlicePoints; }
+  bool described(std::size_t k) const noexcept { return moments_.count[k] >= kMinimumSlicePoints; }
 
   float z_min_m_;
   float height_m_;
@@ -154,9 +215,9 @@ class SliceAccumulator {
   /// Exact slice bounds on the offset: slice_of_offset(o) == k iff lower_offset_m_[k] <= o <
   /// lower_offset_m_[k + 1] (slice_of_offset is non-decreasing); [0] = 0, [kSliceCount] = +∞.
   float lower_offset_m_[kSliceCount + 1];
-  Moments moments_[kSliceCount];
+  MomentArrays moments_;
   Axes axes_[kSliceCount];
-  Extents extents_[kSliceCount];
+  ExtentArrays extents_;
 };
 
 }  // namespace otl::features::detail

@@ -17,19 +17,21 @@ std::size_t constant_intensity_bin(Convention convention) noexcept {
 }  // namespace
 
 IntensityAccumulator::IntensityAccumulator(const FirstMoments& moments) noexcept
-    : moments_(moments),
+    : count_(moments.count),
+      mean_(moments.intensity_mean),
+      minimum_(moments.intensity_min),
       bin_width_((moments.intensity_max - moments.intensity_min) / static_cast<float>(kHistogramBins)) {}
 
 void IntensityAccumulator::write(Convention convention, float* out) const noexcept {
   std::uint32_t counts[kHistogramBins];
   for (std::size_t b = 0; b < kHistogramBins; ++b) counts[b] = counts_[b];
   // Constant intensity, or a range so small that its 25th part underflows to 0.
-  if (!(bin_width_ > 0.0F)) counts[constant_intensity_bin(convention)] = static_cast<std::uint32_t>(moments_.count);
+  if (!(bin_width_ > 0.0F)) counts[constant_intensity_bin(convention)] = static_cast<std::uint32_t>(count_);
   // Paper: fractions of N; reference: raw counts (its "normalized" comment notwithstanding).
-  const float divisor = convention == Convention::paper ? static_cast<float>(moments_.count) : 1.0F;
+  const float divisor = convention == Convention::paper ? static_cast<float>(count_) : 1.0F;
   for (std::size_t b = 0; b < kHistogramBins; ++b) out[b] = static_cast<float>(counts[b]) / divisor;
-  out[kHistogramBins] = std::sqrt(squared_deviation_ / static_cast<float>(moments_.count));
-  out[kHistogramBins + 1] = moments_.intensity_mean;
+  out[kHistogramBins] = std::sqrt(squared_deviation_ / static_cast<float>(count_));
+  out[kHistogramBins + 1] = mean_;
 }
 
 }  // namespace otl::features::detail

@@ -60,10 +60,11 @@ float SliceAccumulator::lowest_offset_in_or_above(std::size_t k) const noexcept 
   return offset;
 }
 
-void SliceAccumulator::accumulate(const ClusterView& cluster, IntensityAccumulator& intensity) noexcept {
+void SliceAccumulator::accumulate(const ClusterView& cluster, IntensityAccumulator& intensity_out) noexcept {
+  IntensityAccumulator intensity = intensity_out;  // a local: not aliased by the slice stores
   const PointXYZI& start = cluster[0];
   std::size_t current = slice_of_offset(start.z - z_min_m_);
-  Moments run = moments_[current];
+  Moments run = moments_.load(current);
   run.first_x = start.x;
   run.first_y = start.y;
   run.first_z = start.z;
@@ -74,9 +75,9 @@ void SliceAccumulator::accumulate(const ClusterView& cluster, IntensityAccumulat
     intensity.add(p);
     const float offset = p.z - z_min_m_;
     if (offset < lower || offset >= upper) {
-      moments_[current] = run;
+      moments_.store(current, run);
       current = slice_of_offset(offset);
-      run = moments_[current];
+      run = moments_.load(current);
       if (run.count == 0) {
         run.first_x = p.x;
         run.first_y = p.y;
@@ -94,7 +95,8 @@ void SliceAccumulator::accumulate(const ClusterView& cluster, IntensityAccumulat
     run.sz += dz;
     add_outer(run.scatter, dx, dy, dz);
   }
-  moments_[current] = run;
+  moments_.store(current, run);
+  intensity_out = intensity;
 }
 
 SliceAccumulator::Centred SliceAccumulator::centred(const Moments& m) noexcept {
@@ -110,7 +112,8 @@ SliceAccumulator::Centred SliceAccumulator::centred(const Moments& m) noexcept {
 
 Sym3 SliceAccumulator::cluster_scatter(const Vec3f& c) const noexcept {
   Sym3 total;
-  for (const Moments& m : moments_) {
+  for (std::size_t k = 0; k < kSliceCount; ++k) {
+    const Moments m = moments_.load(k);
     if (m.count == 0) continue;
     const Centred slice = centred(m);
     const Vec3f offset = slice.centroid - c;
@@ -134,7 +137,7 @@ bool SliceAccumulator::find_axes() noexcept {
   for (std::size_t k = 0; k < kSliceCount; ++k) {
     if (!described(k)) continue;
     slice[n] = k;
-    centred_slice[n] = centred(moments_[k]);
+    centred_slice[n] = centred(moments_.load(k));
     scatter[n] = centred_slice[n].scatter;
     ++n;
   }
@@ -149,7 +152,7 @@ bool SliceAccumulator::find_axes() noexcept {
 void SliceAccumulator::accumulate_extents(const ClusterView& cluster) noexcept {
   // Slices below 3 points are projected too (their axes are zero); write() ignores them.
   std::size_t current = slice_of_offset(cluster[0].z - z_min_m_);
-  Extents run = extents_[current];
+  Extents run = extents_.load(current);
   Axes a = axes_[current];
   float lower = lower_offset_m_[current];
   float upper = lower_offset_m_[current + 1];
@@ -157,9 +160,9 @@ void SliceAccumulator::accumulate_extents(const ClusterView& cluster) noexcept {
     const PointXYZI& p = cluster[i];
     const float offset = p.z - z_min_m_;
     if (offset < lower || offset >= upper) {
-      extents_[current] = run;
+      extents_.store(current, run);
       current = slice_of_offset(offset);
-      run = extents_[current];
+      run = extents_.load(current);
       a = axes_[current];
       lower = lower_offset_m_[current];
       upper = lower_offset_m_[current + 1];
@@ -174,14 +177,14 @@ void SliceAccumulator::accumulate_extents(const ClusterView& cluster) noexcept {
     run.min2 = v < run.min2 ? v : run.min2;
     run.max2 = v > run.max2 ? v : run.max2;
   }
-  extents_[current] = run;
+  extents_.store(current, run);
 }
 
 void SliceAccumulator::write(float* out) const noexcept {
   for (std::size_t k = 0; k < kSliceCount; ++k) {
     const bool shown = !flat_ && described(k);
-    out[2 * k] = shown ? extents_[k].max1 - extents_[k].min1 : 0.0F;
-    out[2 * k + 1] = shown ? extents_[k].max2 - extents_[k].min2 : 0.0F;
+    out[2 * k] = shown ? extents_.max1[k] - extents_.min1[k] : 0.0F;
+    out[2 * k + 1] = shown ? extents_.max2[k] - extents_.min2[k] : 0.0F;
   }
 }
 
