@@ -1,6 +1,10 @@
-// Features hot path: the 61-value descriptor of every cluster of a real KITTI frame.
-// Clusters come from the TEST-ONLY grouping of tests/test_features_frames.hpp (0.1 m voxel
-// average, 0.5 m grid flood fill), not the otl segmentor.  Baselines, timed in the same run:
+// Features hot path: the 61-value descriptor of every cluster of a real KITTI frame, for
+// three sources of clusters (tests/test_features_pipeline.hpp, tests/test_features_frames.hpp):
+//   - pipeline: otl::cluster's paper preprocessing and segmentor (what the learner describes);
+//   - otl cluster defaults: the CLI's crop without voxel grid (about twice the points);
+//   - test grouping: the TEST-ONLY 0.1 m voxel average + 0.5 m grid flood fill, which keeps
+//     every point of its height band, small groups included (more than the pipeline).
+// Baselines, timed in the same run:
 //   - one pass summing every clustered point (the memory-traffic floor);
 //   - the double-precision Eigen oracle of the tests (straightforward implementation).
 #include <algorithm>
@@ -9,6 +13,7 @@
 #include <vector>
 
 #include "../test_features_frames.hpp"
+#include "../test_features_pipeline.hpp"
 #include "../test_features_support.hpp"
 #include "bench.hpp"
 
@@ -46,7 +51,7 @@ float oracle_pass(const Frame& frame, Convention convention) {
 }
 
 void bench_frame(const Frame& frame, const otl::bench::Options& options) {
-  std::printf("%s: %zu points after crop + voxel, %zu clusters, %zu clustered points\n", frame.name.c_str(),
+  std::printf("%s: %zu points to cluster, %zu clusters, %zu clustered points\n", frame.name.c_str(),
               frame.points.size(), frame.clusters.count(), frame.clustered_points);
   std::vector<float> rows(frame.clusters.count() * kFeatureCount);
   std::vector<otl::Status> status(frame.clusters.count());
@@ -84,12 +89,25 @@ int main(int argc, char** argv) {
   }
   const auto paths = test::frame_paths(dir);
   for (std::size_t f : {std::size_t{0}, std::size_t{15}, std::size_t{30}}) {
-    Frame frame;
-    frame.name = paths[f].substr(dir.size() + 1);
-    frame.points = test::crop_and_voxelize(test::read_velodyne(paths[f]));
-    frame.clusters = test::group_cells(frame.points);
-    frame.clustered_points = frame.clusters.indices.size();
-    bench_frame(frame, options);
+    const std::string name = paths[f].substr(dir.size() + 1);
+    const std::vector<otl::PointXYZI> scan = test::read_velodyne(paths[f]);
+    test::Segmented pipeline;
+    test::Segmented cli_default;
+    if (!test::segment_paper(scan, pipeline) || !test::segment_cli_default(scan, cli_default)) {
+      std::printf("%s: segmentation failed\n", name.c_str());
+      return 1;
+    }
+    Frame frames[3];
+    frames[0] = Frame{name + " [pipeline: paper preprocessing + segmentor]", pipeline.points, pipeline.clusters, 0};
+    frames[1] = Frame{name + " [otl cluster defaults: crop, no voxel grid]", cli_default.points, cli_default.clusters, 0};
+    frames[2].name = name + " [test grouping: voxel + 0.5 m flood fill]";
+    frames[2].points = test::crop_and_voxelize(scan);
+    frames[2].clusters = test::group_cells(frames[2].points);
+    for (Frame& frame : frames) {
+      frame.clustered_points = frame.clusters.indices.size();
+      bench_frame(frame, options);
+      if (options.smoke) break;
+    }
     if (options.smoke) break;
   }
   return 0;
