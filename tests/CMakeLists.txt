@@ -61,6 +61,14 @@ endif()
 
 add_subdirectory(bench)
 
+# Every TEST_CASE name survives ctest discovery (no ';'), with a negative control.
+add_test(NAME otl_test_names
+  COMMAND ${CMAKE_COMMAND} -DTEST_DIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/test_names.cmake)
+add_test(NAME otl_test_names_detects_semicolons
+  COMMAND ${CMAKE_COMMAND} -DTEST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/test_name_violations
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/test_names.cmake)
+set_tests_properties(otl_test_names_detects_semicolons PROPERTIES WILL_FAIL TRUE)
+
 # lib/ stays freestanding-clean: no Eigen/nanoflann includes outside their one place, no
 # I/O headers, no throw, no heap (source scan; the bare-metal nm check proves the binary).
 add_test(NAME otl_lib_hygiene

@@ -138,7 +138,7 @@ TEST_CASE("bad input: NaN, Inf, 1e30 and empty frames", "[cluster][bad-input]") 
   }
 }
 
-TEST_CASE("validate() rejects bad configs; init() refuses them", "[cluster][config]") {
+TEST_CASE("validate() rejects bad configs, init() refuses them", "[cluster][config]") {
   CHECK(ClusterConfig{}.validate() == Status::ok);
   const float nan = std::nanf("");
   auto expect_invalid = [](ClusterConfig c) {

@@ -127,7 +127,7 @@ std::vector<PointXYZI> ground_scene(std::uint64_t seed, std::size_t& ground, std
 
 }  // namespace
 
-TEST_CASE("RANSAC removes the tilted ground, not the larger wall; seeded", "[cluster][preprocess][ransac]") {
+TEST_CASE("RANSAC removes the tilted ground, not the larger wall, seeded", "[cluster][preprocess][ransac]") {
   std::size_t ground = 0, objects = 0;
   const auto in = ground_scene(3, ground, objects);
   Runner r(only(false, false, false, true));

@@ -77,7 +77,7 @@ TEST_CASE("histogram: constant intensity is one full bin with std 0 (bin 0 paper
   }
 }
 
-TEST_CASE("histogram: values on bin edges go to the upper bin, the maximum to bin 24; counts sum to N") {
+TEST_CASE("histogram: values on bin edges go to the upper bin, the maximum to bin 24, counts sum to N") {
   // Range [0, 25/32]: width 1/32 exactly, so intensity j/32 is the lower edge of bin j.
   auto cluster = staircase(26);
   for (std::size_t i = 0; i < cluster.size(); ++i) cluster[i].intensity = static_cast<float>(i) / 32.0F;
@@ -174,7 +174,7 @@ TEST_CASE("overflow: coordinates beyond the bound are refused, an overflowing in
   for (float v : f) CHECK(v == 0.0F);
 }
 
-TEST_CASE("batch: row k describes cluster k; small, bad and dropped clusters are counted") {
+TEST_CASE("batch: row k describes cluster k, small, bad and dropped clusters are counted") {
   auto points = staircase(40);
   points[35].intensity = std::numeric_limits<float>::quiet_NaN();
   // Clusters: [0, 10) ok, [10, 13) too small, [13, 30) ok, [30, 40) has the NaN, then an empty one.

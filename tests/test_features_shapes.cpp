@@ -162,7 +162,7 @@ TEST_CASE("shapes: a vertical line fills every slice with a segment of no width"
   CHECK(paper.f[kIndexInertia + 5] == Approx(0.0).margin(1e-6));
 }
 
-TEST_CASE("shapes: horizontal plane and line are flat (20 zero slice values); a vertical plane is not") {
+TEST_CASE("shapes: horizontal plane and line are flat (20 zero slice values), a vertical plane is not") {
   const auto horizontal = box_grid(6, 4, 1, 0.2F, Vec3f(8.0F, 1.0F, -1.0F));
   std::vector<PointXYZI> horizontal_line;
   for (int i = 0; i < 12; ++i) horizontal_line.push_back({3.0F + 0.1F * static_cast<float>(i), 1.0F, -0.7F, 0.1F});
@@ -192,7 +192,7 @@ TEST_CASE("shapes: horizontal plane and line are flat (20 zero slice values); a 
   }
 }
 
-TEST_CASE("invariance, both conventions: f1, f5, f6 under translation; f5 and f6 under yaw; f2 under yaw about the sensor") {
+TEST_CASE("invariance, both conventions: f1, f5, f6 under translation, f5 and f6 under yaw, f2 under yaw about the sensor") {
   for (Convention convention : {Convention::paper, Convention::reference}) {
     for (const auto& shape : shapes()) {
       const auto base = test::describe(shape, convention);
@@ -242,7 +242,7 @@ TEST_CASE("invariance, paper: f3 and f4 ignore translation and rotate with the c
   CHECK(std::fabs(turned.f[kIndexCovariance + 1]) > 0.05F);
 }
 
-TEST_CASE("invariance, reference: f4 ignores every rigid motion; f3 - c cᵀ does too, f3 itself moves") {
+TEST_CASE("invariance, reference: f4 ignores every rigid motion, f3 - c cᵀ does too, f3 itself moves") {
   for (const auto& shape : shapes()) {
     const auto base = test::describe(shape, Convention::reference);
     for (const RigidTransform& motion : {kShift, kYaw, kTilt}) {

@@ -84,7 +84,7 @@ TEST_CASE("velodyne: a missing file is an error naming the path", "[kitti][velod
   CHECK(cloud.error().message.find("/nonexistent/000000.bin") == 0);
 }
 
-TEST_CASE("velodyne: non-finite points are kept and counted; encode round-trips", "[kitti][velodyne]") {
+TEST_CASE("velodyne: non-finite points are kept and counted, encode round-trips", "[kitti][velodyne]") {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   const std::vector<otl::PointXYZI> points = {{1.0F, -2.0F, 0.5F, 0.25F}, {nan, 0.0F, 0.0F, 0.0F}, {0.0F, 0.0F, 0.0F, inf}};

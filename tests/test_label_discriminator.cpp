@@ -105,6 +105,23 @@ TEST_CASE("one sample of p = 0.8 is accepted, 0.6 is not", "[label][discriminato
   CHECK(fx.discriminator.stats().tracks_accepted == 1);
 }
 
+TEST_CASE("min_evidence_samples: one confident detection is not enough when two are required",
+          "[label][discriminator]") {
+  DiscriminatorConfig config = small_config();
+  config.min_evidence_samples = 2;
+  DiscriminatorFixture fx(config);
+  REQUIRE(fx.status == Status::ok);
+  CHECK(observe(fx, 1, 0, annotation(kCarClass, 0.9F)) == Status::ok);
+  CHECK(observe(fx, 1, 1, kUnknown) == Status::ok);
+  CHECK(fx.batch.size() == 0);  // P = 0.9 but one piece of evidence
+  CHECK(fx.discriminator.track_class(1) == kUnknownClass);
+  CHECK(observe(fx, 1, 2, annotation(kCarClass, 0.55F)) == Status::ok);
+  CHECK(fx.discriminator.track_class(1) == kCarClass);
+  CHECK(rows(fx.batch) == std::vector<std::pair<std::uint32_t, bool>>{{0, true}, {1, true}, {2, false}});
+  config.min_evidence_samples = 0;
+  CHECK(config.validate() == Status::invalid_config);
+}
+
 TEST_CASE("several weak samples combine: three of p = 0.6 pass 0.7", "[label][discriminator]") {
   // odds 1.5 each: 1.5^2 = 2.25 -> P = 0.692 (rejected), 1.5^3 = 3.375 -> P = 0.771 (accepted).
   DiscriminatorFixture fx(small_config());

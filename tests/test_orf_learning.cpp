@@ -43,7 +43,7 @@ TEST_CASE("XOR is learnable with 2-feature projections, even with features 1000x
   CHECK(orf_test::accuracy(f.forest, test) >= 0.97);
 }
 
-TEST_CASE("predict: soft vote is a distribution; an untrained forest votes uniform, class 0") {
+TEST_CASE("predict: soft vote is a distribution, an untrained forest votes uniform, class 0") {
   ForestConfig c = orf_test::small_config(3, 2);
   orf_test::OwnedForest f(c);
   float distribution[3] = {-1, -1, -1};
@@ -60,7 +60,7 @@ TEST_CASE("predict: soft vote is a distribution; an untrained forest votes unifo
                                                       : (distribution[2] > distribution[0] ? 2U : 0U)));
 }
 
-TEST_CASE("determinism: same seed, same compact bytes; golden CRC shared by x86, aarch64 and armhf") {
+TEST_CASE("determinism: same seed, same compact bytes, golden CRC shared by x86, aarch64 and armhf") {
   const orf_test::Samples s = orf_test::mixed_scale(600, 8, 21);
   ForestConfig c = orf_test::small_config(3, 8);
   orf_test::OwnedForest a(c);

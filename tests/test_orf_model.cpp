@@ -192,7 +192,7 @@ TEST_CASE("every single-bit flip and every truncation of a small compact model i
   CHECK(model.open(view(bytes)) == Status::checksum_mismatch);
 }
 
-TEST_CASE("every single-bit flip and every truncation of a small checkpoint is rejected; the forest keeps its state") {
+TEST_CASE("every single-bit flip and every truncation of a small checkpoint is rejected, the forest keeps its state") {
   TinyForest tiny;
   otl::orf::Forest& forest = tiny.owned.forest;
   std::vector<std::uint8_t> bytes = orf_test::checkpoint_bytes(forest);

@@ -54,8 +54,20 @@ Run run_sequence(const otl::replay::Source& source, const otl::pipeline::Pipelin
     frame.camera = &camera;
     const otl::Status s = p.step(frame);
     CHECK((s == otl::Status::ok || s == otl::Status::capacity_exceeded));
-    scorer.add_frame(frame.index, otl::replay::truth_of_step(p, f));
+    const auto truths = otl::replay::truth_of_step(p, f);
+    scorer.add_frame(frame.index, truths);
     scorer.add_samples(p.emitted_samples());
+    for (std::size_t k = 0; k < p.emitted_samples().size(); ++k) {
+      const auto& info = p.emitted_samples().info(k);
+      if (info.label != 0 || info.frame != frame.index || info.cluster >= truths.size()) continue;
+      const auto& t = truths[info.cluster];
+      if (t.label >= 0 || t.ignored_object) continue;
+      const auto& c = p.clusters()[info.cluster].cluster;
+      std::printf("  car label on background: frame %u track %u at (%.1f, %.1f) m, %.1f x %.1f x %.1f m, %u points\n",
+                  info.frame, info.track_id, static_cast<double>(c.box.center.x()), static_cast<double>(c.box.center.y()),
+                  static_cast<double>(c.box.size.x()), static_cast<double>(c.box.size.y()),
+                  static_cast<double>(c.box.size.z()), c.count);
+    }
   }
   run.quality = scorer.quality();
   run.learned = p.forest().stats().samples_learned;

@@ -252,7 +252,7 @@ TEST_CASE("PDA over several gated measurements: beta-weighted innovation", "[tra
   CHECK(mode.p(kPx, kPx) > mode.p(kPy, kPy));
 }
 
-TEST_CASE("IMM mixing with hand-computed weights; heading kept per mode", "[track][imm]") {
+TEST_CASE("IMM mixing with hand-computed weights, heading kept per mode", "[track][imm]") {
   const float transition[3][3] = {{0.9F, 0.05F, 0.05F}, {0.05F, 0.9F, 0.05F}, {0.05F, 0.05F, 0.9F}};
   const float mu[3] = {0.5F, 0.3F, 0.2F};
   ModelState in[3];

@@ -103,7 +103,7 @@ TEST_CASE("lifecycle: Init -> 2 -> 3 -> Stable, 6 misses survive, the 7th kills"
   CHECK(stages == expected);
 }
 
-TEST_CASE("lifecycle: a re-detected coasting track returns to Stable; a Lost one dies", "[track][lifecycle]") {
+TEST_CASE("lifecycle: a re-detected coasting track returns to Stable, a Lost one dies", "[track][lifecycle]") {
   SECTION("occluded + hit -> Stable") {
     TrackerHarness h;
     const std::vector<int> stages = stages_for({true, true, true, true, false, false, true}, h);

@@ -6,6 +6,7 @@
 
 #include "otl/posix/file.hpp"
 #include "otl/report/html.hpp"
+#include "otl/report/summary.hpp"
 #include "otl/report/svg.hpp"
 #include "run_state.hpp"
 
@@ -17,44 +18,10 @@ const std::vector<std::string>& class_names() {
   return names;
 }
 
-report::Json matrix_json(const report::ConfusionMatrix& m) {
-  report::Json rows = report::Json::array();
-  for (const auto& row : m.rows()) rows.push(report::Json::array_of(row));
-  return rows;
-}
-
-report::Json classifier_json(const report::ConfusionMatrix& m) {
-  report::Json j = report::Json::object();
-  j.set("accuracy", report::accuracy(m)).set("macro_f1", report::macro_f1(m)).set("samples", m.total());
-  report::Json f1 = report::Json::object();
-  for (std::uint32_t k = 0; k < m.classes(); ++k) f1.set(class_names()[k], report::class_scores(m, k).f1);
-  j.set("f1", f1).set("confusion", matrix_json(m));
-  return j;
-}
-
-report::Json pseudo_label_json(const report::PseudoLabelQuality& q) {
-  report::Json precision = report::Json::object(), recall = report::Json::object(), labelled = report::Json::object(),
-               truth = report::Json::object();
-  for (std::uint32_t k = 0; k < q.classes(); ++k) {
-    const report::ClassScores s = q.scores(k);
-    precision.set(class_names()[k], s.precision);
-    recall.set(class_names()[k], s.recall);
-    labelled.set(class_names()[k], q.labelled(k));
-    truth.set(class_names()[k], s.support);
-  }
-  report::Json j = report::Json::object();
-  j.set("precision", precision).set("recall", recall).set("labelled", labelled).set("truth", truth);
-  j.set("matrix", matrix_json(q.matrix()));
-  return j;
-}
-
 report::Json timing_json(const RunSummary& s) {
   report::Json j = report::Json::object();
   for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
-    const auto [median, p99] = median_p99(s.stage_ms[st]);
-    report::Json stage = report::Json::object();
-    stage.set("median", median).set("p99", p99);
-    j.set(pipeline::stage_name(st), stage);
+    j.set(pipeline::stage_name(st), report::timing_json(s.stage_ms[st]));
   }
   return j;
 }
@@ -63,15 +30,6 @@ std::string fixed(double v, int digits = 3) {
   char b[32];
   std::snprintf(b, sizeof(b), "%.*f", digits, v);
   return b;
-}
-
-std::vector<std::vector<std::string>> cells(const report::ConfusionMatrix& m) {
-  std::vector<std::vector<std::string>> out;
-  for (const auto& row : m.rows()) {
-    out.emplace_back();
-    for (const auto v : row) out.back().push_back(std::to_string(v));
-  }
-  return out;
 }
 
 report::LineChart learning_chart(const RunSummary& s) {
@@ -130,15 +88,6 @@ void add_scores(report::HtmlReport& html, const RunSummary& s) {
 
 }  // namespace
 
-std::pair<double, double> median_p99(std::vector<double> values) {
-  if (values.empty()) return {0.0, 0.0};
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  const double median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
-  return {median, values[std::min(n - 1, rank == 0 ? 0 : rank - 1)]};
-}
-
 report::Json summary_json(const RunSummary& s) {
   report::Json j = report::Json::object();
   j.set("wiring", pipeline::to_string(s.wiring)).set("frames", s.frames).set("frames_skipped", s.frames_skipped);
@@ -146,12 +95,12 @@ report::Json summary_json(const RunSummary& s) {
   report::Json learned_counts = report::Json::object();
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) learned_counts.set(class_names()[k], s.samples_learned[k]);
   j.set("samples_learned", learned_counts);
-  j.set("pseudo_labels", pseudo_label_json(s.pseudo_labels));
-  j.set("learned", classifier_json(s.learned));
-  report::Json teacher = classifier_json(s.teacher);
+  j.set("pseudo_labels", report::pseudo_label_json(s.pseudo_labels));
+  j.set("learned", report::evaluation_json(s.learned));
+  report::Json teacher = report::evaluation_json(s.teacher);
   teacher.set("samples_learned", s.teacher_samples);
   j.set("ground_truth_teacher", teacher);
-  j.set("prequential", classifier_json(s.prequential));
+  j.set("prequential", report::evaluation_json(s.prequential));
   j.set("held_out", report::Json::object().set("frames", s.eval_frames).set("clusters", s.eval_rows));
   report::Json curve = report::Json::array();
   for (const CurvePoint& c : s.curve) {
@@ -216,14 +165,14 @@ bool write_report(const std::string& out, const std::string& title, const report
                      "macro-F1"},
                     names, rows);
   }
-  html.add_matrix("Learned classifier confusion (rows truth, columns predicted)", "", class_names(), class_names(),
-                  cells(main.learned));
+  report::add_confusion_table(html, "Learned classifier on the held-out clusters (rows truth, columns predicted)",
+                              main.learned);
+  report::add_confusion_table(html, "Ground-truth teacher on the held-out clusters", main.teacher);
   std::vector<std::vector<std::string>> timing;
   std::vector<std::string> stages;
   for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
-    const auto [median, p99] = median_p99(main.stage_ms[st]);
     stages.push_back(pipeline::stage_name(st));
-    timing.push_back({fixed(median), fixed(p99)});
+    timing.push_back({fixed(report::percentile(main.stage_ms[st], 0.5)), fixed(report::percentile(main.stage_ms[st], 0.99))});
   }
   html.add_matrix("Time per frame, ms (file reading excluded)", "stage", {"median", "p99"}, stages, timing);
   for (const std::string& picture : main.pictures) html.add_image("Bird's-eye view " + picture, picture);

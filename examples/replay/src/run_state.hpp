@@ -47,9 +47,6 @@ struct RunSummary {
   bool has_truth = false;
 };
 
-/// Median and 99th percentile (nearest rank) of values; zeros when empty.
-std::pair<double, double> median_p99(std::vector<double> values);
-
 /// The summary as metrics.json's per-run part.
 report::Json summary_json(const RunSummary& s);
 

@@ -37,6 +37,7 @@ Status DiscriminatorConfig::validate() const noexcept {
   if (max_pending_per_track == 0 || max_pending_per_track > kMaxPendingPerTrack) return Status::invalid_config;
   if (feature_count == 0 || feature_count > kMaxFeatureCount) return Status::invalid_config;
   if (max_samples_per_frame == 0 || max_samples_per_frame > kMaxSamplesPerFrame) return Status::invalid_config;
+  if (min_evidence_samples == 0 || min_evidence_samples > kMaxPendingPerTrack) return Status::invalid_config;
   return Status::ok;
 }
 
@@ -115,6 +116,7 @@ bool Discriminator::add_evidence(TrackState& track, const Annotation& annotation
   const float sample = clamp(static_cast<float>(l), sample_log_odds_max_);
   float& sum = track.log_odds[annotation.class_id];
   sum = clamp(sum + sample, config_.max_log_odds);
+  ++track.evidence_count[annotation.class_id];
   return true;
 }
 
@@ -124,7 +126,7 @@ void Discriminator::decide(TrackState& track) noexcept {
     if (track.log_odds[c] > track.log_odds[best]) best = c;  // ties keep the lower id
   }
   const float p = sigmoid(track.log_odds[best]);
-  if (!(p > config_.track_probability_min)) {
+  if (!(p > config_.track_probability_min) || track.evidence_count[best] < config_.min_evidence_samples) {
     track.accepted_class = kUnknownClass;
     return;
   }

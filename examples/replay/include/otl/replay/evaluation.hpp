@@ -17,9 +17,13 @@
 namespace otl::replay {
 
 /// Ground truth of every cluster of the pipeline's last step (empty without labels).  KITTI
-/// labels cover the camera's field of view only: an unmatched cluster whose box does not
-/// project into the image, or lies at least half inside a DontCare region, has no ground
-/// truth (ignored_object), rather than being background.
+/// labels cover the camera's field of view only: an unmatched cluster none of whose points
+/// projects into the image, or whose image footprint (the bounding box of its projected
+/// points, clipped to the image) lies at least half inside a DontCare region (the KITTI
+/// devkit's rule for detections), has no ground truth (ignored_object), rather than being
+/// background.  So has a fragment: an unmatched cluster at least half of whose points lie in
+/// one labelled box (the visible piece of an occluded object), which is neither that object
+/// nor background.
 std::vector<kitti::ClusterTruth> truth_of_step(const pipeline::Pipeline& pipeline, const kitti::Frame& frame);
 
 /// report::kUnlabelled for background, the class otherwise; ignored objects -> false.

@@ -64,6 +64,10 @@ struct DiscriminatorConfig {
   /// Capacity of the SampleBatch this discriminator is meant to fill per frame (see
   /// SampleBatch::init(Arena&, const DiscriminatorConfig&)).  1 .. kMaxSamplesPerFrame.
   std::uint32_t max_samples_per_frame = 256;
+  /// A class is accepted only once this many of the track's samples carried evidence for it
+  /// (in addition to P > track_probability_min).  1 = the paper's rule: one confident
+  /// detection can label a whole track.  1 .. kMaxPendingPerTrack.
+  std::uint32_t min_evidence_samples = 1;
 
   /// invalid_config for a field outside the range given with it.
   Status validate() const noexcept;
@@ -195,6 +199,7 @@ class Discriminator {
     std::int32_t last_label = kUnknownClass;      ///< last accepted class, for label_changes
     float accepted_probability = 0.0F;            ///< P of accepted_class
     float log_odds[kClassCount] = {0.0F, 0.0F, 0.0F};
+    std::uint32_t evidence_count[kClassCount] = {0U, 0U, 0U};  ///< samples that added evidence for each class
     std::uint32_t pending_head = 0;   ///< ring index of the oldest pending sample
     std::uint32_t pending_count = 0;
   };

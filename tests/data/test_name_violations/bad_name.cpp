@@ -1,0 +1,2 @@
+// Negative control for tests/test_names.cmake (never compiled).
+TEST_CASE("a name; with a semicolon") {}
