@@ -26,12 +26,16 @@ Status CellHash::init(Arena& arena, std::size_t max_entries) noexcept {
 }
 
 void CellHash::clear_for(std::size_t expected_entries) noexcept {
+  start_generation(slot_count(expected_entries < max_entries_ ? expected_entries : max_entries_));
+}
+
+void CellHash::start_generation(std::size_t slots) noexcept {
   size_ = 0;
-  if (++generation_ == 0) {  // wrapped after 2^32 frames: wipe once
+  if (++generation_ == 0) {  // wrapped after 2^32 generations: wipe once
     for (std::uint32_t s = 0; s < full_slots_; ++s) slots_[s].generation = 0;
     generation_ = 1;
   }
-  const std::size_t slots = slot_count(expected_entries < max_entries_ ? expected_entries : max_entries_);
+  if (slots > full_slots_) slots = full_slots_;
   mask_ = static_cast<std::uint32_t>(slots - 1);
   shift_ = 64;
   for (std::size_t s = slots; s > 1; s /= 2) --shift_;

@@ -68,66 +68,167 @@ void finish(const Rectangle& r, Vec2f& center, float& length, float& width, floa
   yaw_rad = wrap_half_turn(std::atan2(long_axis.y(), long_axis.x()));
 }
 
-/// Akl-Toussaint: drops the points strictly inside the octagon of the extreme points in
-/// x, y, x + y and x - y (they cannot be hull vertices); returns the count kept, in place.
-/// Keeps the sort below O(h log h) for dense clusters instead of O(n log n).
-std::size_t drop_interior(Vec2f* xy, std::size_t n) noexcept {
-  if (n < 32) return n;
-  // Extremes in counter-clockwise order: left, lower left, bottom, lower right, right,
-  // upper right, top, upper left.
-  std::size_t e[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  float best[8];
-  const auto keys = [](const Vec2f& p, float* k) {
-    k[0] = -p.x();
-    k[1] = -(p.x() + p.y());
-    k[2] = -p.y();
-    k[3] = p.x() - p.y();
-    k[4] = p.x();
-    k[5] = p.x() + p.y();
-    k[6] = p.y();
-    k[7] = p.y() - p.x();
-  };
-  keys(xy[0], best);
-  for (std::size_t i = 1; i < n; ++i) {
-    float k[8];
-    keys(xy[i], k);
-    for (int j = 0; j < 8; ++j) {
-      if (k[j] > best[j]) {
-        best[j] = k[j];
-        e[j] = i;
-      }
-    }
+// Akl-Toussaint prefilter.  The octagon's vertices are the first points (in input order)
+// extreme in x, y, s = x + y and d = x - y, counter-clockwise: left (min x), lower left
+// (min s), bottom (min y), lower right (max d), right (max x), upper right (max s), top
+// (max y), upper left (min d).  Points strictly inside it cannot be hull vertices.
+//
+// The points are taken in chunks of kChunk consecutive ones with the range of x, y, s and d
+// of each chunk.  The edge predicate c(x, y) = dir.x (y - o.y) - dir.y (x - o.x) is, in
+// float, monotone in x and in y separately (every step is a monotone rounding), so its
+// value at the chunk-box corner chosen by the signs of dir bounds it below for every point
+// of the chunk: a chunk whose corner is inside for every edge is dropped whole, without
+// changing which points are kept.  Chunks of one cluster are contiguous scan runs, so
+// nearly all interior chunks go this way and only chunks near the outline test points.
+constexpr std::size_t kChunk = 16;
+constexpr std::size_t kMinPrefilterPoints = 32;
+
+struct Extremes {
+  float lo_x, hi_x, lo_y, hi_y, lo_s, hi_s, lo_d, hi_d;
+};
+
+Extremes extremes_of(float x, float y) noexcept {
+  const float s = x + y;
+  const float d = x - y;
+  return Extremes{x, x, y, y, s, s, d, d};
+}
+
+void extend(Extremes& e, const Extremes& p) noexcept {
+  e.lo_x = p.lo_x < e.lo_x ? p.lo_x : e.lo_x;
+  e.hi_x = p.hi_x > e.hi_x ? p.hi_x : e.hi_x;
+  e.lo_y = p.lo_y < e.lo_y ? p.lo_y : e.lo_y;
+  e.hi_y = p.hi_y > e.hi_y ? p.hi_y : e.hi_y;
+  e.lo_s = p.lo_s < e.lo_s ? p.lo_s : e.lo_s;
+  e.hi_s = p.hi_s > e.hi_s ? p.hi_s : e.hi_s;
+  e.lo_d = p.lo_d < e.lo_d ? p.lo_d : e.lo_d;
+  e.hi_d = p.hi_d > e.hi_d ? p.hi_d : e.hi_d;
+}
+
+/// The 8 extreme values of e in the octagon's vertex order (see above).
+void vertex_values(const Extremes& e, float* v) noexcept {
+  v[0] = e.lo_x;
+  v[1] = e.lo_s;
+  v[2] = e.lo_y;
+  v[3] = e.hi_d;
+  v[4] = e.hi_x;
+  v[5] = e.hi_s;
+  v[6] = e.hi_y;
+  v[7] = e.lo_d;
+}
+
+std::size_t chunk_count(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
+
+/// Chunk extremes live at the end of the scratch, as 4 Vec2f (lo, hi) pairs per chunk.
+void store(Vec2f* at, const Extremes& e) noexcept {
+  at[0] = Vec2f(e.lo_x, e.hi_x);
+  at[1] = Vec2f(e.lo_y, e.hi_y);
+  at[2] = Vec2f(e.lo_s, e.hi_s);
+  at[3] = Vec2f(e.lo_d, e.hi_d);
+}
+
+Extremes load(const Vec2f* at) noexcept {
+  return Extremes{at[0].x(), at[0].y(), at[1].x(), at[1].y(), at[2].x(), at[2].y(), at[3].x(), at[3].y()};
+}
+
+/// Fills the chunk extremes of xy[0, n) at chunks; returns the extremes of all points.
+Extremes chunk_extremes(const Vec2f* xy, std::size_t n, Vec2f* chunks) noexcept {
+  Extremes all = extremes_of(xy[0].x(), xy[0].y());
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
+    Extremes chunk = extremes_of(xy[begin].x(), xy[begin].y());
+    for (std::size_t i = begin + 1; i < end; ++i) extend(chunk, extremes_of(xy[i].x(), xy[i].y()));
+    store(chunks + 4 * (begin / kChunk), chunk);
+    extend(all, chunk);
   }
-  // Edges of the octagon as (origin, direction); degenerate ones skipped.
-  Vec2f origin[8], direction[8];
+  return all;
+}
+
+/// Index of the first point whose vertex value `vertex` equals `value` (the global extreme):
+/// the first chunk reaching it, then the first point of that chunk.
+std::size_t first_extreme(const Vec2f* xy, std::size_t n, const Vec2f* chunks, int vertex, float value) noexcept {
+  float v[8];
+  std::size_t begin = 0;
+  for (; begin < n; begin += kChunk) {
+    vertex_values(load(chunks + 4 * (begin / kChunk)), v);
+    if (v[vertex] == value) break;
+  }
+  for (std::size_t i = begin; i < n; ++i) {
+    vertex_values(extremes_of(xy[i].x(), xy[i].y()), v);
+    if (v[vertex] == value) return i;
+  }
+  return 0;  // not reached: value is the extreme of some point
+}
+
+struct Octagon {
+  Vec2f origin[8];
+  Vec2f direction[8];
   int edges = 0;
+};
+
+Octagon octagon_of(const Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all) noexcept {
+  float value[8];
+  vertex_values(all, value);
+  std::size_t vertex[8];
+  for (int j = 0; j < 8; ++j) vertex[j] = first_extreme(xy, n, chunks, j, value[j]);
+  Octagon o;
   for (int j = 0; j < 8; ++j) {
-    const Vec2f a = xy[e[j]];
-    const Vec2f b = xy[e[(j + 1) % 8]];
+    const Vec2f a = xy[vertex[j]];
+    const Vec2f b = xy[vertex[(j + 1) % 8]];
     if (a == b) continue;
-    origin[edges] = a;
-    direction[edges] = b - a;
-    ++edges;
+    o.origin[o.edges] = a;
+    o.direction[o.edges] = b - a;
+    ++o.edges;
   }
-  if (edges < 3) return n;
+  return o;
+}
+
+float edge_value(const Octagon& o, int edge, float x, float y) noexcept {
+  return o.direction[edge].x() * (y - o.origin[edge].y()) - o.direction[edge].y() * (x - o.origin[edge].x());
+}
+
+/// Edges whose predicate the box's minimising corner (see above) fails: the only edges a
+/// point of the box can fail.  Returns their count, the edge ids in `failing`.
+int edges_failed_by_box(const Octagon& o, const Extremes& box, int* failing) noexcept {
+  int count = 0;
+  for (int j = 0; j < o.edges; ++j) {
+    const float x = o.direction[j].y() > 0.0F ? box.hi_x : box.lo_x;
+    const float y = o.direction[j].x() > 0.0F ? box.lo_y : box.hi_y;
+    failing[count] = j;
+    count += edge_value(o, j, x, y) > 0.0F ? 0 : 1;
+  }
+  return count;
+}
+
+/// Drops the points of xy[0, n) strictly inside the octagon, keeping the others in order in
+/// place; chunks has room for 4 * chunk_count(n) elements.  Returns the count kept.
+std::size_t drop_interior(Vec2f* xy, std::size_t n, Vec2f* chunks) noexcept {
+  if (n < kMinPrefilterPoints) return n;
+  const Octagon o = octagon_of(xy, n, chunks, chunk_extremes(xy, n, chunks));
+  if (o.edges < 3) return n;
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2f p = xy[i];
-    bool inside = true;
-    for (int j = 0; j < edges; ++j) {
-      const float c = direction[j].x() * (p.y() - origin[j].y()) - direction[j].y() * (p.x() - origin[j].x());
-      inside = inside && c > 0.0F;
+  int failing[8];
+  for (std::size_t begin = 0; begin < n; begin += kChunk) {
+    const int count = edges_failed_by_box(o, load(chunks + 4 * (begin / kChunk)), failing);
+    if (count == 0) continue;  // the whole chunk is strictly inside
+    const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec2f p = xy[i];
+      bool inside = true;
+      for (int k = 0; k < count; ++k) inside = inside & (edge_value(o, failing[k], p.x(), p.y()) > 0.0F);
+      xy[kept] = p;
+      kept += inside ? 0U : 1U;
     }
-    if (!inside) xy[kept++] = p;
   }
   return kept;
 }
 
 }  // namespace
 
-void min_area_rectangle(Vec2f* xy, std::size_t n, Vec2f* hull, Vec2f& center, float& length, float& width,
-                        float& yaw_rad) noexcept {
-  n = drop_interior(xy, n);
+std::size_t geometry_scratch_size(std::size_t count) noexcept { return 3 * count + 2 + 4 * chunk_count(count); }
+
+void min_area_rectangle(Vec2f* xy, std::size_t n, Vec2f* hull, Vec2f* chunks, Vec2f& center, float& length,
+                        float& width, float& yaw_rad) noexcept {
+  n = drop_interior(xy, n, chunks);
   std::sort(xy, xy + n, [](const Vec2f& a, const Vec2f& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -198,7 +299,7 @@ void describe_cluster(PointView points, Span<const std::uint32_t> indices, Vec2f
   }
   Vec2f center;
   float length = 0.0F, width = 0.0F, yaw = 0.0F;
-  min_area_rectangle(scratch, n, scratch + n, center, length, width, yaw);
+  min_area_rectangle(scratch, n, scratch + n, scratch + 3 * n + 2, center, length, width, yaw);
   c.box.center = Vec3f(c.centroid.x() + center.x(), c.centroid.y() + center.y(), 0.5F * (lo.z() + hi.z()));
   c.box.size = Vec3f(length, width, c.height_m);
   c.box.yaw_rad = yaw;

@@ -11,6 +11,10 @@ namespace {
 // neighbours are at most 2 cells apart per axis.
 constexpr float kCellScale = 0.70710678F * 15.0F / 16.0F;
 constexpr std::uint64_t kIndexMask = (std::uint64_t{1} << 28) - 1;
+// Cells the hash is first sized for; it doubles while a frame needs more (KITTI frames:
+// 1.6 k - 4.4 k cells for 50 k - 80 k points, so a table sized for the points would be
+// mostly empty and miss the cache on every probe).
+constexpr std::uint32_t kInitialCells = 1024;
 
 // The 12 forward offsets of the 5x5 neighbourhood: each unordered cell pair once.
 constexpr std::int32_t kForward[12][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1, 0}, {1, 1},
@@ -19,6 +23,14 @@ constexpr std::int32_t kForward[12][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1,
 std::uint64_t cell_key(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept {
   return (std::uint64_t{ring} << 56) | ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) & kIndexMask) << 28) |
          (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy)) & kIndexMask);
+}
+
+/// std::floor(v) as an integer, exact for |v| < 2^31 (here |v| <= 1e5 / kCellScale, see
+/// config.cpp): the truncation, minus one where it rounded up.  Without SSE4.1 std::floor
+/// is a long bit-manipulation sequence, and it runs twice per point.
+std::int32_t floor_to_int(float v) noexcept {
+  const auto t = static_cast<std::int32_t>(v);
+  return static_cast<float>(t) > v ? t - 1 : t;
 }
 
 /// Squared-distance lower bound from (x, y) to a box; every float step is monotone, so it
@@ -73,7 +85,8 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
 }
 
 std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
-  hash_.clear_for(n);
+  hash_.clear_for(n < kInitialCells ? n : kInitialCells);
+  const auto key_of_cell = [this](std::uint32_t cell) { return cell_key(cell_ring_[cell], cell_x_[cell], cell_y_[cell]); };
   for (std::size_t w = 0; w < kOccupancyWords; ++w) occupied_[w] = 0;
   std::uint64_t last_key = 0;
   std::uint32_t last_cell = detail::CellHash::kNotFound;
@@ -84,13 +97,16 @@ std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, Clus
       continue;
     }
     const std::uint32_t ring = detail::ring_of(p, config_);
-    const auto cx = static_cast<std::int32_t>(std::floor(p.x * inv_cell_[ring]));
-    const auto cy = static_cast<std::int32_t>(std::floor(p.y * inv_cell_[ring]));
+    const std::int32_t cx = floor_to_int(p.x * inv_cell_[ring]);
+    const std::int32_t cy = floor_to_int(p.y * inv_cell_[ring]);
     // Scans visit neighbouring points in a row: most points fall in the previous one's cell.
     const std::uint64_t key = cell_key(ring, cx, cy);
     const std::uint32_t before = hash_.size();
-    const std::uint32_t cell =
-        (key == last_key && last_cell != detail::CellHash::kNotFound) ? last_cell : hash_.find_or_insert(key);
+    std::uint32_t cell = last_cell;
+    if (key != last_key || last_cell == detail::CellHash::kNotFound) {
+      if (hash_.should_grow()) hash_.grow(key_of_cell);
+      cell = hash_.find_or_insert(key);
+    }
     last_key = key;
     last_cell = cell;  // never kNotFound: cells <= points <= capacity
     if (cell == before) {

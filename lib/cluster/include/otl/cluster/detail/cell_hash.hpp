@@ -27,6 +27,19 @@ class CellHash {
   std::uint32_t size() const noexcept { return size_; }
   std::uint32_t max_entries() const noexcept { return max_entries_; }
 
+  /// True when the slots in use are half full and init() reserved more: grow() before the
+  /// next insertion keeps the load <= 1/2 (a frame then uses a table sized for its cells,
+  /// which stays in cache, instead of one sized for its points).
+  bool should_grow() const noexcept { return 2 * size_ >= mask_ + 1 && mask_ + 1 < full_slots_; }
+  /// Doubles the slots in use and re-inserts entries 0 .. size()-1 in id order, so each
+  /// keeps its id; key_of(id) gives the key of entry id.  O(size()).
+  template <class KeyOf>
+  void grow(KeyOf&& key_of) noexcept {
+    const std::uint32_t entries = size_;
+    start_generation(2 * (static_cast<std::size_t>(mask_) + 1));
+    for (std::uint32_t id = 0; id < entries; ++id) find_or_insert(key_of(id));
+  }
+
   /// Id of key; inserts it with id size() when absent; kNotFound when full.
   std::uint32_t find_or_insert(std::uint64_t key) noexcept;
   /// Id of key, or kNotFound.
@@ -39,6 +52,8 @@ class CellHash {
     std::uint32_t generation;
   };
   static std::size_t slot_count(std::size_t max_entries) noexcept;
+  /// Empties the table (new generation) and uses `slots` slots (a power of two).
+  void start_generation(std::size_t slots) noexcept;
   std::uint32_t home_slot(std::uint64_t key) const noexcept {
     return static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
   }
