@@ -8,7 +8,6 @@ namespace otl::cluster::detail {
 namespace {
 
 // label_piece_ markers for components that produce no piece.
-constexpr std::uint32_t kUnseen = 0xFFFFFFFFU;
 constexpr std::uint32_t kSmall = 0xFFFFFFFEU;
 constexpr std::uint32_t kLarge = 0xFFFFFFFDU;
 constexpr std::uint32_t kOverCapacity = 0xFFFFFFFCU;
@@ -41,7 +40,7 @@ float ring_tolerance(const ClusterConfig& config, std::uint32_t ring) noexcept {
 std::size_t Assembler::required_bytes(const ClusterConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
   const std::size_t k = config.max_clusters;
-  return 2 * Arena::bytes_for<std::uint32_t>(n) + 6 * Arena::bytes_for<std::uint32_t>(k) +
+  return 3 * Arena::bytes_for<std::uint32_t>(n) + 6 * Arena::bytes_for<std::uint32_t>(k) +
          4 * Arena::bytes_for<float>(k) + Arena::bytes_for<Vec2f>(geometry_scratch_size(n));
 }
 
@@ -52,6 +51,7 @@ Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
   const std::size_t k = config.max_clusters;
   label_size_ = arena.allocate<std::uint32_t>(n);
   label_piece_ = arena.allocate<std::uint32_t>(n);
+  component_first_ = arena.allocate<std::uint32_t>(n);
   piece_parent_ = arena.allocate<std::uint32_t>(k);
   piece_count_ = arena.allocate<std::uint32_t>(k);
   piece_first_ = arena.allocate<std::uint32_t>(k);
@@ -63,7 +63,7 @@ Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
   group_sx_ = arena.allocate<float>(k);
   group_sy_ = arena.allocate<float>(k);
   scratch_ = arena.allocate<Vec2f>(geometry_scratch_size(n));
-  if (label_size_ == nullptr || label_piece_ == nullptr || piece_parent_ == nullptr || piece_count_ == nullptr ||
+  if (label_size_ == nullptr || label_piece_ == nullptr || component_first_ == nullptr || piece_parent_ == nullptr || piece_count_ == nullptr ||
       piece_first_ == nullptr || group_n_ == nullptr || piece_output_ == nullptr || cursor_ == nullptr ||
       piece_cx_ == nullptr || piece_cy_ == nullptr || group_sx_ == nullptr || group_sy_ == nullptr ||
       scratch_ == nullptr) {
@@ -73,20 +73,20 @@ Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
   return Status::ok;
 }
 
-void Assembler::classify_components(const std::uint32_t* labels, std::uint32_t n, ClusterStats& stats) noexcept {
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (labels[i] == kNoLabel) continue;
-    label_size_[labels[i]] = 0;
-    label_piece_[labels[i]] = kUnseen;
-  }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (labels[i] != kNoLabel) ++label_size_[labels[i]];
-  }
-  piece_total_ = 0;
-  // Ascending point order numbers the pieces by their smallest point index.
+void Assembler::classify_components(const std::uint32_t* labels, std::uint32_t n, std::uint32_t label_count,
+                                    ClusterStats& stats) noexcept {
+  for (std::uint32_t label = 0; label < label_count; ++label) label_size_[label] = 0;
+  component_total_ = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t label = labels[i];
-    if (label == kNoLabel || label_piece_[label] != kUnseen) continue;
+    if (label == kNoLabel) continue;
+    if (label_size_[label]++ == 0) component_first_[component_total_++] = i;
+  }
+  piece_total_ = 0;
+  // Components in order of their first point number the pieces by smallest point index.
+  for (std::uint32_t k = 0; k < component_total_; ++k) {
+    const std::uint32_t i = component_first_[k];
+    const std::uint32_t label = labels[i];
     const std::uint32_t size = label_size_[label];
     ++stats.components;
     if (size < config_.min_points) {
@@ -210,12 +210,17 @@ Status Assembler::emit(PointView points, const std::uint32_t* labels, std::uint3
     total += count;
   }
   for (std::uint32_t p = 0; p < piece_total_; ++p) piece_output_[p] = piece_output_[find_piece(p)];
+  // From here on label_piece_ maps a label straight to its output cluster.
+  for (std::uint32_t k = 0; k < component_total_; ++k) {
+    const std::uint32_t label = labels[component_first_[k]];
+    const std::uint32_t piece = label_piece_[label];
+    label_piece_[label] = piece >= kOverCapacity ? kNoOutput : piece_output_[piece];
+  }
   indices.resize(total);
   for (std::uint32_t i = 0; i < n; ++i) {
     if (labels[i] == kNoLabel) continue;
-    const std::uint32_t piece = label_piece_[labels[i]];
-    if (piece >= kOverCapacity || piece_output_[piece] == kNoOutput) continue;
-    indices[cursor_[piece_output_[piece]]++] = i;
+    const std::uint32_t output = label_piece_[labels[i]];
+    if (output != kNoOutput) indices[cursor_[output]++] = i;
   }
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
@@ -225,10 +230,11 @@ Status Assembler::emit(PointView points, const std::uint32_t* labels, std::uint3
   return status;
 }
 
-Status Assembler::assemble(PointView points, const std::uint32_t* labels, std::uint32_t n, ClusterSet& out) noexcept {
+Status Assembler::assemble(PointView points, const std::uint32_t* labels, std::uint32_t n, std::uint32_t label_count,
+                           ClusterSet& out) noexcept {
   if (!initialized_) return Status::not_initialized;
   ClusterStats& stats = out.mutable_stats();
-  classify_components(labels, n, stats);
+  classify_components(labels, n, label_count, stats);
   if (config_.use_rings && config_.merge_passes > 0 && piece_total_ > 1) {
     piece_centroids(points, labels, n);
     for (std::uint32_t pass = 0; pass < config_.merge_passes; ++pass) merge_pass(stats);

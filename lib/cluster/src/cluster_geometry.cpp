@@ -130,13 +130,21 @@ Extremes load(const Vec2f* at) noexcept {
   return Extremes{at[0].x(), at[0].y(), at[1].x(), at[1].y(), at[2].x(), at[2].y(), at[3].x(), at[3].y()};
 }
 
-/// Fills the chunk extremes of xy[0, n) at chunks; returns the extremes of all points.
-Extremes chunk_extremes(const Vec2f* xy, std::size_t n, Vec2f* chunks) noexcept {
-  Extremes all = extremes_of(xy[0].x(), xy[0].y());
+/// xy[k] = points[indices[k]] - origin (x, y), with the extremes of every chunk of kChunk
+/// points stored at chunks; returns the extremes of all points (indices not empty).
+Extremes relative_points(PointView points, Span<const std::uint32_t> indices, const Vec2f& origin, Vec2f* xy,
+                         Vec2f* chunks) noexcept {
+  const std::size_t n = indices.size();
+  const auto relative = [&](std::size_t k) {
+    const PointXYZI& p = points[indices[k]];
+    xy[k] = Vec2f(p.x - origin.x(), p.y - origin.y());
+    return extremes_of(xy[k].x(), xy[k].y());
+  };
+  Extremes all = relative(0);
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
-    Extremes chunk = extremes_of(xy[begin].x(), xy[begin].y());
-    for (std::size_t i = begin + 1; i < end; ++i) extend(chunk, extremes_of(xy[i].x(), xy[i].y()));
+    Extremes chunk = relative(begin);
+    for (std::size_t k = begin + 1; k < end; ++k) extend(chunk, relative(k));
     store(chunks + 4 * (begin / kChunk), chunk);
     extend(all, chunk);
   }
@@ -200,10 +208,10 @@ int edges_failed_by_box(const Octagon& o, const Extremes& box, int* failing) noe
 }
 
 /// Drops the points of xy[0, n) strictly inside the octagon, keeping the others in order in
-/// place; chunks has room for 4 * chunk_count(n) elements.  Returns the count kept.
-std::size_t drop_interior(Vec2f* xy, std::size_t n, Vec2f* chunks) noexcept {
+/// place; chunks and all are relative_points()'s.  Returns the count kept.
+std::size_t drop_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all) noexcept {
   if (n < kMinPrefilterPoints) return n;
-  const Octagon o = octagon_of(xy, n, chunks, chunk_extremes(xy, n, chunks));
+  const Octagon o = octagon_of(xy, n, chunks, all);
   if (o.edges < 3) return n;
   std::size_t kept = 0;
   int failing[8];
@@ -222,13 +230,12 @@ std::size_t drop_interior(Vec2f* xy, std::size_t n, Vec2f* chunks) noexcept {
   return kept;
 }
 
-}  // namespace
-
-std::size_t geometry_scratch_size(std::size_t count) noexcept { return 3 * count + 2 + 4 * chunk_count(count); }
-
-void min_area_rectangle(Vec2f* xy, std::size_t n, Vec2f* hull, Vec2f* chunks, Vec2f& center, float& length,
-                        float& width, float& yaw_rad) noexcept {
-  n = drop_interior(xy, n, chunks);
+/// Minimum-area rectangle of the n points in xy (reordered in place; chunks and all from
+/// relative_points()); hull receives the convex hull (room for 2n + 2 points).  Ties keep
+/// the first hull edge.  yaw in [-pi/2, pi/2).
+void min_area_rectangle(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all, Vec2f* hull,
+                        Vec2f& center, float& length, float& width, float& yaw_rad) noexcept {
+  n = drop_interior(xy, n, chunks, all);
   std::sort(xy, xy + n, [](const Vec2f& a, const Vec2f& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -274,6 +281,10 @@ void min_area_rectangle(Vec2f* xy, std::size_t n, Vec2f* hull, Vec2f* chunks, Ve
   finish(best, center, length, width, yaw_rad);
 }
 
+}  // namespace
+
+std::size_t geometry_scratch_size(std::size_t count) noexcept { return 3 * count + 2 + 4 * chunk_count(count); }
+
 void describe_cluster(PointView points, Span<const std::uint32_t> indices, Vec2f* scratch, Cluster& c) noexcept {
   const std::size_t n = indices.size();
   c.count = static_cast<std::uint32_t>(n);
@@ -293,13 +304,11 @@ void describe_cluster(PointView points, Span<const std::uint32_t> indices, Vec2f
   c.min = lo;
   c.max = hi;
   c.height_m = hi.z() - lo.z();
-  for (std::size_t k = 0; k < n; ++k) {
-    const PointXYZI& p = points[indices[k]];
-    scratch[k] = Vec2f(p.x - c.centroid.x(), p.y - c.centroid.y());
-  }
+  Vec2f* chunks = scratch + 3 * n + 2;
+  const Extremes all = relative_points(points, indices, Vec2f(c.centroid.x(), c.centroid.y()), scratch, chunks);
   Vec2f center;
   float length = 0.0F, width = 0.0F, yaw = 0.0F;
-  min_area_rectangle(scratch, n, scratch + n, scratch + 3 * n + 2, center, length, width, yaw);
+  min_area_rectangle(scratch, n, chunks, all, scratch + n, center, length, width, yaw);
   c.box.center = Vec3f(c.centroid.x() + center.x(), c.centroid.y() + center.y(), 0.5F * (lo.z() + hi.z()));
   c.box.size = Vec3f(length, width, c.height_m);
   c.box.yaw_rad = yaw;

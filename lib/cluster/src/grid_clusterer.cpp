@@ -205,10 +205,12 @@ Status GridClusterer::cluster(PointView points, ClusterSet& out) noexcept {
   const std::uint32_t cells = build_cells(points, n, stats);
   sort_points_by_cell(points, n, cells);
   connect_cells(cells);
+  // Roots have the smallest id of their component, so one ascending pass flattens the forest.
+  for (std::uint32_t c = 0; c < cells; ++c) parent_[c] = parent_[parent_[c]];
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (point_cell_[i] != detail::kNoLabel) point_cell_[i] = find(point_cell_[i]);
+    if (point_cell_[i] != detail::kNoLabel) point_cell_[i] = parent_[point_cell_[i]];
   }
-  const Status status = detail::frame_status(stats, assembler_.assemble(points, point_cell_, n, out));
+  const Status status = detail::frame_status(stats, assembler_.assemble(points, point_cell_, n, cells, out));
   out.set_status(status);
   return status;
 }

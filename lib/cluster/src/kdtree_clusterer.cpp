@@ -67,7 +67,7 @@ Status KdTreeClusterer::cluster(PointView points, ClusterSet& out) noexcept {
     // Labels unique across rings: offset by the ring's first entry.
     for (std::uint32_t k = begin; k < begin + count; ++k) labels_[ring_order_[k]] = begin + local_label_[k];
   }
-  const Status status = detail::frame_status(stats, assembler_.assemble(points, labels_, n, out));
+  const Status status = detail::frame_status(stats, assembler_.assemble(points, labels_, n, n, out));
   out.set_status(status);
   return status;
 }

@@ -61,21 +61,28 @@ class Assembler {
   static std::size_t required_bytes(const ClusterConfig& config) noexcept;
   Status init(const ClusterConfig& config, Arena& arena) noexcept;
 
-  /// labels[i] (i < n) is the component of point i, < n, or kNoLabel.  Fills out (cleared
-  /// first except for the stats the caller already set) and returns ok or capacity_exceeded.
-  Status assemble(PointView points, const std::uint32_t* labels, std::uint32_t n, ClusterSet& out) noexcept;
+  /// labels[i] (i < n) is the component of point i, < label_count <= max_input_points, or
+  /// kNoLabel.  Fills out (cleared first except for the stats the caller already set) and
+  /// returns ok or capacity_exceeded.
+  Status assemble(PointView points, const std::uint32_t* labels, std::uint32_t n, std::uint32_t label_count,
+                  ClusterSet& out) noexcept;
 
  private:
-  void classify_components(const std::uint32_t* labels, std::uint32_t n, ClusterStats& stats) noexcept;
+  void classify_components(const std::uint32_t* labels, std::uint32_t n, std::uint32_t label_count,
+                           ClusterStats& stats) noexcept;
   void piece_centroids(PointView points, const std::uint32_t* labels, std::uint32_t n) noexcept;
   void merge_pass(ClusterStats& stats) noexcept;
   std::uint32_t find_piece(std::uint32_t piece) noexcept;
   Status emit(PointView points, const std::uint32_t* labels, std::uint32_t n, ClusterSet& out) noexcept;
 
   ClusterConfig config_;
-  // Per label (max_input_points): component size, then its piece id or a drop marker.
+  // Per label (max_input_points): component size; its piece id or a drop marker, which
+  // emit() turns into its output cluster or kNoOutput.
   std::uint32_t* label_size_ = nullptr;
   std::uint32_t* label_piece_ = nullptr;
+  // The first point of each component, in ascending order (component_total_ of them).
+  std::uint32_t* component_first_ = nullptr;
+  std::uint32_t component_total_ = 0;
   // Per piece (max_clusters): union-find parent, point count, x-y centroid, output slot.
   std::uint32_t* piece_parent_ = nullptr;
   std::uint32_t* piece_count_ = nullptr;
