@@ -41,15 +41,16 @@ void CellHash::start_generation(std::size_t slots) noexcept {
   for (std::size_t s = slots; s > 1; s /= 2) --shift_;
 }
 
-std::uint32_t CellHash::find_or_insert(std::uint64_t key) noexcept {
+std::uint32_t CellHash::find_or_insert(std::uint64_t key, std::uint32_t id_if_absent) noexcept {
   std::uint32_t s = home_slot(key);
   while (slots_[s].generation == generation_) {
     if (slots_[s].key == key) return slots_[s].id;
     s = (s + 1) & mask_;
   }
   if (size_ == max_entries_) return kNotFound;
-  slots_[s] = Slot{key, size_, generation_};
-  return size_++;
+  slots_[s] = Slot{key, id_if_absent, generation_};
+  ++size_;
+  return id_if_absent;
 }
 
 std::uint32_t CellHash::find(std::uint64_t key) const noexcept {

@@ -11,10 +11,10 @@ namespace {
 // neighbours are at most 2 cells apart per axis.
 constexpr float kCellScale = 0.70710678F * 15.0F / 16.0F;
 constexpr std::uint64_t kIndexMask = (std::uint64_t{1} << 28) - 1;
-// Cells the hash is first sized for; it doubles while a frame needs more (KITTI frames:
-// 1.6 k - 4.4 k cells for 50 k - 80 k points, so a table sized for the points would be
-// mostly empty and miss the cache on every probe).
-constexpr std::uint32_t kInitialCells = 1024;
+// Cells of shared residues the hash is first sized for; it doubles while a frame needs more.
+constexpr std::uint32_t kInitialHashCells = 256;
+constexpr std::uint32_t kEmptyResidue = 0xFFFFFFFFU;
+constexpr std::uint32_t kSharedResidue = 0xFFFFFFFEU;
 
 // The 12 forward offsets of the 5x5 neighbourhood: each unordered cell pair once.
 constexpr std::int32_t kForward[12][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1, 0}, {1, 1},
@@ -43,12 +43,18 @@ float gap(float v, float lo, float hi) noexcept {
 
 }  // namespace
 
+std::uint32_t GridClusterer::residue_bits(const ClusterConfig& config) noexcept {
+  std::uint32_t bits = 4;
+  while (bits < 8 && (std::size_t{1} << (2 * bits)) < 2 * static_cast<std::size_t>(config.max_input_points)) ++bits;
+  return bits;
+}
+
 std::size_t GridClusterer::required_bytes(const ClusterConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
   return detail::Assembler::required_bytes(config) + detail::CellHash::required_bytes(n) +
          Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<float>(2 * n) + 2 * Arena::bytes_for<std::int32_t>(n) +
          Arena::bytes_for<std::uint8_t>(n) + 3 * Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<CellBox>(n) +
-         Arena::bytes_for<std::uint64_t>(kOccupancyWords);
+         Arena::bytes_for<std::uint32_t>(std::size_t{1} << (2 * residue_bits(config)));
 }
 
 Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -69,8 +75,10 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
   cell_count_ = arena.allocate<std::uint32_t>(n);
   parent_ = arena.allocate<std::uint32_t>(n);
   cell_box_ = arena.allocate<CellBox>(n);
-  occupied_ = arena.allocate<std::uint64_t>(kOccupancyWords);
-  if (occupied_ == nullptr || point_cell_ == nullptr || sorted_xy_ == nullptr || cell_x_ == nullptr || cell_y_ == nullptr ||
+  residue_bits_ = residue_bits(config);
+  const std::size_t residues = std::size_t{1} << (2 * residue_bits_);
+  residue_cell_ = arena.allocate<std::uint32_t>(residues);
+  if (residue_cell_ == nullptr || point_cell_ == nullptr || sorted_xy_ == nullptr || cell_x_ == nullptr || cell_y_ == nullptr ||
       cell_ring_ == nullptr || cell_start_ == nullptr || cell_count_ == nullptr || parent_ == nullptr ||
       cell_box_ == nullptr) {
     return Status::capacity_exceeded;
@@ -80,14 +88,53 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
     inv_cell_[ring] = 1.0F / (tol * kCellScale);
     tol_squared_[ring] = tol * tol;
   }
+  for (std::size_t r = 0; r < residues; ++r) residue_cell_[r] = kEmptyResidue;
+  cells_ = 0;
   initialized_ = true;
   return Status::ok;
 }
 
+std::uint32_t GridClusterer::insert_shared(std::uint64_t key, std::uint32_t cell) noexcept {
+  if (hash_.should_grow()) {
+    hash_.clear_and_grow();
+    for (std::uint32_t c = 0; c < cells_; ++c) {
+      if (residue_cell_[residue_of(cell_x_[c], cell_y_[c])] == kSharedResidue) {
+        hash_.find_or_insert(cell_key(cell_ring_[c], cell_x_[c], cell_y_[c]), c);
+      }
+    }
+  }
+  return hash_.find_or_insert(key, cell);  // never full: hash entries <= cells <= capacity
+}
+
+std::uint32_t GridClusterer::find_or_create(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept {
+  const std::uint32_t r = residue_of(cx, cy);
+  const std::uint32_t owner = residue_cell_[r];
+  if (owner == kEmptyResidue) {
+    residue_cell_[r] = cells_;
+    return cells_++;
+  }
+  if (owner != kSharedResidue) {
+    if (is_cell(owner, ring, cx, cy)) return owner;
+    residue_cell_[r] = kSharedResidue;  // a second cell: from now on both are in the hash
+    insert_shared(cell_key(cell_ring_[owner], cell_x_[owner], cell_y_[owner]), owner);
+  }
+  const std::uint32_t cell = insert_shared(cell_key(ring, cx, cy), cells_);
+  if (cell == cells_) ++cells_;
+  return cell;
+}
+
+std::uint32_t GridClusterer::lookup(std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
+  const std::uint32_t owner = residue_cell_[residue_of(cx, cy)];
+  if (owner == kEmptyResidue) return detail::CellHash::kNotFound;
+  if (owner != kSharedResidue) return is_cell(owner, ring, cx, cy) ? owner : detail::CellHash::kNotFound;
+  return hash_.find(cell_key(ring, cx, cy));
+}
+
 std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
-  hash_.clear_for(n < kInitialCells ? n : kInitialCells);
-  const auto key_of_cell = [this](std::uint32_t cell) { return cell_key(cell_ring_[cell], cell_x_[cell], cell_y_[cell]); };
-  for (std::size_t w = 0; w < kOccupancyWords; ++w) occupied_[w] = 0;
+  // Forget the last frame: O(its cells), not O(table).
+  for (std::uint32_t c = 0; c < cells_; ++c) residue_cell_[residue_of(cell_x_[c], cell_y_[c])] = kEmptyResidue;
+  cells_ = 0;
+  hash_.clear_for(n < kInitialHashCells ? n : kInitialHashCells);
   std::uint64_t last_key = 0;
   std::uint32_t last_cell = detail::CellHash::kNotFound;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -101,22 +148,17 @@ std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, Clus
     const std::int32_t cy = floor_to_int(p.y * inv_cell_[ring]);
     // Scans visit neighbouring points in a row: most points fall in the previous one's cell.
     const std::uint64_t key = cell_key(ring, cx, cy);
-    const std::uint32_t before = hash_.size();
-    std::uint32_t cell = last_cell;
-    if (key != last_key || last_cell == detail::CellHash::kNotFound) {
-      if (hash_.should_grow()) hash_.grow(key_of_cell);
-      cell = hash_.find_or_insert(key);
-    }
+    const std::uint32_t before = cells_;
+    const std::uint32_t cell =
+        (key == last_key && last_cell != detail::CellHash::kNotFound) ? last_cell : find_or_create(ring, cx, cy);
     last_key = key;
-    last_cell = cell;  // never kNotFound: cells <= points <= capacity
+    last_cell = cell;
     if (cell == before) {
       cell_x_[cell] = cx;
       cell_y_[cell] = cy;
       cell_ring_[cell] = static_cast<std::uint8_t>(ring);
       cell_count_[cell] = 0;
       cell_box_[cell] = CellBox{p.x, p.y, p.x, p.y};
-      const std::uint32_t bit = occupancy_bit(cx, cy);
-      occupied_[bit / 64] |= std::uint64_t{1} << (bit % 64);
     }
     CellBox& box = cell_box_[cell];
     box.x0 = p.x < box.x0 ? p.x : box.x0;
@@ -126,7 +168,7 @@ std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, Clus
     ++cell_count_[cell];
     point_cell_[i] = cell;
   }
-  return hash_.size();
+  return cells_;
 }
 
 void GridClusterer::sort_points_by_cell(PointView points, std::uint32_t n, std::uint32_t cells) noexcept {
@@ -182,11 +224,7 @@ void GridClusterer::connect_cells(std::uint32_t cells) noexcept {
   for (std::uint32_t c = 0; c < cells; ++c) {
     const std::uint32_t ring = cell_ring_[c];
     for (const auto& offset : kForward) {
-      const std::int32_t nx = cell_x_[c] + offset[0];
-      const std::int32_t ny = cell_y_[c] + offset[1];
-      const std::uint32_t bit = occupancy_bit(nx, ny);
-      if ((occupied_[bit / 64] & (std::uint64_t{1} << (bit % 64))) == 0) continue;
-      const std::uint32_t other = hash_.find(cell_key(ring, nx, ny));
+      const std::uint32_t other = lookup(ring, cell_x_[c] + offset[0], cell_y_[c] + offset[1]);
       if (other == detail::CellHash::kNotFound) continue;
       const std::uint32_t root_c = find(c);
       const std::uint32_t root_other = find(other);

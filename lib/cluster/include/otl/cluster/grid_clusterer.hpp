@@ -23,6 +23,8 @@ class GridClusterer {
  public:
   /// Arena bytes init() takes for config.
   static std::size_t required_bytes(const ClusterConfig& config) noexcept;
+  /// Bits per axis of the residue table for config (4 .. 8: 2^(2 bits) >= 2 max_input_points).
+  static std::uint32_t residue_bits(const ClusterConfig& config) noexcept;
   /// invalid_config when config does not validate, capacity_exceeded when arena is short.
   Status init(const ClusterConfig& config, Arena& arena) noexcept;
   bool initialized() const noexcept { return initialized_; }
@@ -45,13 +47,28 @@ class GridClusterer {
   void connect_cells(std::uint32_t cells) noexcept;
   bool cells_touch(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
   std::uint32_t find(std::uint32_t cell) noexcept;
-  static std::uint32_t occupancy_bit(std::int32_t cx, std::int32_t cy) noexcept {
-    return ((static_cast<std::uint32_t>(cx) & 255U) << 8) | (static_cast<std::uint32_t>(cy) & 255U);
+  std::uint32_t residue_of(std::int32_t cx, std::int32_t cy) const noexcept {
+    const std::uint32_t mask = (1U << residue_bits_) - 1U;
+    return ((static_cast<std::uint32_t>(cx) & mask) << residue_bits_) | (static_cast<std::uint32_t>(cy) & mask);
   }
-  static constexpr std::size_t kOccupancyWords = 65536 / 64;
+  bool is_cell(std::uint32_t cell, std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
+    return cell_x_[cell] == cx && cell_y_[cell] == cy && cell_ring_[cell] == ring;
+  }
+  /// Cell (ring, cx, cy), or CellHash::kNotFound.
+  std::uint32_t lookup(std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept;
+  /// Cell (ring, cx, cy); a new one (id cells_, fields for the caller to fill) when absent.
+  std::uint32_t find_or_create(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept;
+  std::uint32_t insert_shared(std::uint64_t key, std::uint32_t cell) noexcept;
 
   ClusterConfig config_;
   detail::Assembler assembler_;
+  // Cells by (cx, cy) modulo 2^residue_bits_ per axis: the cell id when one cell has that
+  // residue, kEmptyResidue, or kSharedResidue when several do — only those go into the hash.
+  // A frame narrower than 2^residue_bits_ cells (85 m at 0.5 m tolerance, default) needs no
+  // hash at all, and neighbouring cells share cache lines.
+  std::uint32_t* residue_cell_ = nullptr;
+  std::uint32_t residue_bits_ = 0;
+  std::uint32_t cells_ = 0;  // of the current (or last) frame
   detail::CellHash hash_;
   float inv_cell_[kRingCount] = {};
   float tol_squared_[kRingCount] = {};
@@ -67,9 +84,6 @@ class GridClusterer {
   std::uint32_t* cell_count_ = nullptr;
   std::uint32_t* parent_ = nullptr;
   CellBox* cell_box_ = nullptr;
-  // Occupancy of (cx mod 256, cy mod 256), all rings: a clear bit proves a neighbour cell
-  // empty without a hash probe (most probes of a sparse scan miss).
-  std::uint64_t* occupied_ = nullptr;
   std::uint64_t pair_tests_ = 0;
   bool initialized_ = false;
 };

@@ -27,21 +27,17 @@ class CellHash {
   std::uint32_t size() const noexcept { return size_; }
   std::uint32_t max_entries() const noexcept { return max_entries_; }
 
-  /// True when the slots in use are half full and init() reserved more: grow() before the
-  /// next insertion keeps the load <= 1/2 (a frame then uses a table sized for its cells,
-  /// which stays in cache, instead of one sized for its points).
+  /// True when the slots in use are half full and init() reserved more: clear_and_grow()
+  /// and re-inserting keeps the load <= 1/2 with a table sized for the entries a frame
+  /// actually has (which stays in cache) rather than for its worst case.
   bool should_grow() const noexcept { return 2 * size_ >= mask_ + 1 && mask_ + 1 < full_slots_; }
-  /// Doubles the slots in use and re-inserts entries 0 .. size()-1 in id order, so each
-  /// keeps its id; key_of(id) gives the key of entry id.  O(size()).
-  template <class KeyOf>
-  void grow(KeyOf&& key_of) noexcept {
-    const std::uint32_t entries = size_;
-    start_generation(2 * (static_cast<std::size_t>(mask_) + 1));
-    for (std::uint32_t id = 0; id < entries; ++id) find_or_insert(key_of(id));
-  }
+  /// Empties the table and doubles the slots in use; the caller re-inserts its entries.
+  void clear_and_grow() noexcept { start_generation(2 * (static_cast<std::size_t>(mask_) + 1)); }
 
   /// Id of key; inserts it with id size() when absent; kNotFound when full.
-  std::uint32_t find_or_insert(std::uint64_t key) noexcept;
+  std::uint32_t find_or_insert(std::uint64_t key) noexcept { return find_or_insert(key, size_); }
+  /// Id of key; inserts it with the caller's id when absent; kNotFound when full.
+  std::uint32_t find_or_insert(std::uint64_t key, std::uint32_t id_if_absent) noexcept;
   /// Id of key, or kNotFound.
   std::uint32_t find(std::uint64_t key) const noexcept;
 
