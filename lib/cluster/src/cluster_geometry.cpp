@@ -104,16 +104,13 @@ void extend(Extremes& e, const Extremes& p) noexcept {
   e.hi_d = p.hi_d > e.hi_d ? p.hi_d : e.hi_d;
 }
 
+struct VertexValues {
+  float v[8];
+};
+
 /// The 8 extreme values of e in the octagon's vertex order (see above).
-void vertex_values(const Extremes& e, float* v) noexcept {
-  v[0] = e.lo_x;
-  v[1] = e.lo_s;
-  v[2] = e.lo_y;
-  v[3] = e.hi_d;
-  v[4] = e.hi_x;
-  v[5] = e.hi_s;
-  v[6] = e.hi_y;
-  v[7] = e.lo_d;
+VertexValues vertex_values(const Extremes& e) noexcept {
+  return VertexValues{{e.lo_x, e.lo_s, e.lo_y, e.hi_d, e.hi_x, e.hi_s, e.hi_y, e.lo_d}};
 }
 
 std::size_t chunk_count(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
@@ -154,15 +151,10 @@ Extremes relative_points(PointView points, Span<const std::uint32_t> indices, co
 /// Index of the first point whose vertex value `vertex` equals `value` (the global extreme):
 /// the first chunk reaching it, then the first point of that chunk.
 std::size_t first_extreme(const Vec2f* xy, std::size_t n, const Vec2f* chunks, int vertex, float value) noexcept {
-  float v[8];
   std::size_t begin = 0;
-  for (; begin < n; begin += kChunk) {
-    vertex_values(load(chunks + 4 * (begin / kChunk)), v);
-    if (v[vertex] == value) break;
-  }
+  while (begin < n && !(vertex_values(load(chunks + 4 * (begin / kChunk))).v[vertex] == value)) begin += kChunk;
   for (std::size_t i = begin; i < n; ++i) {
-    vertex_values(extremes_of(xy[i].x(), xy[i].y()), v);
-    if (v[vertex] == value) return i;
+    if (vertex_values(extremes_of(xy[i].x(), xy[i].y())).v[vertex] == value) return i;
   }
   return 0;  // not reached: value is the extreme of some point
 }
@@ -174,10 +166,9 @@ struct Octagon {
 };
 
 Octagon octagon_of(const Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all) noexcept {
-  float value[8];
-  vertex_values(all, value);
+  const VertexValues value = vertex_values(all);
   std::size_t vertex[8];
-  for (int j = 0; j < 8; ++j) vertex[j] = first_extreme(xy, n, chunks, j, value[j]);
+  for (int j = 0; j < 8; ++j) vertex[j] = first_extreme(xy, n, chunks, j, value.v[j]);
   Octagon o;
   for (int j = 0; j < 8; ++j) {
     const Vec2f a = xy[vertex[j]];

@@ -10,20 +10,12 @@ namespace {
 // 1e5, see config.cpp), so two points of one cell always satisfy the predicate, and
 // neighbours are at most 2 cells apart per axis.
 constexpr float kCellScale = 0.70710678F * 15.0F / 16.0F;
-constexpr std::uint64_t kIndexMask = (std::uint64_t{1} << 28) - 1;
 // Cells of shared residues the hash is first sized for; it doubles while a frame needs more.
 constexpr std::uint32_t kInitialHashCells = 256;
-constexpr std::uint32_t kEmptyResidue = 0xFFFFFFFFU;
-constexpr std::uint32_t kSharedResidue = 0xFFFFFFFEU;
 
 // The 12 forward offsets of the 5x5 neighbourhood: each unordered cell pair once.
 constexpr std::int32_t kForward[12][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1, 0}, {1, 1},
                                           {1, 2}, {2, -2}, {2, -1}, {2, 0},  {2, 1}, {2, 2}};
-
-std::uint64_t cell_key(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept {
-  return (std::uint64_t{ring} << 56) | ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) & kIndexMask) << 28) |
-         (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy)) & kIndexMask);
-}
 
 /// std::floor(v) as an integer, exact for |v| < 2^31 (here |v| <= 1e5 / kCellScale, see
 /// config.cpp): the truncation, minus one where it rounded up.  Without SSE4.1 std::floor
@@ -121,13 +113,6 @@ std::uint32_t GridClusterer::find_or_create(std::uint32_t ring, std::int32_t cx,
   const std::uint32_t cell = insert_shared(cell_key(ring, cx, cy), cells_);
   if (cell == cells_) ++cells_;
   return cell;
-}
-
-std::uint32_t GridClusterer::lookup(std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
-  const std::uint32_t owner = residue_cell_[residue_of(cx, cy)];
-  if (owner == kEmptyResidue) return detail::CellHash::kNotFound;
-  if (owner != kSharedResidue) return is_cell(owner, ring, cx, cy) ? owner : detail::CellHash::kNotFound;
-  return hash_.find(cell_key(ring, cx, cy));
 }
 
 std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {

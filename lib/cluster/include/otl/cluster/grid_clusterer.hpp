@@ -25,6 +25,14 @@ class GridClusterer {
   static std::size_t required_bytes(const ClusterConfig& config) noexcept;
   /// Bits per axis of the residue table for config (4 .. 8: 2^(2 bits) >= 2 max_input_points).
   static std::uint32_t residue_bits(const ClusterConfig& config) noexcept;
+  static constexpr std::uint32_t kEmptyResidue = 0xFFFFFFFFU;
+  static constexpr std::uint32_t kSharedResidue = 0xFFFFFFFEU;
+  /// The hash key of a cell: ring, then cx and cy in 28 bits each.
+  static std::uint64_t cell_key(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept {
+    constexpr std::uint64_t kIndexMask = (std::uint64_t{1} << 28) - 1;
+    return (std::uint64_t{ring} << 56) | ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) & kIndexMask) << 28) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy)) & kIndexMask);
+  }
   /// invalid_config when config does not validate, capacity_exceeded when arena is short.
   Status init(const ClusterConfig& config, Arena& arena) noexcept;
   bool initialized() const noexcept { return initialized_; }
@@ -54,8 +62,13 @@ class GridClusterer {
   bool is_cell(std::uint32_t cell, std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
     return cell_x_[cell] == cx && cell_y_[cell] == cy && cell_ring_[cell] == ring;
   }
-  /// Cell (ring, cx, cy), or CellHash::kNotFound.
-  std::uint32_t lookup(std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept;
+  /// Cell (ring, cx, cy), or CellHash::kNotFound.  Inline: 12 calls per cell.
+  std::uint32_t lookup(std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
+    const std::uint32_t owner = residue_cell_[residue_of(cx, cy)];
+    if (owner == kEmptyResidue) return detail::CellHash::kNotFound;
+    if (owner != kSharedResidue) return is_cell(owner, ring, cx, cy) ? owner : detail::CellHash::kNotFound;
+    return hash_.find(cell_key(ring, cx, cy));
+  }
   /// Cell (ring, cx, cy); a new one (id cells_, fields for the caller to fill) when absent.
   std::uint32_t find_or_create(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept;
   std::uint32_t insert_shared(std::uint64_t key, std::uint32_t cell) noexcept;
