@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds the release preset and runs otl on the
-# real KITTI sample (../shared/data/kitti or $OTL_DATA_DIR) when present, else on a small
-# KITTI-format directory written for the occasion.
+# The main job: installs what is missing, builds the release preset, then replays drives
+# through the whole system with `otl replay` (learning on-line from the camera, evaluating,
+# writing a report):
+#   1. a synthetic KITTI-format drive written by `otl synth`, evaluated on a second one;
+#   2. the real KITTI tracking sequence 0000 with its YOLOv8 detections, when
+#      ../shared/data/kitti (or $OTL_DATA_DIR) exists.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -11,15 +14,25 @@ cmake --preset release >/dev/null
 cmake --build --preset release
 
 OTL="$ROOT/build/release/bin/otl"
+OUT="$ROOT/build/release/demo"
+rm -rf "$OUT"
+mkdir -p "$OUT"
+
+echo "== otl synth: a 300-frame training drive and a 100-frame evaluation drive"
+"$OTL" synth --out "$OUT/synth-train" --frames 300 --seed 2021 --quiet
+"$OTL" synth --out "$OUT/synth-eval" --frames 100 --seed 7 --quiet
+echo "== otl replay (synthetic drive, held-out drive for evaluation)"
+"$OTL" replay "$OUT/synth-train" --eval "$OUT/synth-eval" --out "$OUT/replay-synth" --checkpoint-every 100
+REPORTS=("$OUT/replay-synth/index.html")
+
 DATA="${OTL_DATA_DIR:-$ROOT/../shared/data/kitti}"
 if [[ -d "$DATA" ]]; then
-  echo "== otl info $DATA"
-  "$OTL" info "$DATA"
+  echo "== otl replay $DATA (KITTI tracking 0000, YOLOv8 detections, last 20 % of the frames held out)"
+  "$OTL" replay "$DATA" --sequence 0000 --out "$OUT/replay-kitti-0000" --ablation
+  REPORTS+=("$OUT/replay-kitti-0000/index.html")
 else
-  SAMPLE="$ROOT/build/release/sample-kitti"
-  echo "== no KITTI data at $DATA: writing a synthetic KITTI-format sample to $SAMPLE"
-  rm -rf "$SAMPLE"
-  "$OTL" write-sample "$SAMPLE"
-  echo "== otl info $SAMPLE"
-  "$OTL" info "$SAMPLE"
+  echo "== no KITTI data at $DATA: only the synthetic drive was replayed"
 fi
+echo
+echo "Reports (open in a browser):"
+printf '  %s\n' "${REPORTS[@]}"

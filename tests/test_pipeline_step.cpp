@@ -287,8 +287,16 @@ TEST_CASE("pipeline caps: pending window, sample batch, track table, clusters ar
     return h.pipeline.counters();
   };
   PipelineConfig c = unbalanced_config();
-  c.discriminator.max_pending_per_track = 4;  // sliding window: a flag, not an error
-  run(c, otl::pipeline::kFrameSampleCap, Status::ok);
+  c.discriminator.max_pending_per_track = 4;  // a sliding window: counted, neither flag nor error
+  {
+    Harness h(c);
+    REQUIRE(h.status == Status::ok);
+    for (const auto& f : drive) {
+      CHECK(h.pipeline.step(f->frame) == Status::ok);
+      CHECK((h.pipeline.flags() & otl::pipeline::kFrameSampleCap) == 0U);
+    }
+    CHECK(h.pipeline.discriminator_stats().pending_dropped > 0U);
+  }
   c = unbalanced_config();
   c.discriminator.max_samples_per_frame = 1;
   run(c, otl::pipeline::kFrameSampleCap, Status::capacity_exceeded);

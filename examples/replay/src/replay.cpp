@@ -481,6 +481,10 @@ void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
   for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
     s_.stage_ms[st].push_back(static_cast<double>(p.times().us[st]) / 1000.0);
   }
+  const label::AnnotatorStats& a = p.annotator_stats();
+  s_.status_counts["detections_used"] += a.detections_used;
+  s_.status_counts["detections_below_score"] += a.detections_below_score;
+  s_.status_counts["detections_malformed"] += a.detections_malformed;
   const std::vector<kitti::ClusterTruth> truths = truth_of_step(p, f);
   for (std::size_t c = 0; c < truths.size(); ++c) {
     std::uint32_t cls = 0;
@@ -502,6 +506,12 @@ void Run::finish() {
     s_.samples_learned[k] = p.selector().learned(static_cast<std::int32_t>(k));
   }
   s_.teacher_samples = teacher_->forest.stats().samples_learned;
+  const label::DiscriminatorStats& d = p.discriminator_stats();
+  s_.status_counts["tracks_accepted"] = d.tracks_accepted;
+  s_.status_counts["track_label_changes"] = d.label_changes;
+  s_.status_counts["pending_dropped"] = d.pending_dropped;
+  s_.status_counts["pending_discarded"] = d.pending_discarded;
+  s_.status_counts["discriminator_table_full"] = d.track_table_full;
   s_.pseudo_labels = scorer_.quality();
   s_.learned = score_forest(p.forest(), eval_rows_);
   s_.teacher = score_forest(teacher_->forest, eval_rows_);
@@ -574,7 +584,9 @@ report::Json source_json(const ReplayOptions& o, const Source& train, const Spli
   j.set("detector", train.detector).set("detections", train.detections_path);
   j.set("train_frames", static_cast<std::uint64_t>(split.train.size()));
   j.set("eval_frames", static_cast<std::uint64_t>(split.eval.size()));
-  j.set("eval", o.eval_dir.empty() ? "last " + report::json_number(o.eval_split * 100.0) + " % of the frames" : o.eval_dir);
+  char held_out[64];
+  std::snprintf(held_out, sizeof(held_out), "the last %g %% of the frames", o.eval_split * 100.0);
+  j.set("eval", o.eval_dir.empty() ? std::string(held_out) : o.eval_dir);
   j.set("ground_truth", train.has_labels).set("ego_poses", !train.poses.empty());
   j.set("seed", o.seed).set("wiring", pipeline::to_string(o.wiring));
   return j;

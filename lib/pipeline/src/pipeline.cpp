@@ -263,11 +263,10 @@ void Pipeline::annotate(const Frame& frame) noexcept {
     raise(kFrameBadCamera, Status::invalid_argument);
     return;
   }
-  const label::AnnotatorStats before = annotator_.stats();
   const Status s = annotator_.annotate(cluster_set_.clusters(), frame.detections, *frame.camera,
                                        annotations_.span());
-  const label::AnnotatorStats& after = annotator_.stats();
-  if (after.detections_malformed > before.detections_malformed) raise(kFrameBadDetections, Status::ok);
+  const label::AnnotatorStats& stats = annotator_.stats();  // of this call
+  if (stats.detections_malformed > 0) raise(kFrameBadDetections, Status::ok);
   if (s == Status::capacity_exceeded) raise(kFrameAnnotatorCap, s);
   for (std::size_t i = 0; i < clusters_.size(); ++i) clusters_[i].annotation = annotations_[i];
 }
@@ -321,9 +320,9 @@ void Pipeline::discriminate(const Frame& frame) noexcept {
   }
   discriminator_.retire_absent(live_ids_.span());
   // A long-unconfirmed track's pending window sliding (oldest dropped) is the designed
-  // bound, reported by the flag alone; a full track table or batch is a capacity problem.
+  // bound, counted in discriminator().stats().pending_dropped, not flagged; a full track
+  // table or batch is a capacity problem.
   const label::DiscriminatorStats& after = discriminator_.stats();
-  if (after.pending_dropped > before.pending_dropped) raise(kFrameSampleCap, Status::ok);
   if (after.track_table_full > before.track_table_full || after.deferred > before.deferred) {
     raise(kFrameSampleCap, Status::capacity_exceeded);
   }

@@ -68,7 +68,7 @@ enum FrameFlag : std::uint32_t {
   kFrameBadCamera = 1U << 8,          ///< the camera model failed validate(): nothing annotated
   kFrameTrackerRefused = 1U << 9,     ///< a time gap beyond the tracker's max_dt_s: tracks (and pending samples) reset
   kFrameTrackerFault = 1U << 10,      ///< a tracker cap or numerical fault (track::FrameReport::faults)
-  kFrameSampleCap = 1U << 11,         ///< samples beyond the per-frame batch or a pending buffer lost
+  kFrameSampleCap = 1U << 11,         ///< the discriminator's track table or the per-frame batch was full
   kFrameUnlearnedDropped = 1U << 12,  ///< deferred mode: learn() was not called, last frame's samples lost
   kFrameLearnRejected = 1U << 13,     ///< the forest refused a sample (counted in its stats)
 };
@@ -158,6 +158,10 @@ class Pipeline {
   const cluster::PreprocessStats& preprocess_stats() const noexcept { return preprocessor_.stats(); }
   const cluster::ClusterStats& cluster_stats() const noexcept { return cluster_set_.stats(); }
   const track::FrameReport& track_report() const noexcept { return track_report_; }
+  /// The discriminator's counters since init() (pending windows, accepted tracks...).
+  const label::DiscriminatorStats& discriminator_stats() const noexcept { return discriminator_.stats(); }
+  /// The annotator's counters of this frame (matches, detections used or refused...).
+  const label::AnnotatorStats& annotator_stats() const noexcept { return annotator_.stats(); }
   const RunCounters& counters() const noexcept { return counters_; }
 
   // ---- the learned classifier ----
