@@ -38,6 +38,7 @@ report::LineChart learning_chart(const RunSummary& s) {
   chart.x_label = "samples learned";
   chart.y_label = "score";
   chart.fixed_y_range = true;
+  chart.width_px = 960;  // room for the legend
   report::ChartSeries f1{"learned: macro-F1", {}, {}}, acc{"learned: accuracy", {}, {}},
       tf1{"ground-truth teacher: macro-F1", {}, {}}, tacc{"ground-truth teacher: accuracy", {}, {}};
   for (const CurvePoint& c : s.curve) {
