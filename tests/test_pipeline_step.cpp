@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "otl/core/crc32.hpp"
 #include "otl/test/alloc_counter.hpp"
 #include "otl/pipeline/pipeline.hpp"
 #include "test_pipeline_support.hpp"
@@ -414,4 +415,22 @@ TEST_CASE("pipeline step allocates nothing after init over 1000 frames", "[pipel
   CHECK(allocations == 0U);
   CHECK(h.pipeline.counters().frames == 1000U);
   CHECK(h.pipeline.forest().stats().samples_learned > 100U);
+}
+
+TEST_CASE("pipeline golden: the 40-frame drive gives the same classes and model on x86, aarch64 and armhf",
+          "[pipeline][golden]") {
+  Harness h(otl::test::small_pipeline_config());
+  REQUIRE(h.status == Status::ok);
+  std::vector<std::uint8_t> classes;  // every cluster's predicted class, frame after frame
+  for (const auto& f : drive40()) {
+    REQUIRE(h.pipeline.step(f->frame) == Status::ok);
+    for (const auto& c : h.pipeline.clusters()) classes.push_back(static_cast<std::uint8_t>(c.predicted_class + 1));
+  }
+  const std::vector<std::uint8_t> model = model_bytes(h.pipeline);
+  const std::uint32_t classes_crc = otl::crc32(otl::ConstByteSpan(classes.data(), classes.size()));
+  const std::uint32_t model_crc = otl::crc32(otl::ConstByteSpan(model.data(), model.size()));
+  INFO("classes " << classes.size() << " crc 0x" << std::hex << classes_crc << ", model " << std::dec
+                  << model.size() << " bytes crc 0x" << std::hex << model_crc);
+  CHECK(classes_crc == 0xaf19adf6U);
+  CHECK(model_crc == 0x2144df1cU);
 }

@@ -3,7 +3,6 @@
 // ground, a few box-shaped objects of the three classes moving on straight lines, a KITTI-like
 // forward camera, and a perfect 2D detector (each visible object's true box, projected).
 
-#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -54,16 +53,19 @@ inline std::vector<SceneObject> default_scene() {
   };
 }
 
-/// Points of one frame: ground rings plus every object's side faces and top (0.1 m pitch),
+/// Points of one frame: a ground lattice plus every object's side faces and top (0.1 m pitch),
 /// seeded jitter so the voxel grid sees realistic sub-voxel noise.
 inline std::vector<PointXYZI> scene_points(const std::vector<SceneObject>& objects, double t_s, std::uint64_t seed) {
   std::vector<PointXYZI> points;
   Pcg32 rng(seed);
-  for (float r = 3.0F; r < 30.0F; r += 0.5F) {
-    const int steps = static_cast<int>(6.2832F * r / 0.4F);
-    for (int k = 0; k < steps; ++k) {
-      const float a = 6.2832F * static_cast<float>(k) / static_cast<float>(steps);
-      points.push_back({r * std::cos(a), r * std::sin(a), SceneObject::kGroundZ + 0.02F * rng.uniform_float(), 0.2F});
+  // Ground: a 0.4 m lattice between 3 and 20 m (no trigonometry: the same bits everywhere).
+  for (int i = -50; i <= 50; ++i) {
+    for (int j = -50; j <= 50; ++j) {
+      const float x = 0.4F * static_cast<float>(i);
+      const float y = 0.4F * static_cast<float>(j);
+      const float r2 = x * x + y * y;
+      if (r2 < 9.0F || r2 > 400.0F) continue;
+      points.push_back({x, y, SceneObject::kGroundZ + 0.02F * rng.uniform_float(), 0.2F});
     }
   }
   for (const SceneObject& o : objects) {
