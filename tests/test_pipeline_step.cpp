@@ -12,6 +12,7 @@
 #include "otl/core/crc32.hpp"
 #include "otl/test/alloc_counter.hpp"
 #include "otl/pipeline/pipeline.hpp"
+#include "otl/pipeline/self_test.hpp"
 #include "test_pipeline_support.hpp"
 
 using otl::Status;
@@ -433,4 +434,8 @@ TEST_CASE("pipeline golden: the 40-frame drive gives the same classes and model 
                   << model.size() << " bytes crc 0x" << std::hex << model_crc);
   CHECK(classes_crc == 0xaf19adf6U);
   CHECK(model_crc == 0x2144df1cU);
+}
+
+TEST_CASE("pipeline self-test (the Cortex-M7 image's) passes on the host", "[pipeline][selftest]") {
+  CHECK(otl::pipeline::self_test() == 0U);
 }

@@ -16,6 +16,7 @@
 #include "otl/features/self_test.hpp"
 #include "otl/label/self_test.hpp"
 #include "otl/orf/self_test.hpp"
+#include "otl/pipeline/self_test.hpp"
 #include "otl/track/tracker.hpp"
 
 namespace {
@@ -82,6 +83,15 @@ const CheckName kLabelChecks[] = {
     {otl::label::kLabelSelfTestSizeTemplate, "size templates"},
 };
 
+const CheckName kPipelineChecks[] = {
+    {otl::pipeline::kPipelineSelfTestInit, "small pipeline fits its static buffer"},
+    {otl::pipeline::kPipelineSelfTestStep, "12-frame drive processed"},
+    {otl::pipeline::kPipelineSelfTestClusters, "both boxes clustered every frame"},
+    {otl::pipeline::kPipelineSelfTestLabels, "camera labels and an accepted track"},
+    {otl::pipeline::kPipelineSelfTestLearning, "samples learned, clusters predicted"},
+    {otl::pipeline::kPipelineSelfTestModel, "compact model written"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
     {"orf", &otl::orf::self_test, kOrfChecks},
@@ -89,6 +99,7 @@ const ModuleSelfTest kModuleSelfTests[] = {
     {"cluster", &otl::cluster::self_test, kClusterChecks},
     {"features", &otl::features::self_test, kFeaturesChecks},
     {"label", &otl::label::self_test, kLabelChecks},
+    {"pipeline", &otl::pipeline::self_test, kPipelineChecks},
 };
 
 int g_assert_failures = 0;
