@@ -10,6 +10,7 @@
 #include "otl/label/annotator.hpp"
 #include "otl/label/camera.hpp"
 #include "otl/label/discriminator.hpp"
+#include "otl/posix/arena_owned.hpp"
 
 namespace otl::label::test {
 
@@ -70,15 +71,10 @@ inline Detection2D detection(Box2 box, std::int32_t class_id, float score) {
 }
 
 /// Annotator with its storage.
-struct AnnotatorFixture {
+struct AnnotatorFixture : otl::posix::ArenaOwned<Annotator> {
   explicit AnnotatorFixture(const AnnotatorConfig& config = AnnotatorConfig{})
-      : buffer(Annotator::required_bytes(config)), arena(buffer.data(), buffer.size()) {
-    status = annotator.init(config, arena);
-  }
-  std::vector<unsigned char> buffer;
-  Arena arena;
-  Annotator annotator;
-  Status status = Status::not_initialized;
+      : ArenaOwned(config), annotator(object) {}
+  Annotator& annotator;
 };
 
 /// Discriminator plus a batch of config.max_samples_per_frame rows.

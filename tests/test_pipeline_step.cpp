@@ -12,6 +12,7 @@
 #include "otl/core/crc32.hpp"
 #include "otl/test/alloc_counter.hpp"
 #include "otl/pipeline/pipeline.hpp"
+#include "otl/posix/arena_owned.hpp"
 #include "otl/pipeline/self_test.hpp"
 #include "test_pipeline_support.hpp"
 
@@ -24,16 +25,10 @@ using otl::pipeline::Wiring;
 
 namespace {
 
-struct Harness {
-  explicit Harness(const PipelineConfig& config)
-      : bytes(Pipeline::required_bytes(config)), buffer(new unsigned char[bytes]), arena(buffer.get(), bytes) {
-    status = pipeline.init(config, arena);
-  }
-  std::size_t bytes;
-  std::unique_ptr<unsigned char[]> buffer;
-  otl::Arena arena;
-  Pipeline pipeline;
-  Status status = Status::not_initialized;
+/// A pipeline on a heap buffer (host tests only).
+struct Harness : otl::posix::ArenaOwned<Pipeline> {
+  explicit Harness(const PipelineConfig& config) : ArenaOwned(config), pipeline(object) {}
+  Pipeline& pipeline;
 };
 
 /// One frame of the default scene, owning its data.

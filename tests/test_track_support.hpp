@@ -9,20 +9,15 @@
 #include <vector>
 
 #include "otl/core/random.hpp"
+#include "otl/posix/arena_owned.hpp"
 #include "otl/track/tracker.hpp"
 
 namespace otl::track::test {
 
 /// A Tracker initialised on a heap buffer owned by the harness (host tests only).
-struct TrackerHarness {
-  explicit TrackerHarness(const TrackerConfig& c = TrackerConfig{})
-      : buffer(Tracker::required_bytes(c)), arena(buffer.data(), buffer.size()) {
-    status = tracker.init(c, arena);
-  }
-  std::vector<unsigned char> buffer;
-  Arena arena;
-  Tracker tracker;
-  Status status = Status::not_initialized;
+struct TrackerHarness : otl::posix::ArenaOwned<Tracker> {
+  explicit TrackerHarness(const TrackerConfig& c = TrackerConfig{}) : ArenaOwned(c), tracker(object) {}
+  Tracker& tracker;
   FrameReport report;
 
   Status step(double t_s, std::uint32_t frame, const std::vector<Measurement>& m,

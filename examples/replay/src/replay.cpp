@@ -16,6 +16,7 @@
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/velodyne.hpp"
+#include "otl/posix/arena_owned.hpp"
 #include "otl/posix/file.hpp"
 #include "otl/posix/port.hpp"
 #include "otl/replay/evaluation.hpp"
@@ -68,29 +69,15 @@ bool unpack(const std::vector<std::uint8_t>& in, std::vector<std::vector<std::ui
   return true;
 }
 
-/// A pipeline (or forest) with the arena it lives in.
-struct OwnedPipeline {
+struct OwnedPipeline : posix::ArenaOwned<pipeline::Pipeline> {
   explicit OwnedPipeline(const pipeline::PipelineConfig& config)
-      : bytes(pipeline::Pipeline::required_bytes(config)), buffer(new unsigned char[bytes]), arena(buffer.get(), bytes) {
-    status = p.init(config, arena, posix::monotonic_time_us);
-  }
-  std::size_t bytes;
-  std::unique_ptr<unsigned char[]> buffer;
-  Arena arena;
-  pipeline::Pipeline p;
-  Status status = Status::not_initialized;
+      : ArenaOwned(config, &posix::monotonic_time_us), p(object) {}
+  pipeline::Pipeline& p;
 };
 
-struct OwnedForest {
-  explicit OwnedForest(const orf::ForestConfig& config)
-      : bytes(orf::Forest::required_bytes(config)), buffer(new unsigned char[bytes]), arena(buffer.get(), bytes) {
-    status = forest.init(config, arena);
-  }
-  std::size_t bytes;
-  std::unique_ptr<unsigned char[]> buffer;
-  Arena arena;
-  orf::Forest forest;
-  Status status = Status::not_initialized;
+struct OwnedForest : posix::ArenaOwned<orf::Forest> {
+  explicit OwnedForest(const orf::ForestConfig& config) : ArenaOwned(config), forest(object) {}
+  orf::Forest& forest;
 };
 
 /// One frame's inputs, owning what the pipeline::Frame views.
