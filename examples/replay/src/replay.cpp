@@ -686,6 +686,10 @@ int run_replay(const ReplayOptions& given) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
   }
+  if (main.interrupted) {
+    std::printf("otl replay: interrupted after %llu frames, everything saved; continue with: otl replay --resume %s\n",
+                static_cast<unsigned long long>(main.frames), o.out.c_str());
+  }
   std::printf("otl replay: %llu frames, %llu samples learned; report %s\n",
               static_cast<unsigned long long>(main.frames),
               static_cast<unsigned long long>(main.samples_learned[0] + main.samples_learned[1] +
