@@ -22,14 +22,13 @@ bool in_dont_care(const Box2& box, const std::vector<kitti::Label>& labels) {
 /// At least half of the cluster's points lie inside one labelled box: a piece of an object
 /// (e.g. the visible part of an occluded car) that holds less than half of that box's points.
 /// It is not the object, but not background either.
-bool is_fragment(const pipeline::Pipeline& p, std::size_t cluster, const kitti::Frame& frame) {
-  const Span<const std::uint32_t> members = p.cluster_indices(cluster);
+bool is_fragment(PointView points, Span<const std::uint32_t> members, const kitti::Frame& frame) {
   for (const kitti::Label& l : frame.labels) {
     if (l.type == kitti::ObjectType::dont_care) continue;
     const Box3 box = kitti::label_box_velodyne(l, *frame.calibration);
     std::size_t inside = 0;
     for (const std::uint32_t k : members) {
-      const PointXYZI& q = p.cloud()[k];
+      const PointXYZI& q = points[k];
       inside += kitti::box_contains(box, Vec3f(q.x, q.y, q.z)) ? 1U : 0U;
     }
     if (2 * inside >= members.size() && inside > 0) return true;
@@ -38,6 +37,37 @@ bool is_fragment(const pipeline::Pipeline& p, std::size_t cluster, const kitti::
 }
 
 }  // namespace
+
+std::vector<kitti::ClusterTruth> truth_of_clusters(PointView points, const std::vector<std::uint32_t>& offsets,
+                                                   const std::vector<std::uint32_t>& indices,
+                                                   const kitti::Frame& frame) {
+  if (!frame.has_labels) return {};
+  std::vector<kitti::ClusterTruth> truths =
+      kitti::match_clusters_to_labels(points, offsets, indices, frame.labels, *frame.calibration);
+  // KITTI annotates what the camera sees, minus DontCare regions: elsewhere a cluster has
+  // no ground truth, which is not the same as being background.  The cluster's image
+  // footprint is the bounding box of its projected points (tighter than its 3D box's).
+  const Projection projection = frame.calibration->velo_to_image();
+  const Box2 image{0.0F, 0.0F, kitti::kImageWidthPx, kitti::kImageHeightPx};
+  for (std::size_t i = 0; i < truths.size(); ++i) {
+    if (truths[i].label >= 0) continue;
+    const Span<const std::uint32_t> members(indices.data() + offsets[i], offsets[i + 1] - offsets[i]);
+    Box2 footprint{1e9F, 1e9F, -1e9F, -1e9F};
+    for (const std::uint32_t k : members) {
+      if (k >= points.size()) continue;
+      const PointXYZI& q = points[k];
+      Vec2f px;
+      if (!projection.project(Vec3f(q.x, q.y, q.z), px, kNearPlaneM)) continue;
+      footprint = Box2{std::min(footprint.x1, px.x()), std::min(footprint.y1, px.y()), std::max(footprint.x2, px.x()),
+                       std::max(footprint.y2, px.y())};
+    }
+    const Box2 visible = intersection(footprint, image);
+    if (visible.area() <= 0.0F || in_dont_care(visible, frame.labels) || is_fragment(points, members, frame)) {
+      truths[i].ignored_object = true;
+    }
+  }
+  return truths;
+}
 
 std::vector<kitti::ClusterTruth> truth_of_step(const pipeline::Pipeline& pipeline, const kitti::Frame& frame) {
   if (!frame.has_labels) return {};
@@ -48,29 +78,7 @@ std::vector<kitti::ClusterTruth> truth_of_step(const pipeline::Pipeline& pipelin
     indices.insert(indices.end(), members.begin(), members.end());
     offsets.push_back(static_cast<std::uint32_t>(indices.size()));
   }
-  std::vector<kitti::ClusterTruth> truths =
-      kitti::match_clusters_to_labels(pipeline.cloud(), offsets, indices, frame.labels, *frame.calibration);
-  // KITTI annotates what the camera sees, minus DontCare regions: elsewhere a cluster has
-  // no ground truth, which is not the same as being background.  The cluster's image
-  // footprint is the bounding box of its projected points (tighter than its 3D box's).
-  const Projection projection = frame.calibration->velo_to_image();
-  const Box2 image{0.0F, 0.0F, kitti::kImageWidthPx, kitti::kImageHeightPx};
-  for (std::size_t i = 0; i < truths.size(); ++i) {
-    if (truths[i].label >= 0) continue;
-    Box2 footprint{1e9F, 1e9F, -1e9F, -1e9F};
-    for (const std::uint32_t k : pipeline.cluster_indices(i)) {
-      const PointXYZI& q = pipeline.cloud()[k];
-      Vec2f px;
-      if (!projection.project(Vec3f(q.x, q.y, q.z), px, kNearPlaneM)) continue;
-      footprint = Box2{std::min(footprint.x1, px.x()), std::min(footprint.y1, px.y()), std::max(footprint.x2, px.x()),
-                       std::max(footprint.y2, px.y())};
-    }
-    const Box2 visible = intersection(footprint, image);
-    if (visible.area() <= 0.0F || in_dont_care(visible, frame.labels) || is_fragment(pipeline, i, frame)) {
-      truths[i].ignored_object = true;
-    }
-  }
-  return truths;
+  return truth_of_clusters(pipeline.cloud(), offsets, indices, frame);
 }
 
 bool truth_class(const kitti::ClusterTruth& truth, std::uint32_t& class_id) noexcept {

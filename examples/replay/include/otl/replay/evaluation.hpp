@@ -26,6 +26,12 @@ namespace otl::replay {
 /// nor background.
 std::vector<kitti::ClusterTruth> truth_of_step(const pipeline::Pipeline& pipeline, const kitti::Frame& frame);
 
+/// The same for clusters in compressed rows (cluster k = points[indices[offsets[k] ..
+/// offsets[k + 1])]), as kitti::match_clusters_to_labels takes them.
+std::vector<kitti::ClusterTruth> truth_of_clusters(PointView points, const std::vector<std::uint32_t>& offsets,
+                                                   const std::vector<std::uint32_t>& indices,
+                                                   const kitti::Frame& frame);
+
 /// report::kUnlabelled for background, the class otherwise; ignored objects -> false.
 bool truth_class(const kitti::ClusterTruth& truth, std::uint32_t& class_id) noexcept;
 
