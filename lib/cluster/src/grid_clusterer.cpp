@@ -10,12 +10,6 @@ namespace {
 // 1e5, see config.cpp), so two points of one cell always satisfy the predicate, and
 // neighbours are at most 2 cells apart per axis.
 constexpr float kCellScale = 0.70710678F * 15.0F / 16.0F;
-// Cells of shared residues the hash is first sized for; it doubles while a frame needs more.
-constexpr std::uint32_t kInitialHashCells = 256;
-
-// The 12 forward offsets of the 5x5 neighbourhood: each unordered cell pair once.
-constexpr std::int32_t kForward[12][2] = {{0, 1}, {0, 2},  {1, -2}, {1, -1}, {1, 0}, {1, 1},
-                                          {1, 2}, {2, -2}, {2, -1}, {2, 0},  {2, 1}, {2, 2}};
 
 /// std::floor(v) as an integer, exact for |v| < 2^31 (here |v| <= 1e5 / kCellScale, see
 /// config.cpp): the truncation, minus one where it rounded up.  Without SSE4.1 std::floor
@@ -35,18 +29,13 @@ float gap(float v, float lo, float hi) noexcept {
 
 }  // namespace
 
-std::uint32_t GridClusterer::residue_bits(const ClusterConfig& config) noexcept {
-  std::uint32_t bits = 4;
-  while (bits < 8 && (std::size_t{1} << (2 * bits)) < 2 * static_cast<std::size_t>(config.max_input_points)) ++bits;
-  return bits;
-}
-
 std::size_t GridClusterer::required_bytes(const ClusterConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
-  return detail::Assembler::required_bytes(config) + detail::CellHash::required_bytes(n) +
-         Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<float>(2 * n) + 2 * Arena::bytes_for<std::int32_t>(n) +
-         Arena::bytes_for<std::uint8_t>(n) + 3 * Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<CellBox>(n) +
-         Arena::bytes_for<std::uint32_t>(std::size_t{1} << (2 * residue_bits(config)));
+  return detail::Assembler::required_bytes(config) + Arena::bytes_for<std::uint32_t>(n) +
+         2 * Arena::bytes_for<std::uint64_t>(n) + 2 * Arena::bytes_for<std::uint32_t>(n) +
+         Arena::bytes_for<std::uint32_t>(std::size_t{kMaxPasses} << kMaxDigitBits) + Arena::bytes_for<float>(2 * n) +
+         Arena::bytes_for<std::uint64_t>(n) + Arena::bytes_for<std::uint32_t>(n + 1) +
+         Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<CellBox>(n);
 }
 
 Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -54,25 +43,22 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
   if (config.validate() != Status::ok) return Status::invalid_config;
   config_ = config;
   const std::size_t n = config.max_input_points;
-  Status status = assembler_.init(config, arena);
+  const Status status = assembler_.init(config, arena);
   if (status != Status::ok) return status;
-  status = hash_.init(arena, n);
-  if (status != Status::ok) return status;
-  point_cell_ = arena.allocate<std::uint32_t>(n);
+  label_ = arena.allocate<std::uint32_t>(n);
+  for (int b = 0; b < 2; ++b) {
+    key_[b] = arena.allocate<std::uint64_t>(n);
+    index_[b] = arena.allocate<std::uint32_t>(n);
+  }
+  histogram_ = arena.allocate<std::uint32_t>(std::size_t{kMaxPasses} << kMaxDigitBits);
   sorted_xy_ = arena.allocate<float>(2 * n);
-  cell_x_ = arena.allocate<std::int32_t>(n);
-  cell_y_ = arena.allocate<std::int32_t>(n);
-  cell_ring_ = arena.allocate<std::uint8_t>(n);
-  cell_start_ = arena.allocate<std::uint32_t>(n);
-  cell_count_ = arena.allocate<std::uint32_t>(n);
+  cell_key_ = arena.allocate<std::uint64_t>(n);
+  cell_start_ = arena.allocate<std::uint32_t>(n + 1);
   parent_ = arena.allocate<std::uint32_t>(n);
   cell_box_ = arena.allocate<CellBox>(n);
-  residue_bits_ = residue_bits(config);
-  const std::size_t residues = std::size_t{1} << (2 * residue_bits_);
-  residue_cell_ = arena.allocate<std::uint32_t>(residues);
-  if (residue_cell_ == nullptr || point_cell_ == nullptr || sorted_xy_ == nullptr || cell_x_ == nullptr || cell_y_ == nullptr ||
-      cell_ring_ == nullptr || cell_start_ == nullptr || cell_count_ == nullptr || parent_ == nullptr ||
-      cell_box_ == nullptr) {
+  if (label_ == nullptr || key_[0] == nullptr || key_[1] == nullptr || index_[0] == nullptr || index_[1] == nullptr ||
+      histogram_ == nullptr || sorted_xy_ == nullptr || cell_key_ == nullptr || cell_start_ == nullptr ||
+      parent_ == nullptr || cell_box_ == nullptr) {
     return Status::capacity_exceeded;
   }
   for (std::uint32_t ring = 0; ring < kRingCount; ++ring) {
@@ -80,97 +66,135 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
     inv_cell_[ring] = 1.0F / (tol * kCellScale);
     tol_squared_[ring] = tol * tol;
   }
-  for (std::size_t r = 0; r < residues; ++r) residue_cell_[r] = kEmptyResidue;
-  cells_ = 0;
   initialized_ = true;
   return Status::ok;
 }
 
-std::uint32_t GridClusterer::insert_shared(std::uint64_t key, std::uint32_t cell) noexcept {
-  if (hash_.should_grow()) {
-    hash_.clear_and_grow();
-    for (std::uint32_t c = 0; c < cells_; ++c) {
-      if (residue_cell_[residue_of(cell_x_[c], cell_y_[c])] == kSharedResidue) {
-        hash_.find_or_insert(cell_key(cell_ring_[c], cell_x_[c], cell_y_[c]), c);
-      }
-    }
-  }
-  return hash_.find_or_insert(key, cell);  // never full: hash entries <= cells <= capacity
-}
-
-std::uint32_t GridClusterer::find_or_create(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept {
-  const std::uint32_t r = residue_of(cx, cy);
-  const std::uint32_t owner = residue_cell_[r];
-  if (owner == kEmptyResidue) {
-    residue_cell_[r] = cells_;
-    return cells_++;
-  }
-  if (owner != kSharedResidue) {
-    if (is_cell(owner, ring, cx, cy)) return owner;
-    residue_cell_[r] = kSharedResidue;  // a second cell: from now on both are in the hash
-    insert_shared(cell_key(cell_ring_[owner], cell_x_[owner], cell_y_[owner]), owner);
-  }
-  const std::uint32_t cell = insert_shared(cell_key(ring, cx, cy), cells_);
-  if (cell == cells_) ++cells_;
-  return cell;
-}
-
-std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
-  // Forget the last frame: O(its cells), not O(table).
-  for (std::uint32_t c = 0; c < cells_; ++c) residue_cell_[residue_of(cell_x_[c], cell_y_[c])] = kEmptyResidue;
-  cells_ = 0;
-  hash_.clear_for(n < kInitialHashCells ? n : kInitialHashCells);
-  std::uint64_t last_key = 0;
-  std::uint32_t last_cell = detail::CellHash::kNotFound;
+std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
+  std::uint32_t m = 0;
+  std::int32_t min_cx = 0, min_cy = 0, max_cx = 0, max_cy = 0;
+  std::uint32_t max_ring = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
+    label_[i] = detail::kNoLabel;
     const PointXYZI& p = points[i];
-    if (!detail::admit(p, config_, stats)) {
-      point_cell_[i] = detail::kNoLabel;
-      continue;
-    }
+    if (!detail::admit(p, config_, stats)) continue;
     const std::uint32_t ring = detail::ring_of(p, config_);
     const std::int32_t cx = floor_to_int(p.x * inv_cell_[ring]);
     const std::int32_t cy = floor_to_int(p.y * inv_cell_[ring]);
-    // Scans visit neighbouring points in a row: most points fall in the previous one's cell.
-    const std::uint64_t key = cell_key(ring, cx, cy);
-    const std::uint32_t before = cells_;
-    const std::uint32_t cell =
-        (key == last_key && last_cell != detail::CellHash::kNotFound) ? last_cell : find_or_create(ring, cx, cy);
-    last_key = key;
-    last_cell = cell;
-    if (cell == before) {
-      cell_x_[cell] = cx;
-      cell_y_[cell] = cy;
-      cell_ring_[cell] = static_cast<std::uint8_t>(ring);
-      cell_count_[cell] = 0;
-      cell_box_[cell] = CellBox{p.x, p.y, p.x, p.y};
+    if (m == 0) {
+      min_cx = max_cx = cx;
+      min_cy = max_cy = cy;
     }
-    CellBox& box = cell_box_[cell];
+    min_cx = cx < min_cx ? cx : min_cx;
+    max_cx = cx > max_cx ? cx : max_cx;
+    min_cy = cy < min_cy ? cy : min_cy;
+    max_cy = cy > max_cy ? cy : max_cy;
+    max_ring = ring > max_ring ? ring : max_ring;
+    key_[1][m] = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) | static_cast<std::uint32_t>(cy);
+    index_[1][m] = ring;
+    index_[0][m] = i;
+    ++m;
+  }
+  layout_.min_cx = min_cx;
+  layout_.min_cy = min_cy;
+  max_cx_ = max_cx;
+  max_cy_ = max_cy;
+  max_ring_ = max_ring;
+  return m;
+}
+
+namespace {
+
+/// Bits needed to hold values 0 .. count - 1.
+std::uint32_t bits_for(std::uint64_t count) noexcept {
+  std::uint32_t bits = 0;
+  while ((std::uint64_t{1} << bits) < count) ++bits;
+  return bits;
+}
+
+}  // namespace
+
+void GridClusterer::make_keys(std::uint32_t m) noexcept {
+  KeyLayout& l = layout_;
+  // Margins: cy - min_cy + 2 +- 2 and cx - min_cx + 2 stay inside their fields.
+  const std::uint64_t x_range = static_cast<std::uint64_t>(static_cast<std::int64_t>(max_cx_) - l.min_cx) + 3;
+  const std::uint64_t y_range = static_cast<std::uint64_t>(static_cast<std::int64_t>(max_cy_) - l.min_cy) + 5;
+  l.y_bits = bits_for(y_range);
+  l.ring_shift = l.y_bits + bits_for(x_range);
+  const std::uint32_t total = l.ring_shift + bits_for(std::uint64_t{max_ring_} + 1);
+  l.passes = (total + kMaxDigitBits - 1) / kMaxDigitBits;
+  l.digit_bits = (total + l.passes - 1) / l.passes;
+  const std::uint32_t digits = 1U << l.digit_bits;
+  const std::uint64_t digit_mask = digits - 1U;
+  for (std::uint32_t d = 0; d < l.passes * digits; ++d) histogram_[d] = 0;
+  const std::uint64_t* raw = key_[1];
+  const std::uint32_t* ring = index_[1];
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const auto cx = static_cast<std::int32_t>(static_cast<std::uint32_t>(raw[k] >> 32));
+    const auto cy = static_cast<std::int32_t>(static_cast<std::uint32_t>(raw[k]));
+    const std::uint64_t key = (std::uint64_t{ring[k]} << l.ring_shift) |
+                              (static_cast<std::uint64_t>(cx - l.min_cx) << l.y_bits) |
+                              static_cast<std::uint64_t>(cy - l.min_cy + 2);
+    key_[0][k] = key;
+    for (std::uint32_t pass = 0; pass < l.passes; ++pass) {
+      ++histogram_[pass * digits + ((key >> (pass * l.digit_bits)) & digit_mask)];
+    }
+  }
+}
+
+void GridClusterer::sort_keys(std::uint32_t m) noexcept {
+  const std::uint32_t digits = 1U << layout_.digit_bits;
+  const std::uint64_t digit_mask = digits - 1U;
+  std::uint32_t from = 0;
+  for (std::uint32_t pass = 0; pass < layout_.passes; ++pass, from ^= 1U) {
+    std::uint32_t* offset = histogram_ + pass * digits;
+    std::uint32_t sum = 0;
+    for (std::uint32_t d = 0; d < digits; ++d) {
+      const std::uint32_t count = offset[d];
+      offset[d] = sum;
+      sum += count;
+    }
+    const std::uint32_t shift = pass * layout_.digit_bits;
+    const std::uint64_t* key_in = key_[from];
+    const std::uint32_t* index_in = index_[from];
+    std::uint64_t* key_out = key_[from ^ 1U];
+    std::uint32_t* index_out = index_[from ^ 1U];
+    for (std::uint32_t k = 0; k < m; ++k) {
+      const std::uint64_t key = key_in[k];
+      const std::uint32_t slot = offset[(key >> shift) & digit_mask]++;
+      key_out[slot] = key;
+      index_out[slot] = index_in[k];
+    }
+  }
+  sorted_key_ = key_[from];
+  sorted_index_ = index_[from];
+}
+
+std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t m) noexcept {
+  std::uint32_t cells = 0;
+  CellBox box{0.0F, 0.0F, 0.0F, 0.0F};
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const PointXYZI& p = points[sorted_index_[k]];
+    sorted_xy_[2 * k] = p.x;
+    sorted_xy_[2 * k + 1] = p.y;
+    const std::uint64_t key = sorted_key_[k];
+    if (cells == 0 || key != cell_key_[cells - 1]) {
+      if (cells > 0) cell_box_[cells - 1] = box;
+      cell_key_[cells] = key;
+      cell_start_[cells] = k;
+      parent_[cells] = cells;
+      ++cells;
+      box = CellBox{p.x, p.y, p.x, p.y};
+      continue;
+    }
     box.x0 = p.x < box.x0 ? p.x : box.x0;
     box.y0 = p.y < box.y0 ? p.y : box.y0;
     box.x1 = p.x > box.x1 ? p.x : box.x1;
     box.y1 = p.y > box.y1 ? p.y : box.y1;
-    ++cell_count_[cell];
-    point_cell_[i] = cell;
   }
-  return cells_;
-}
-
-void GridClusterer::sort_points_by_cell(PointView points, std::uint32_t n, std::uint32_t cells) noexcept {
-  std::uint32_t offset = 0;
-  for (std::uint32_t c = 0; c < cells; ++c) {
-    cell_start_[c] = offset;
-    parent_[c] = offset;  // write cursor for the scatter below, reset to c afterwards
-    offset += cell_count_[c];
-  }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t cell = point_cell_[i];
-    if (cell == detail::kNoLabel) continue;
-    const std::uint32_t slot = parent_[cell]++;
-    sorted_xy_[2 * slot] = points[i].x;
-    sorted_xy_[2 * slot + 1] = points[i].y;
-  }
-  for (std::uint32_t c = 0; c < cells; ++c) parent_[c] = c;
+  if (cells > 0) cell_box_[cells - 1] = box;
+  cell_start_[cells] = m;
+  return cells;
 }
 
 std::uint32_t GridClusterer::find(std::uint32_t cell) noexcept {
@@ -189,8 +213,8 @@ bool GridClusterer::cells_touch(std::uint32_t a, std::uint32_t b, float tol_squa
   if (!(gx * gx + gy * gy < tol_squared)) return false;
   const float* pa = sorted_xy_ + 2 * static_cast<std::size_t>(cell_start_[a]);
   const float* pb = sorted_xy_ + 2 * static_cast<std::size_t>(cell_start_[b]);
-  const std::uint32_t na = cell_count_[a];
-  const std::uint32_t nb = cell_count_[b];
+  const std::uint32_t na = cell_start_[a + 1] - cell_start_[a];
+  const std::uint32_t nb = cell_start_[b + 1] - cell_start_[b];
   for (std::uint32_t i = 0; i < na; ++i) {
     const float x = pa[2 * i];
     const float y = pa[2 * i + 1];
@@ -205,17 +229,40 @@ bool GridClusterer::cells_touch(std::uint32_t a, std::uint32_t b, float tol_squa
   return false;
 }
 
+void GridClusterer::connect_pair(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept {
+  const std::uint32_t root_a = find(a);
+  const std::uint32_t root_b = find(b);
+  if (root_a == root_b || !cells_touch(a, b, tol_squared)) return;
+  // The larger root goes under the smaller: roots keep the smallest cell id of their component.
+  parent_[root_a < root_b ? root_b : root_a] = root_a < root_b ? root_a : root_b;
+}
+
 void GridClusterer::connect_cells(std::uint32_t cells) noexcept {
+  // Cell keys ascend, so the first candidate of rows cx + 1 and cx + 2 only moves forward.
+  std::uint32_t row_cursor[2] = {0, 0};
+  const std::uint64_t row = std::uint64_t{1} << layout_.y_bits;
   for (std::uint32_t c = 0; c < cells; ++c) {
-    const std::uint32_t ring = cell_ring_[c];
-    for (const auto& offset : kForward) {
-      const std::uint32_t other = lookup(ring, cell_x_[c] + offset[0], cell_y_[c] + offset[1]);
-      if (other == detail::CellHash::kNotFound) continue;
-      const std::uint32_t root_c = find(c);
-      const std::uint32_t root_other = find(other);
-      if (root_c == root_other || !cells_touch(c, other, tol_squared_[ring])) continue;
-      parent_[root_c < root_other ? root_other : root_c] = root_c < root_other ? root_c : root_other;
+    const std::uint64_t key = cell_key_[c];
+    const float tol_squared = tol_squared_[key >> layout_.ring_shift];
+    for (std::uint32_t other = c + 1; other < cells && cell_key_[other] <= key + 2; ++other) {
+      connect_pair(c, other, tol_squared);
     }
+    for (std::uint32_t dx = 1; dx <= 2; ++dx) {
+      const std::uint64_t lo = key + dx * row - 2;
+      std::uint32_t other = row_cursor[dx - 1];
+      while (other < cells && cell_key_[other] < lo) ++other;
+      row_cursor[dx - 1] = other;
+      for (; other < cells && cell_key_[other] <= lo + 4; ++other) connect_pair(c, other, tol_squared);
+    }
+  }
+}
+
+void GridClusterer::label_points(std::uint32_t cells) noexcept {
+  // Roots have the smallest id of their component, so one ascending pass flattens the forest.
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    const std::uint32_t root = parent_[parent_[c]];
+    parent_[c] = root;
+    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) label_[sorted_index_[k]] = root;
   }
 }
 
@@ -225,15 +272,16 @@ Status GridClusterer::cluster(PointView points, ClusterSet& out) noexcept {
   const std::uint32_t n = detail::begin_frame(points, config_, out);
   ClusterStats& stats = out.mutable_stats();
   pair_tests_ = 0;
-  const std::uint32_t cells = build_cells(points, n, stats);
-  sort_points_by_cell(points, n, cells);
-  connect_cells(cells);
-  // Roots have the smallest id of their component, so one ascending pass flattens the forest.
-  for (std::uint32_t c = 0; c < cells; ++c) parent_[c] = parent_[parent_[c]];
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (point_cell_[i] != detail::kNoLabel) point_cell_[i] = parent_[point_cell_[i]];
+  const std::uint32_t m = admit_points(points, n, stats);
+  std::uint32_t cells = 0;
+  if (m > 0) {
+    make_keys(m);
+    sort_keys(m);
+    cells = build_cells(points, m);
+    connect_cells(cells);
+    label_points(cells);
   }
-  const Status status = detail::frame_status(stats, assembler_.assemble(points, point_cell_, n, cells, out));
+  const Status status = detail::frame_status(stats, assembler_.assemble(points, label_, n, cells, out));
   out.set_status(status);
   return status;
 }

@@ -2,10 +2,13 @@
 // GridClusterer: Euclidean clustering on the x-y projection with a uniform 2D grid.
 //
 // Cells have side tolerance * 15 / (16 sqrt 2), so any two points of one cell are
-// neighbours: a cell is connected by construction and is the union-find element.  Two
-// cells can hold neighbours only if their indices differ by at most 2 per axis; each such
-// pair is tested once, skipped when the cells are already in one component, rejected on
-// box distance, and stops at the first neighbouring pair.  No heap after init().
+// neighbours: a cell is connected by construction and is the union-find element.  The
+// admitted points are sorted by cell key (ring, cx, cy) with an LSD radix sort, so cells
+// are runs of the sorted points, numbered in key order, and the cells that can hold
+// neighbours (indices at most 2 apart per axis) are found by cursors walking the sorted
+// cell keys: no hash.  Each such cell pair is tested once, skipped when the cells are
+// already in one component, rejected on box distance, and stops at the first neighbouring
+// pair.  No heap after init().
 
 #include <cstddef>
 #include <cstdint>
@@ -13,7 +16,6 @@
 #include "otl/cluster/cluster_set.hpp"
 #include "otl/cluster/config.hpp"
 #include "otl/cluster/detail/assembler.hpp"
-#include "otl/cluster/detail/cell_hash.hpp"
 #include "otl/core/arena.hpp"
 #include "otl/core/geometry.hpp"
 
@@ -23,16 +25,6 @@ class GridClusterer {
  public:
   /// Arena bytes init() takes for config.
   static std::size_t required_bytes(const ClusterConfig& config) noexcept;
-  /// Bits per axis of the residue table for config (4 .. 8: 2^(2 bits) >= 2 max_input_points).
-  static std::uint32_t residue_bits(const ClusterConfig& config) noexcept;
-  static constexpr std::uint32_t kEmptyResidue = 0xFFFFFFFFU;
-  static constexpr std::uint32_t kSharedResidue = 0xFFFFFFFEU;
-  /// The hash key of a cell: ring, then cx and cy in 28 bits each.
-  static std::uint64_t cell_key(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept {
-    constexpr std::uint64_t kIndexMask = (std::uint64_t{1} << 28) - 1;
-    return (std::uint64_t{ring} << 56) | ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) & kIndexMask) << 28) |
-           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cy)) & kIndexMask);
-  }
   /// invalid_config when config does not validate, capacity_exceeded when arena is short.
   Status init(const ClusterConfig& config, Arena& arena) noexcept;
   bool initialized() const noexcept { return initialized_; }
@@ -49,52 +41,53 @@ class GridClusterer {
   struct CellBox {
     float x0, y0, x1, y1;
   };
+  /// How a frame's cells map to keys: ring, then cx - min_cx, then cy - min_cy + 2, with a
+  /// margin in each field so that the key of (cx + dx, cy + dy), dx in [0, 2], dy in
+  /// [-2, 2], is key + dx * 2^y_bits + dy (no carry between fields).
+  struct KeyLayout {
+    std::int32_t min_cx = 0;
+    std::int32_t min_cy = 0;
+    std::uint32_t y_bits = 0;
+    std::uint32_t ring_shift = 0;  // x_bits + y_bits
+    std::uint32_t passes = 0;      // radix passes of digit_bits each
+    std::uint32_t digit_bits = 0;
+  };
+  static constexpr std::uint32_t kMaxDigitBits = 11;
+  static constexpr std::uint32_t kMaxPasses = 4;  // keys have at most 3 + 2 * 19 bits (config.cpp bounds)
 
-  std::uint32_t build_cells(PointView points, std::uint32_t n, ClusterStats& stats) noexcept;
-  void sort_points_by_cell(PointView points, std::uint32_t n, std::uint32_t cells) noexcept;
+  std::uint32_t admit_points(PointView points, std::uint32_t n, ClusterStats& stats) noexcept;
+  void make_keys(std::uint32_t m) noexcept;
+  void sort_keys(std::uint32_t m) noexcept;
+  std::uint32_t build_cells(PointView points, std::uint32_t m) noexcept;
   void connect_cells(std::uint32_t cells) noexcept;
+  void connect_pair(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
   bool cells_touch(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
+  void label_points(std::uint32_t cells) noexcept;
   std::uint32_t find(std::uint32_t cell) noexcept;
-  std::uint32_t residue_of(std::int32_t cx, std::int32_t cy) const noexcept {
-    const std::uint32_t mask = (1U << residue_bits_) - 1U;
-    return ((static_cast<std::uint32_t>(cx) & mask) << residue_bits_) | (static_cast<std::uint32_t>(cy) & mask);
-  }
-  bool is_cell(std::uint32_t cell, std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
-    return cell_x_[cell] == cx && cell_y_[cell] == cy && cell_ring_[cell] == ring;
-  }
-  /// Cell (ring, cx, cy), or CellHash::kNotFound.  Inline: 12 calls per cell.
-  std::uint32_t lookup(std::uint32_t ring, std::int32_t cx, std::int32_t cy) const noexcept {
-    const std::uint32_t owner = residue_cell_[residue_of(cx, cy)];
-    if (owner == kEmptyResidue) return detail::CellHash::kNotFound;
-    if (owner != kSharedResidue) return is_cell(owner, ring, cx, cy) ? owner : detail::CellHash::kNotFound;
-    return hash_.find(cell_key(ring, cx, cy));
-  }
-  /// Cell (ring, cx, cy); a new one (id cells_, fields for the caller to fill) when absent.
-  std::uint32_t find_or_create(std::uint32_t ring, std::int32_t cx, std::int32_t cy) noexcept;
-  std::uint32_t insert_shared(std::uint64_t key, std::uint32_t cell) noexcept;
 
   ClusterConfig config_;
   detail::Assembler assembler_;
-  // Cells by (cx, cy) modulo 2^residue_bits_ per axis: the cell id when one cell has that
-  // residue, kEmptyResidue, or kSharedResidue when several do — only those go into the hash.
-  // A frame narrower than 2^residue_bits_ cells (85 m at 0.5 m tolerance, default) needs no
-  // hash at all, and neighbouring cells share cache lines.
-  std::uint32_t* residue_cell_ = nullptr;
-  std::uint32_t residue_bits_ = 0;
-  std::uint32_t cells_ = 0;  // of the current (or last) frame
-  detail::CellHash hash_;
   float inv_cell_[kRingCount] = {};
   float tol_squared_[kRingCount] = {};
-  // Per point: its cell, then its component label.
-  std::uint32_t* point_cell_ = nullptr;
-  // Per point, in cell order: x, y.
+  KeyLayout layout_;
+  // Frame extent in cells, from admit_points().
+  std::int32_t max_cx_ = 0;
+  std::int32_t max_cy_ = 0;
+  std::uint32_t max_ring_ = 0;
+  // Per input point: its component label (or detail::kNoLabel).
+  std::uint32_t* label_ = nullptr;
+  // Per admitted point, radix ping-pong: cell key and input index.  key_[1] / index_[1]
+  // first hold the raw (cx, cy) and the ring from admit_points().
+  std::uint64_t* key_[2] = {nullptr, nullptr};
+  std::uint32_t* index_[2] = {nullptr, nullptr};
+  std::uint64_t* sorted_key_ = nullptr;     // whichever buffer the sort ended in
+  std::uint32_t* sorted_index_ = nullptr;
+  std::uint32_t* histogram_ = nullptr;      // kMaxPasses x 2^kMaxDigitBits
+  // Per admitted point, in cell order: x, y.
   float* sorted_xy_ = nullptr;
-  // Per cell.
-  std::int32_t* cell_x_ = nullptr;
-  std::int32_t* cell_y_ = nullptr;
-  std::uint8_t* cell_ring_ = nullptr;
+  // Per cell, in key order: key, first sorted point (cells + 1 entries), union-find parent, box.
+  std::uint64_t* cell_key_ = nullptr;
   std::uint32_t* cell_start_ = nullptr;
-  std::uint32_t* cell_count_ = nullptr;
   std::uint32_t* parent_ = nullptr;
   CellBox* cell_box_ = nullptr;
   std::uint64_t pair_tests_ = 0;
