@@ -217,10 +217,11 @@ Status Assembler::emit(PointView points, const std::uint32_t* labels, std::uint3
     label_piece_[label] = piece >= kOverCapacity ? kNoOutput : piece_output_[piece];
   }
   indices.resize(total);
+  std::uint32_t* const index = indices.data();  // cursors stay inside [0, total) by construction
   for (std::uint32_t i = 0; i < n; ++i) {
     if (labels[i] == kNoLabel) continue;
     const std::uint32_t output = label_piece_[labels[i]];
-    if (output != kNoOutput) indices[cursor_[output]++] = i;
+    if (output != kNoOutput) index[cursor_[output]++] = i;
   }
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];

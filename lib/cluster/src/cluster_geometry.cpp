@@ -132,8 +132,10 @@ Extremes load(const Vec2f* at) noexcept {
 Extremes relative_points(PointView points, Span<const std::uint32_t> indices, const Vec2f& origin, Vec2f* xy,
                          Vec2f* chunks) noexcept {
   const std::size_t n = indices.size();
+  const PointXYZI* const data = points.data();  // the clusterer's indices are < points.size()
+  const std::uint32_t* const index = indices.data();
   const auto relative = [&](std::size_t k) {
-    const PointXYZI& p = points[indices[k]];
+    const PointXYZI& p = data[index[k]];
     xy[k] = Vec2f(p.x - origin.x(), p.y - origin.y());
     return extremes_of(xy[k].x(), xy[k].y());
   };
@@ -221,15 +223,65 @@ std::size_t drop_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const E
   return kept;
 }
 
+/// a before b in (x, y) order; branch-free (the sort's comparisons are data-dependent and
+/// would mispredict about every other time).
+bool before(const Vec2f& a, const Vec2f& b) noexcept {
+  return (a.x() < b.x()) | ((a.x() == b.x()) & (a.y() < b.y()));
+}
+
+/// Merges the sorted runs a[0, na) and b[0, nb) into out.
+void merge_runs(const Vec2f* a, std::size_t na, const Vec2f* b, std::size_t nb, Vec2f* out) noexcept {
+  std::size_t i = 0, j = 0, k = 0;
+  while (i < na && j < nb) {
+    // Select through a two-entry table: the compiler keeps this branch-free.
+    const std::size_t take_b = before(b[j], a[i]) ? 1U : 0U;
+    const Vec2f* const next[2] = {a + i, b + j};
+    out[k++] = *next[take_b];
+    j += take_b;
+    i += 1U - take_b;
+  }
+  while (i < na) out[k++] = a[i++];
+  while (j < nb) out[k++] = b[j++];
+}
+
+constexpr std::size_t kInsertionRun = 8;
+
+/// Sorts xy[0, n) by (x, y) with a bottom-up merge sort (runs of kInsertionRun by insertion,
+/// then branch-free merges), tmp holding n points.  Points equal in this order are equal
+/// values (x and y are differences to the centroid: never -0 unless an input coordinate is
+/// -0 and the centroid's +0), so the result is the array std::sort gives.
+void sort_points(Vec2f* xy, std::size_t n, Vec2f* tmp) noexcept {
+  for (std::size_t begin = 0; begin < n; begin += kInsertionRun) {
+    const std::size_t end = begin + kInsertionRun < n ? begin + kInsertionRun : n;
+    for (std::size_t i = begin + 1; i < end; ++i) {
+      const Vec2f p = xy[i];
+      std::size_t j = i;
+      for (; j > begin && before(p, xy[j - 1]); --j) xy[j] = xy[j - 1];
+      xy[j] = p;
+    }
+  }
+  Vec2f* from = xy;
+  Vec2f* to = tmp;
+  for (std::size_t run = kInsertionRun; run < n; run *= 2) {
+    for (std::size_t begin = 0; begin < n; begin += 2 * run) {
+      const std::size_t mid = begin + run < n ? begin + run : n;
+      const std::size_t end = begin + 2 * run < n ? begin + 2 * run : n;
+      merge_runs(from + begin, mid - begin, from + mid, end - mid, to + begin);
+    }
+    Vec2f* const swap = from;
+    from = to;
+    to = swap;
+  }
+  if (from != xy) std::copy(from, from + n, xy);
+}
+
 /// Minimum-area rectangle of the n points in xy (reordered in place; chunks and all from
 /// relative_points()); hull receives the convex hull (room for 2n + 2 points).  Ties keep
 /// the first hull edge.  yaw in [-pi/2, pi/2).
 void min_area_rectangle(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all, Vec2f* hull,
                         Vec2f& center, float& length, float& width, float& yaw_rad) noexcept {
   n = drop_interior(xy, n, chunks, all);
-  std::sort(xy, xy + n, [](const Vec2f& a, const Vec2f& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  sort_points(xy, n, hull);
   const std::size_t h = convex_hull(xy, n, hull);
   Rectangle best;
   if (h <= 2) {  // a point or a segment: zero width
@@ -283,8 +335,9 @@ void describe_cluster(PointView points, Span<const std::uint32_t> indices, Vec2f
   // Sums relative to the first point keep float precision for clusters far from the sensor.
   const PointXYZI& ref = points[indices[0]];
   Vec3f lo(ref.x, ref.y, ref.z), hi = lo, sum = Vec3f::Zero();
+  const PointXYZI* const data = points.data();  // the clusterer's indices are < points.size()
   for (const std::uint32_t i : indices) {
-    const PointXYZI& p = points[i];
+    const PointXYZI& p = data[i];
     const Vec3f v(p.x, p.y, p.z);
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);

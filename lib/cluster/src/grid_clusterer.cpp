@@ -72,19 +72,19 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
 
 std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
   std::uint32_t m = 0;
-  std::int32_t min_cx = 0, min_cy = 0, max_cx = 0, max_cy = 0;
+  std::int32_t min_cx = 0x7FFFFFFF, min_cy = 0x7FFFFFFF, max_cx = -0x7FFFFFFF, max_cy = -0x7FFFFFFF;
   std::uint32_t max_ring = 0;
+  const float limit = config_.max_abs_coordinate_m;
+  const PointXYZI* const data = points.data();  // n <= points.size(): no per-point bounds check
   for (std::uint32_t i = 0; i < n; ++i) {
     label_[i] = detail::kNoLabel;
-    const PointXYZI& p = points[i];
-    if (!detail::admit(p, config_, stats)) continue;
+    const PointXYZI& p = data[i];
+    // One well-predicted test for the usual point (false for NaN too); admit() counts the rest.
+    const bool usual = std::fabs(p.x) <= limit && std::fabs(p.y) <= limit && std::fabs(p.z) <= limit;
+    if (!usual && !detail::admit(p, config_, stats)) continue;
     const std::uint32_t ring = detail::ring_of(p, config_);
     const std::int32_t cx = floor_to_int(p.x * inv_cell_[ring]);
     const std::int32_t cy = floor_to_int(p.y * inv_cell_[ring]);
-    if (m == 0) {
-      min_cx = max_cx = cx;
-      min_cy = max_cy = cy;
-    }
     min_cx = cx < min_cx ? cx : min_cx;
     max_cx = cx > max_cx ? cx : max_cx;
     min_cy = cy < min_cy ? cy : min_cy;
@@ -136,9 +136,7 @@ void GridClusterer::make_keys(std::uint32_t m) noexcept {
                               (static_cast<std::uint64_t>(cx - l.min_cx) << l.y_bits) |
                               static_cast<std::uint64_t>(cy - l.min_cy + 2);
     key_[0][k] = key;
-    for (std::uint32_t pass = 0; pass < l.passes; ++pass) {
-      ++histogram_[pass * digits + ((key >> (pass * l.digit_bits)) & digit_mask)];
-    }
+    ++histogram_[key & digit_mask];  // the next digit is counted by the previous pass's scatter
   }
 }
 
@@ -159,11 +157,22 @@ void GridClusterer::sort_keys(std::uint32_t m) noexcept {
     const std::uint32_t* index_in = index_[from];
     std::uint64_t* key_out = key_[from ^ 1U];
     std::uint32_t* index_out = index_[from ^ 1U];
-    for (std::uint32_t k = 0; k < m; ++k) {
-      const std::uint64_t key = key_in[k];
-      const std::uint32_t slot = offset[(key >> shift) & digit_mask]++;
-      key_out[slot] = key;
-      index_out[slot] = index_in[k];
+    if (pass + 1 < layout_.passes) {
+      std::uint32_t* next = offset + digits;
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const std::uint64_t key = key_in[k];
+        ++next[(key >> (shift + layout_.digit_bits)) & digit_mask];
+        const std::uint32_t slot = offset[(key >> shift) & digit_mask]++;
+        key_out[slot] = key;
+        index_out[slot] = index_in[k];
+      }
+    } else {
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const std::uint64_t key = key_in[k];
+        const std::uint32_t slot = offset[(key >> shift) & digit_mask]++;
+        key_out[slot] = key;
+        index_out[slot] = index_in[k];
+      }
     }
   }
   sorted_key_ = key_[from];
@@ -173,8 +182,9 @@ void GridClusterer::sort_keys(std::uint32_t m) noexcept {
 std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t m) noexcept {
   std::uint32_t cells = 0;
   CellBox box{0.0F, 0.0F, 0.0F, 0.0F};
+  const PointXYZI* const data = points.data();  // sorted_index_ holds admitted indices < n
   for (std::uint32_t k = 0; k < m; ++k) {
-    const PointXYZI& p = points[sorted_index_[k]];
+    const PointXYZI& p = data[sorted_index_[k]];
     sorted_xy_[2 * k] = p.x;
     sorted_xy_[2 * k + 1] = p.y;
     const std::uint64_t key = sorted_key_[k];
