@@ -1,11 +1,15 @@
 // Cluster geometry (centroid, boxes, minimum-area rectangle) and the volumetric filter.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include "otl/cluster/detail/cluster_geometry.hpp"
 #include "otl/cluster/volumetric.hpp"
+#include "otl/core/random.hpp"
 #include "test_cluster_oracle.hpp"
 
 using namespace otl;
@@ -137,4 +141,97 @@ TEST_CASE("volumetric filter keeps paper-sized boxes and counts the rest", "[clu
   bad = config;
   bad.max_height_m = std::nanf("");
   CHECK(bad.validate() == Status::invalid_config);
+}
+
+namespace {
+
+/// Brute-force minimum-area rectangle, in double: a minimum-area enclosing rectangle has a
+/// side on a hull edge, and every hull edge is a pair of input points, so trying the
+/// direction of every point pair finds it (O(n^3)).
+double brute_force_min_area(const std::vector<PointXYZI>& points) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      const double dx = static_cast<double>(points[j].x) - static_cast<double>(points[i].x);
+      const double dy = static_cast<double>(points[j].y) - static_cast<double>(points[i].y);
+      const double norm = std::sqrt(dx * dx + dy * dy);
+      if (norm == 0.0) continue;
+      const double ux = dx / norm, uy = dy / norm;
+      double lo_u = std::numeric_limits<double>::infinity(), hi_u = -lo_u, lo_v = lo_u, hi_v = -lo_u;
+      for (const auto& p : points) {
+        const double u = ux * static_cast<double>(p.x) + uy * static_cast<double>(p.y);
+        const double v = -uy * static_cast<double>(p.x) + ux * static_cast<double>(p.y);
+        lo_u = std::min(lo_u, u);
+        hi_u = std::max(hi_u, u);
+        lo_v = std::min(lo_v, v);
+        hi_v = std::max(hi_v, v);
+      }
+      best = std::min(best, (hi_u - lo_u) * (hi_v - lo_v));
+    }
+  }
+  return best;
+}
+
+/// A dense blob near the centre first (whole 16-point chunks strictly inside the octagon:
+/// the prefilter drops them without testing a point), then an outline: points on a rotated
+/// ellipse, a rotated rectangle's border or a random convex-ish spread.
+std::vector<PointXYZI> interior_first_cloud(std::uint64_t seed, int shape) {
+  Pcg32 rng(seed);
+  const float cx = rng.uniform_float(-40.0F, 40.0F), cy = rng.uniform_float(-40.0F, 40.0F);
+  const float yaw = rng.uniform_float(-3.0F, 3.0F), c = std::cos(yaw), s = std::sin(yaw);
+  const float a = rng.uniform_float(1.0F, 4.0F), b = rng.uniform_float(0.3F, 2.0F);
+  std::vector<PointXYZI> points;
+  const auto place = [&](float u, float v) {
+    points.push_back(PointXYZI{cx + c * u - s * v, cy + s * u + c * v, rng.uniform_float(-1.5F, 0.0F), 0.0F});
+  };
+  const int interior = 160 + static_cast<int>(rng.uniform_u32(160));
+  for (int k = 0; k < interior; ++k) place(0.3F * a * rng.uniform_float(-1.0F, 1.0F), 0.3F * b * rng.uniform_float(-1.0F, 1.0F));
+  const int outline = 24 + static_cast<int>(rng.uniform_u32(60));
+  for (int k = 0; k < outline; ++k) {
+    const float t = rng.uniform_float(0.0F, 6.2831853F);
+    if (shape == 0) {
+      place(a * std::cos(t), b * std::sin(t));
+    } else if (shape == 1) {
+      const float side = rng.uniform_float(-1.0F, 1.0F);
+      if (k % 2 == 0) place(a * side, k % 4 == 0 ? b : -b);
+      else place(k % 4 == 1 ? a : -a, b * side);
+    } else {
+      const float r = std::sqrt(rng.uniform_float(0.5F, 1.0F));
+      place(a * r * std::cos(t), b * r * std::sin(t));
+    }
+  }
+  return points;
+}
+
+}  // namespace
+
+TEST_CASE("minimum-area rectangle against brute force with interior chunks dropped whole", "[cluster][geometry]") {
+  int cases = 0;
+  for (std::uint64_t seed = 1; seed <= 36; ++seed) {
+    const int shape = static_cast<int>(seed % 3);
+    auto points = interior_first_cloud(seed, shape);
+    // Shuffled, the outline points fall into most chunks and the prefilter tests points one
+    // by one: the same rectangle must come out.
+    const Cluster c = describe(points);
+    const double oracle_area = brute_force_min_area(points);
+    const double area = static_cast<double>(c.box.size.x()) * static_cast<double>(c.box.size.y());
+    CHECK(area == Approx(oracle_area).epsilon(2e-4).margin(1e-6));
+    CHECK(c.box.size.x() >= c.box.size.y());
+    // Every point lies in the rectangle (float slack).
+    const float cs = std::cos(c.box.yaw_rad), sn = std::sin(c.box.yaw_rad);
+    bool inside = true;
+    for (const auto& p : points) {
+      const float dx = p.x - c.box.center.x(), dy = p.y - c.box.center.y();
+      inside = inside && std::fabs(cs * dx + sn * dy) <= 0.5F * c.box.size.x() + 2e-4F &&
+               std::fabs(-sn * dx + cs * dy) <= 0.5F * c.box.size.y() + 2e-4F;
+    }
+    CHECK(inside);
+    Pcg32 rng(seed + 1000);
+    for (std::size_t k = points.size() - 1; k > 0; --k) std::swap(points[k], points[rng.uniform_u32(static_cast<std::uint32_t>(k + 1))]);
+    const Cluster shuffled = describe(points);
+    const double shuffled_area = static_cast<double>(shuffled.box.size.x()) * static_cast<double>(shuffled.box.size.y());
+    CHECK(shuffled_area == Approx(oracle_area).epsilon(2e-4).margin(1e-6));
+    ++cases;
+  }
+  CHECK(cases == 36);
 }
