@@ -157,10 +157,15 @@ int main(int argc, char** argv) {
     Runner ring_grid(rings);
     const std::vector<PointXYZI> cloud(kept.begin(), kept.end());
     const auto ring_time = bench::time_runs(options.repeat, [&] { ring_grid.run(cloud); });
-    std::printf("tracking 0000/000100 paper chain: %zu -> %zu points, %zu clusters\n", raw.size(), cloud.size(),
-                ring_grid.set.size());
+    // The production path: paper preprocessing, then the segmentor's defaults (one 0.5 m
+    // tolerance, 20..100 000 points), as the learner's pipeline runs it.
+    Runner single_grid{ClusterConfig{}};
+    const auto single_time = bench::time_runs(options.repeat, [&] { single_grid.run(cloud); });
+    std::printf("tracking 0000/000100 paper chain: %zu -> %zu points, %zu clusters (rings), %zu (single tolerance)\n",
+                raw.size(), cloud.size(), ring_grid.set.size(), single_grid.set.size());
     bench::report("  preprocess (paper, RANSAC 100 it)", pre_time);
     bench::report("  grid, rings + merge", ring_time);
+    bench::report("  grid, single 0.5 m (pipeline default)", single_time);
   } else {
     std::printf("KITTI frames not found under %s: real-frame cases skipped\n", root.c_str());
   }
