@@ -34,10 +34,10 @@ struct Dataset {
 
 // ---- LIBSVM ---------------------------------------------------------------------------
 
-/// Parses "label idx:value ..." lines (labels 0..K-1, indices 1..F, missing = 0); a bad line
-/// gives "file:line: what".
+/// Parses "label idx:value ... [# comment]" lines (labels 0..K-1, indices 1..F, missing = 0;
+/// `otl replay` ends each sample with "# frame F cluster C ..."); a bad line gives "file:line: what".
 bool parse_libsvm_line(const std::string& line, std::uint32_t classes, Dataset& out, std::string& what) {
-  std::istringstream in(line);
+  std::istringstream in(line.substr(0, line.find('#')));
   long label = -1;
   if (!(in >> label) || label < 0 || label >= static_cast<long>(classes)) {
     what = "label must be an integer in 0.." + std::to_string(classes - 1);

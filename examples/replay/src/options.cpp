@@ -30,11 +30,13 @@ bool parse_wiring(const std::string& text, pipeline::Wiring& out) {
   return false;
 }
 
+/// A:B, frame numbers A <= n < B.  A:A is well formed but empty (run_replay: exit 1, no
+/// frames); B < A is a malformed range.
 bool parse_frames(const std::string& text, ReplayOptions& o) {
   const std::size_t colon = text.find(':');
   long a = 0, b = 0;
   if (colon == std::string::npos || !parse_int(text.substr(0, colon), 0, 9999999, a) ||
-      !parse_int(text.substr(colon + 1), 1, 10000000, b) || b <= a) {
+      !parse_int(text.substr(colon + 1), 0, 10000000, b) || b < a) {
     return false;
   }
   o.has_frames = true;

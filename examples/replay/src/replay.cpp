@@ -40,6 +40,10 @@ constexpr int kExitKilled = 137;
 constexpr std::size_t kTrailLength = 30;
 constexpr const char* kResumeFile = "resume.state";
 constexpr char kResumeMagic[] = "OTLRESUME1\n";  // then per part: u64 LE size, bytes
+// The parts: progress JSON, pipeline checkpoint, teacher checkpoint, samples.libsvm and
+// tracks.txt as they were at the checkpoint (replayed frames see a later forest, so their
+// predicted classes, and hence tracks.txt, could not be rebuilt).
+constexpr std::size_t kResumeParts = 5;
 
 std::vector<std::uint8_t> pack(const std::vector<std::vector<std::uint8_t>>& parts) {
   std::vector<std::uint8_t> out(kResumeMagic, kResumeMagic + sizeof(kResumeMagic) - 1);
@@ -174,6 +178,7 @@ class Run {
   bool restore(std::string& error);
   void collect_eval_rows();
   void process(std::size_t position, LoadedFrame& lf, bool replaying);
+  void skip_missing_before(std::size_t position);
   void count(Status status, std::uint32_t flags);
   void score_prequential(const std::vector<kitti::ClusterTruth>& truths);
   void teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying);
@@ -244,7 +249,7 @@ bool Run::restore(std::string& error) {
   const std::string path = join(out_, kResumeFile);
   if (!posix::read_file(path, file, error)) return false;
   std::vector<std::vector<std::uint8_t>> parts;
-  if (!unpack(file, parts) || parts.size() != 3) {
+  if (!unpack(file, parts) || parts.size() != kResumeParts) {
     error = path + ": not an otl replay resume file (damaged or from another version)";
     return false;
   }
@@ -263,6 +268,8 @@ bool Run::restore(std::string& error) {
     return false;
   }
   resume_frames_ = static_cast<std::size_t>(done->as_uint());
+  samples_text_.assign(parts[3].begin(), parts[3].end());
+  tracks_text_.assign(parts[4].begin(), parts[4].end());
   for (std::size_t t = 0; t < preq->size(); ++t) {
     for (std::size_t p = 0; p < preq->at(t).size(); ++p) {
       s_.prequential.add(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(p), preq->at(t).at(p).as_uint());
@@ -459,7 +466,10 @@ bool Run::save(std::string& error) {
   // resume.state holds the progress and both checkpoints in one atomic file, so a kill at
   // any moment leaves a consistent state to resume from; the separate files are for users.
   const std::string json = report::to_json(progress);
-  const std::vector<std::uint8_t> resume = pack({std::vector<std::uint8_t>(json.begin(), json.end()), checkpoint, teacher});
+  const std::vector<std::uint8_t> resume =
+      pack({std::vector<std::uint8_t>(json.begin(), json.end()), checkpoint, teacher,
+            std::vector<std::uint8_t>(samples_text_.begin(), samples_text_.end()),
+            std::vector<std::uint8_t>(tracks_text_.begin(), tracks_text_.end())});
   return write_bytes(join(out_, "checkpoint.otl"), checkpoint, error) &&
          write_bytes(join(out_, "teacher.otl"), teacher, error) && write_bytes(join(out_, "model.otl"), model, error) &&
          write_text(join(out_, "samples.libsvm"), samples_text_, error) &&
@@ -490,9 +500,26 @@ void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
   scorer_.add_samples(p.emitted_samples());
   if (!replaying) score_prequential(truths);
   teach(truths, replaying);
-  append_samples();
-  append_tracks(f);
+  if (!replaying) {  // a resumed run restored both texts up to the checkpoint
+    append_samples();
+    append_tracks(f);
+  }
   update_trails(lf.frame);
+}
+
+/// A frame number between the previous training frame and this one has no cloud file (the
+/// sequence walker lists the files that exist): warn and count it like an unreadable one.
+void Run::skip_missing_before(std::size_t position) {
+  if (position == 0) return;
+  const kitti::Frame& f = train_.sequence.frames[split_.train[position]];
+  const int previous = train_.sequence.frames[split_.train[position - 1]].index;
+  const std::string dir = std::filesystem::path(f.cloud_path).parent_path().string();
+  for (int missing = previous + 1; missing < f.index; ++missing) {
+    std::fprintf(stderr, "warning: %s: no cloud file for frame %d (frame skipped)\n", dir.c_str(), missing);
+    ++s_.frames_skipped;
+    ++s_.status_counts["frames_skipped"];
+    ++s_.status_counts["frames_missing"];
+  }
 }
 
 void Run::finish() {
@@ -522,6 +549,7 @@ int Run::execute(RunSummary& summary) {
       s_.interrupted = true;
       break;
     }
+    skip_missing_before(k);
     LoadedFrame lf;
     if (!load_frame(train_, split_.train[k], lf, error)) {
       std::fprintf(stderr, "warning: %s (frame skipped)\n", error.c_str());
@@ -574,7 +602,9 @@ report::Json source_json(const ReplayOptions& o, const Source& train, const Spli
   j.set("detector", train.detector).set("detections", train.detections_path);
   j.set("train_frames", static_cast<std::uint64_t>(split.train.size()));
   j.set("eval_frames", static_cast<std::uint64_t>(split.eval.size()));
-  j.set("eval", o.eval_dir.empty() ? "last " + report::json_number(o.eval_split * 100.0) + " % of the frames" : o.eval_dir);
+  char held_out[64];
+  std::snprintf(held_out, sizeof(held_out), "last %g %% of the frames", o.eval_split * 100.0);
+  j.set("eval", o.eval_dir.empty() ? std::string(held_out) : o.eval_dir);
   j.set("ground_truth", train.has_labels).set("ego_poses", !train.poses.empty());
   j.set("seed", o.seed).set("wiring", pipeline::to_string(o.wiring));
   return j;

@@ -1,0 +1,192 @@
+// `otl replay` on bad inputs: a missing and a corrupt frame mid-sequence (skipped with a
+// warning, counted, the run goes on), detections for frames that do not exist (ignored), a
+// hostile --model-in (a clear "file: ..." message, exit 1), --frames bounds, unknown options
+// and directories that are not KITTI.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "otl/core/arena.hpp"
+#include "otl/core/random.hpp"
+#include "otl/pipeline/pipeline.hpp"
+#include "otl/replay/replay.hpp"
+#include "test_replay_support.hpp"
+
+using otl::report::Json;
+using namespace otl::test::replay;
+
+namespace {
+
+std::string frame_file(const std::string& drive, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.bin", frame);
+  return drive + "/velodyne/0000/" + name;
+}
+
+/// The checkpoint of a replay pipeline that has learned nothing (a valid --model-in).
+std::string fresh_checkpoint() {
+  const otl::pipeline::PipelineConfig config =
+      otl::replay::replay_pipeline_config(otl::pipeline::Wiring::full, 2021);
+  std::vector<unsigned char> buffer(otl::pipeline::Pipeline::required_bytes(config));
+  otl::Arena arena(buffer.data(), buffer.size());
+  auto pipeline = std::make_unique<otl::pipeline::Pipeline>();
+  REQUIRE(pipeline->init(config, arena) == otl::Status::ok);
+  std::string bytes(pipeline->checkpoint_bytes(), '\0');
+  std::size_t written = 0;
+  REQUIRE(pipeline->write_checkpoint(
+              otl::ByteSpan(reinterpret_cast<std::uint8_t*>(&bytes[0]), bytes.size()), written) == otl::Status::ok);
+  bytes.resize(written);
+  return bytes;
+}
+
+std::string random_bytes(std::size_t n, std::uint64_t seed) {
+  otl::Pcg32 rng(seed, 7);
+  std::string out(n, '\0');
+  for (char& c : out) c = static_cast<char>(rng.next_u32() & 0xFFU);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("replay inputs: a missing and a corrupt frame are skipped, counted, and the run goes on", "[replay]") {
+  TempDir tmp("bad_frames");
+  const std::string drive = copy_drive(tmp);
+  fs::remove(frame_file(drive, 10));
+  const std::string cloud = read_text(frame_file(drive, 15));
+  REQUIRE(cloud.size() > 1000);
+  write_text(frame_file(drive, 15), cloud.substr(0, 1000));  // 62.5 points: not a multiple of 16 bytes
+
+  const std::string out = tmp / "out";
+  const Captured r = replay_captured({drive, "--out", out, "--pictures", "0"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.find("no cloud file for frame 10 (frame skipped)") != std::string::npos);
+  CHECK(r.err.find(frame_file(drive, 15) + ": size 1000 bytes is not a multiple of 16") != std::string::npos);
+
+  // 39 frames on disk: 8 held out, 31 positions learned from, one of them unreadable.
+  const Json metrics = read_json(out + "/metrics.json");
+  CHECK(at(metrics, "frames").as_uint() == 31);
+  CHECK(at(metrics, "frames_skipped").as_uint() == 2);
+  CHECK(at(metrics, "status_counts.frames_skipped").as_uint() == 2);
+  CHECK(at(metrics, "status_counts.frames_missing").as_uint() == 1);
+  CHECK(at(metrics, "status_counts.status_ok").as_uint() == 30);
+  CHECK(at(metrics, "samples_learned.car").as_uint() > 0);
+  for (const std::string& line : lines_of(read_text(out + "/tracks.txt"))) {
+    const int frame = std::stoi(fields_of(line).at(0));
+    CHECK(frame != 10);
+    CHECK(frame != 15);
+  }
+}
+
+TEST_CASE("replay inputs: detections for frames that do not exist are ignored", "[replay]") {
+  TempDir tmp("ghost_detections");
+  const std::string drive = copy_drive(tmp);
+  const std::string yolo = drive + "/detections/yolo_coco/0000.txt";
+  const std::string kitti = drive + "/detections/kitti_2d/0000.txt";
+  write_text(yolo, read_text(yolo) + "9999,-1,100,150,300,250,0.95,2\n40,-1,10,10,50,90,0.9,0\n");
+  write_text(kitti, read_text(kitti) +
+                        "9999 -1 Car -1 -1 -10 100 150 300 250 -1 -1 -1 -1000 -1000 -1000 -10 0.95\n");
+
+  // The same replay of the intact drive, detector by detector, learns the same bytes.
+  const std::string clean = tmp / "clean";
+  const std::string ghost = tmp / "ghost";
+  for (const char* detector : {"yolo_coco", "kitti_2d"}) {
+    INFO(detector);
+    const std::string file = std::string("/detections/") + detector + "/0000.txt";
+    const std::vector<std::string> options = {"--frames", "0:20", "--pictures", "0", "--detections"};
+    std::vector<std::string> args = {drive_dir(), "--out", clean};
+    args.insert(args.end(), options.begin(), options.end());
+    args.push_back(drive_dir() + file);
+    REQUIRE(replay(args) == 0);
+    args = {drive, "--out", ghost};
+    args.insert(args.end(), options.begin(), options.end());
+    args.push_back(drive + file);
+    REQUIRE(replay(args) == 0);
+    CHECK(read_text(ghost + "/model.otl") == read_text(clean + "/model.otl"));
+    CHECK(read_text(ghost + "/samples.libsvm") == read_text(clean + "/samples.libsvm"));
+    CHECK(at(read_json(ghost + "/metrics.json"), "samples_learned.car").as_uint() > 0);
+  }
+}
+
+TEST_CASE("replay inputs: a hostile --model-in is a clear file error, exit 1", "[replay]") {
+  TempDir tmp("model_in");
+  const std::string good = fresh_checkpoint();
+  std::string flipped = good;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x10);
+  const std::vector<std::pair<std::string, std::string>> hostile = {
+      {"random.otl", random_bytes(4096, 1)},
+      {"truncated.otl", good.substr(0, good.size() / 2)},
+      {"header_only.otl", good.substr(0, 16)},
+      {"flipped.otl", flipped},
+      {"empty.otl", std::string()},
+  };
+  const std::string out = tmp / "out";
+  for (const auto& [name, bytes] : hostile) {
+    const std::string path = tmp / name;
+    write_text(path, bytes);
+    const Captured r = replay_captured({drive_dir(), "--out", out, "--frames", "0:2", "--model-in", path});
+    INFO(name << ": " << r.err);
+    CHECK(r.code == 1);
+    CHECK(r.err.find(path + ": ") != std::string::npos);
+    CHECK_FALSE(fs::exists(out + "/model.otl"));
+  }
+  const Captured missing = replay_captured({drive_dir(), "--out", out, "--model-in", tmp / "absent.otl"});
+  CHECK(missing.code == 1);
+  CHECK(missing.err.find(tmp / "absent.otl") != std::string::npos);
+  // A text file is not a checkpoint.
+  const Captured wrong_kind = replay_captured({drive_dir(), "--out", out, "--model-in", drive_dir() + "/scene.json"});
+  CHECK(wrong_kind.code == 1);
+
+  // The control: the intact checkpoint is accepted.
+  write_text(tmp / "good.otl", good);
+  CHECK(replay({drive_dir(), "--out", out, "--frames", "0:2", "--pictures", "0", "--model-in", tmp / "good.otl"}) == 0);
+  CHECK(fs::exists(out + "/model.otl"));
+}
+
+TEST_CASE("replay inputs: --frames parses A:B, an empty range exits 1, a malformed one 2", "[replay]") {
+  otl::replay::ReplayOptions o;
+  std::string error;
+  REQUIRE(otl::replay::parse_replay_options({"d", "--frames", "5:15"}, o, error));
+  CHECK(o.has_frames);
+  CHECK(o.first_frame == 5);
+  CHECK(o.end_frame == 15);
+
+  for (const char* bad : {"abc", "5", "5:", ":5", "-1:3", "7:3", "1:2:3", "1.5:3", "1:3x"}) {
+    INFO(bad);
+    otl::replay::ReplayOptions unused;
+    CHECK_FALSE(otl::replay::parse_replay_options({"d", "--frames", bad}, unused, error));
+    CHECK(error == std::string("bad value '") + bad + "' for --frames");
+    CHECK(replay({drive_dir(), "--frames", bad}) == 2);
+  }
+  TempDir tmp("frames_bounds");
+  for (const char* empty : {"5:5", "40:50", "1000:2000"}) {
+    INFO(empty);
+    const Captured r = replay_captured({drive_dir(), "--out", tmp / "out", "--frames", empty});
+    CHECK(r.code == 1);
+    CHECK(r.err.find("no frames to learn from (--frames " + std::string(empty) + ")") != std::string::npos);
+  }
+}
+
+TEST_CASE("replay inputs: unknown options exit 2, a directory that is not KITTI exits 1 naming it", "[replay]") {
+  Captured r = replay_captured({drive_dir(), "--bogus"});
+  CHECK(r.code == 2);
+  CHECK(r.err.find("unknown option --bogus") != std::string::npos);
+  CHECK(replay({}) == 2);
+  CHECK(replay({drive_dir(), "--wiring", "sideways"}) == 2);
+  CHECK(replay({drive_dir(), "--checkpoint-every"}) == 2);
+  CHECK(replay({drive_dir(), drive_dir()}) == 2);
+
+  TempDir tmp("not_kitti");
+  write_text(tmp / "notes.txt", "not a drive\n");
+  r = replay_captured({tmp.str(), "--out", tmp / "out"});
+  CHECK(r.code == 1);
+  CHECK(r.err.find(tmp.str()) != std::string::npos);
+  r = replay_captured({tmp / "absent", "--out", tmp / "out"});
+  CHECK(r.code == 1);
+  CHECK(r.err.find(tmp / "absent") != std::string::npos);
+  // A tracking layout without the asked-for sequence.
+  r = replay_captured({drive_dir(), "--out", tmp / "out", "--sequence", "0007"});
+  CHECK(r.code == 1);
+  CHECK(r.err.find(drive_dir()) != std::string::npos);
+}
