@@ -1,0 +1,217 @@
+// The whole per-frame system (issue 8's speed bar: one frame, preprocessing through
+// learning, <= 5 ms median on one host core): Pipeline::step on the 30 real sweeps of KITTI
+// tracking 0000 (frames 100..129) with the paper preset, full wiring, the YOLOv8
+// yolov8s_coco_filtered detections and the oxts ego poses.  Every file is read before any
+// timing.  Each repetition replays the 30 frames through a fresh pipeline (re-initialised
+// in the same arena), so every repetition sees the same forest state at the same frame and
+// the per-frame distribution is over identical work; continuing to learn across
+// repetitions would need the timestamps and poses rewound, which the tracker refuses.
+// Baseline in the same run: a memcpy of the frame's points plus one pass over them.
+// `--smoke` (ctest): 3 frames, one repetition.  SKIPs without the data.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bench.hpp"
+#include "otl/kitti/label_input.hpp"
+#include "otl/kitti/velodyne.hpp"
+#include "otl/pipeline/pipeline.hpp"
+#include "otl/posix/port.hpp"
+#include "otl/replay/source.hpp"
+
+using namespace otl;
+
+namespace {
+
+volatile float g_sink = 0.0F;
+
+/// One frame with everything step() needs, in memory.
+struct LoadedFrame {
+  std::vector<PointXYZI> points;
+  std::vector<label::Detection2D> detections;
+  label::CameraModel camera;
+  double timestamp_s = 0.0;
+  std::uint32_t index = 0;
+  const RigidTransform* pose = nullptr;
+};
+
+std::vector<LoadedFrame> load(const replay::Source& source, std::size_t frames) {
+  std::vector<LoadedFrame> out(std::min(frames, source.sequence.frames.size()));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const kitti::Frame& f = source.sequence.frames[i];
+    auto cloud = kitti::read_velodyne(f.cloud_path);
+    if (!cloud) {
+      std::fprintf(stderr, "%s\n", cloud.error().message.c_str());
+      std::exit(1);
+    }
+    out[i].points = cloud.take().points;
+    out[i].detections = kitti::to_label_detections(f.detections);
+    out[i].camera = replay::camera_of(f);
+    out[i].timestamp_s = f.timestamp_s;
+    out[i].index = static_cast<std::uint32_t>(f.index);
+    out[i].pose = source.poses.empty() ? nullptr : &source.poses[i];
+  }
+  return out;
+}
+
+pipeline::Frame view_of(const LoadedFrame& f) {
+  pipeline::Frame frame;
+  frame.points = PointView(f.points.data(), f.points.size());
+  frame.timestamp_s = f.timestamp_s;
+  frame.index = f.index;
+  frame.sensor_to_world = f.pose;
+  frame.detections = Span<const label::Detection2D>(f.detections.data(), f.detections.size());
+  frame.camera = &f.camera;
+  return frame;
+}
+
+/// Median and p99 of a set of per-frame samples (microseconds).
+struct Spread {
+  double median_us = 0.0;
+  double p99_us = 0.0;
+};
+
+Spread spread_of(std::vector<double> us) {
+  if (us.empty()) return {};
+  std::sort(us.begin(), us.end());
+  const auto at = [&](double q) { return us[static_cast<std::size_t>(q * static_cast<double>(us.size() - 1) + 0.5)]; };
+  return Spread{at(0.5), at(0.99)};
+}
+
+double elapsed_us(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - since).count();
+}
+
+/// Per-frame samples of one measured replay: the outer wall time of step(), its StageTimes,
+/// and the baseline on the same frame right before it.
+struct Samples {
+  std::vector<double> step_us;
+  std::vector<double> stage_us[pipeline::StageTimes::kCount];
+  std::vector<double> baseline_us;
+};
+
+/// memcpy of the frame's points into scratch, then one pass over the copy.
+void baseline(const LoadedFrame& f, std::vector<PointXYZI>& scratch) {
+  std::memcpy(scratch.data(), f.points.data(), f.points.size() * sizeof(PointXYZI));
+  float s = 0.0F;
+  for (std::size_t i = 0; i < f.points.size(); ++i) s += scratch[i].x * scratch[i].x + scratch[i].y * scratch[i].y;
+  g_sink = s;
+}
+
+struct Bench {
+  pipeline::PipelineConfig config = pipeline::PipelineConfig::paper();
+  std::size_t bytes = pipeline::Pipeline::required_bytes(config);
+  std::unique_ptr<unsigned char[]> buffer{new unsigned char[bytes]};
+  std::unique_ptr<pipeline::Pipeline> pipeline;
+  std::vector<PointXYZI> scratch;
+
+  /// A fresh pipeline in the same arena, then the frames in order; samples when given.
+  void replay(const std::vector<LoadedFrame>& frames, Samples* samples) {
+    pipeline = std::make_unique<pipeline::Pipeline>();
+    Arena arena(buffer.get(), bytes);
+    if (pipeline->init(config, arena, posix::monotonic_time_us) != Status::ok) {
+      std::fprintf(stderr, "pipeline init failed\n");
+      std::exit(1);
+    }
+    for (const LoadedFrame& f : frames) {
+      auto start = std::chrono::steady_clock::now();
+      baseline(f, scratch);
+      const double base_us = elapsed_us(start);
+      const pipeline::Frame frame = view_of(f);
+      start = std::chrono::steady_clock::now();
+      const Status s = pipeline->step(frame);
+      const double step_us = elapsed_us(start);
+      if (s != Status::ok && s != Status::capacity_exceeded) {
+        std::fprintf(stderr, "frame %u: step failed (status %d)\n", f.index, static_cast<int>(s));
+        std::exit(1);
+      }
+      if (samples == nullptr) continue;
+      samples->baseline_us.push_back(base_us);
+      samples->step_us.push_back(step_us);
+      for (std::size_t k = 0; k < pipeline::StageTimes::kCount; ++k) {
+        samples->stage_us[k].push_back(static_cast<double>(pipeline->times().us[k]));
+      }
+    }
+  }
+};
+
+void print_row(const char* name, const Spread& s, const Spread& base) {
+  std::printf("  %-30s median %9.1f us  p99 %9.1f us  x%.1f of baseline\n", name, s.median_us, s.p99_us,
+              s.median_us / base.median_us);
+}
+
+void print_forest(const orf::Forest& forest) {
+  std::uint64_t nodes = 0;
+  std::uint64_t leaves = 0;
+  std::uint32_t depth = 0;
+  for (std::size_t t = 0; t < forest.config().num_trees; ++t) {
+    const orf::TreeInfo info = forest.tree_info(t);
+    nodes += info.node_count;
+    leaves += info.leaf_count;
+    depth = std::max(depth, info.depth);
+  }
+  std::printf("learned forest at the end: %llu samples, %u trees, %llu nodes (%llu leaves, %llu splits), max depth %u, "
+              "compact model %zu bytes\n",
+              static_cast<unsigned long long>(forest.stats().samples_learned), forest.config().num_trees,
+              static_cast<unsigned long long>(nodes), static_cast<unsigned long long>(leaves),
+              static_cast<unsigned long long>(forest.stats().splits), depth, forest.compact_model_bytes());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  posix::install();
+  bench::Options options = bench::parse_options(argc, argv);
+  const char* env = std::getenv("OTL_DATA_DIR");
+  const std::string root = env != nullptr ? env : OTL_DEFAULT_DATA_DIR;
+  auto source = replay::open_source(root, replay::SourceOptions{});
+  if (!source) {
+    std::printf("SKIP: no KITTI tracking 0000 under %s (%s)\n", root.c_str(), source.error().message.c_str());
+    return 0;
+  }
+  if (source.value().detector != "yolov8s_coco_filtered" || source.value().poses.empty()) {
+    std::printf("SKIP: %s has no yolov8s_coco_filtered detections or no oxts poses\n", root.c_str());
+    return 0;
+  }
+  const std::vector<LoadedFrame> frames = load(source.value(), options.smoke ? 3 : 30);
+  std::size_t max_points = 0;
+  std::size_t total_points = 0;
+  for (const LoadedFrame& f : frames) {
+    max_points = std::max(max_points, f.points.size());
+    total_points += f.points.size();
+  }
+  const long rss_loaded_kb = posix::peak_rss_kb();
+
+  Bench bench;
+  bench.scratch.resize(max_points);
+  bench.replay(frames, nullptr);  // warm-up: caches, page faults of the arena
+  Samples samples;
+  for (int r = 0; r < options.repeat; ++r) bench.replay(frames, &samples);
+
+  const Spread base = spread_of(samples.baseline_us);
+  const Spread step = spread_of(samples.step_us);
+  std::printf("KITTI tracking 0000 frames %u..%u (%zu frames, %zu points on average), paper preset, full wiring, %s, "
+              "oxts poses; %d repetitions x %zu frames, fresh pipeline per repetition\n",
+              frames.front().index, frames.back().index, frames.size(), total_points / frames.size(),
+              source.value().detector.c_str(), options.repeat, frames.size());
+  std::printf("  %-30s median %9.1f us  p99 %9.1f us\n", "memcpy + one pass (baseline)", base.median_us, base.p99_us);
+  print_row("step (outer wall time)", step, base);
+  for (std::size_t k = 0; k < pipeline::StageTimes::kCount; ++k) {
+    print_row(pipeline::stage_name(k), spread_of(samples.stage_us[k]), base);
+  }
+  std::printf("frames per second (median step): %.0f\n", 1e6 / step.median_us);
+  print_forest(bench.pipeline->forest());
+  std::printf("samples learned per class (car/pedestrian/cyclist): %llu / %llu / %llu; clusters per frame: %.1f\n",
+              static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[0]),
+              static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[1]),
+              static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[2]),
+              static_cast<double>(bench.pipeline->counters().clusters) / static_cast<double>(frames.size()));
+  std::printf("Pipeline::required_bytes %zu (%.1f MiB); peak RSS %ld kB after reading the frames, %ld kB at the end\n",
+              bench.bytes, static_cast<double>(bench.bytes) / (1024.0 * 1024.0), rss_loaded_kb, posix::peak_rss_kb());
+  return 0;
+}
