@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "otl/cluster/preprocess.hpp"
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/velodyne.hpp"
 #include "otl/pipeline/pipeline.hpp"
@@ -162,6 +163,53 @@ void print_forest(const orf::Forest& forest) {
               static_cast<unsigned long long>(forest.stats().splits), depth, forest.compact_model_bytes());
 }
 
+/// Where the preprocessing time goes: the Preprocessor alone with its steps switched on one
+/// after another (each row includes the ones above it), median over frames x repetitions,
+/// and the points left after each.
+void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, const Spread& base) {
+  cluster::PreprocessConfig config = cluster::PreprocessConfig::paper();
+  config.voxel_grid = false;
+  config.z_clip = false;
+  config.remove_ground = false;
+  config.ground_refine = false;
+  const auto voxel = [](cluster::PreprocessConfig& c) { c.voxel_grid = true; };
+  const auto clip = [](cluster::PreprocessConfig& c) { c.z_clip = true; };
+  const auto ransac = [](cluster::PreprocessConfig& c) { c.remove_ground = true; };
+  const auto refine = [](cluster::PreprocessConfig& c) { c.ground_refine = true; };
+  struct Step {
+    const char* name;
+    void (*enable)(cluster::PreprocessConfig&);
+  };
+  const Step steps[] = {{"crop (range 2..100 m)", nullptr}, {"+ voxel grid 0.1 m", voxel}, {"+ z clip", clip},
+                        {"+ RANSAC ground, 100 it", ransac}, {"+ least-squares refit (paper)", refine}};
+  std::printf("preprocessing alone, steps added one by one:\n");
+  for (const Step& step : steps) {
+    if (step.enable != nullptr) step.enable(config);
+    std::vector<unsigned char> buffer(cluster::Preprocessor::required_bytes(config) +
+                                      Arena::bytes_for<PointXYZI>(config.max_input_points));
+    Arena arena(buffer.data(), buffer.size());
+    cluster::Preprocessor pre;
+    BoundedVector<PointXYZI> out;
+    if (pre.init(config, arena) != Status::ok || out.init(arena, config.max_input_points) != Status::ok) {
+      std::fprintf(stderr, "preprocessor init failed\n");
+      std::exit(1);
+    }
+    std::vector<double> us;
+    std::size_t kept = 0;
+    for (int r = 0; r <= repeat; ++r) {  // r == 0: warm-up
+      for (const LoadedFrame& f : frames) {
+        const auto start = std::chrono::steady_clock::now();
+        pre.run(PointView(f.points.data(), f.points.size()), out, Span<std::uint32_t>());
+        if (r == 0) continue;
+        us.push_back(elapsed_us(start));
+        kept += out.size();
+      }
+    }
+    std::printf("  %-30s median %9.1f us  x%.1f of baseline, %zu points left on average\n", step.name,
+                spread_of(us).median_us, spread_of(us).median_us / base.median_us, kept / us.size());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,6 +259,7 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[1]),
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[2]),
               static_cast<double>(bench.pipeline->counters().clusters) / static_cast<double>(frames.size()));
+  preprocess_breakdown(frames, options.smoke ? 1 : std::max(1, options.repeat / 5), base);
   std::printf("Pipeline::required_bytes %zu (%.1f MiB); peak RSS %ld kB after reading the frames, %ld kB at the end\n",
               bench.bytes, static_cast<double>(bench.bytes) / (1024.0 * 1024.0), rss_loaded_kb, posix::peak_rss_kb());
   return 0;
