@@ -9,7 +9,7 @@
 // Baseline in the same run: a memcpy of the frame's points plus one pass over them.
 // `--smoke` (ctest): 3 frames, one repetition.  SKIPs without the data.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -84,12 +84,23 @@ Spread spread_of(std::vector<double> us) {
   return Spread{at(0.5), at(0.99)};
 }
 
-double elapsed_us(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - since).count();
+/// Thread CPU time in microseconds: what the step costs when the shared machine preempts us
+/// (wall times then include other processes' slices; CPU times do not).
+std::uint64_t thread_cpu_us() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
 }
 
-/// Per-frame samples of one measured replay: the outer wall time of step(), its StageTimes,
-/// and the baseline on the same frame right before it.
+struct Clock {
+  const char* name;
+  pipeline::ClockUs now;
+};
+const Clock kClocks[] = {{"wall", posix::monotonic_time_us}, {"cpu", thread_cpu_us}};
+constexpr std::size_t kClockCount = sizeof(kClocks) / sizeof(kClocks[0]);
+
+/// Per-frame samples of the measured replays with one clock: the outer time of step(), its
+/// StageTimes, and the baseline on the same frame right before it.
 struct Samples {
   std::vector<double> step_us;
   std::vector<double> stage_us[pipeline::StageTimes::kCount];
@@ -111,29 +122,28 @@ struct Bench {
   std::unique_ptr<pipeline::Pipeline> pipeline;
   std::vector<PointXYZI> scratch;
 
-  /// A fresh pipeline in the same arena, then the frames in order; samples when given.
-  void replay(const std::vector<LoadedFrame>& frames, Samples* samples) {
+  /// A fresh pipeline in the same arena timed by clock, then the frames in order; samples
+  /// when given.
+  void replay(const std::vector<LoadedFrame>& frames, const Clock& clock, Samples* samples) {
     pipeline = std::make_unique<pipeline::Pipeline>();
     Arena arena(buffer.get(), bytes);
-    if (pipeline->init(config, arena, posix::monotonic_time_us) != Status::ok) {
+    if (pipeline->init(config, arena, clock.now) != Status::ok) {
       std::fprintf(stderr, "pipeline init failed\n");
       std::exit(1);
     }
     for (const LoadedFrame& f : frames) {
-      auto start = std::chrono::steady_clock::now();
+      const std::uint64_t t0 = clock.now();
       baseline(f, scratch);
-      const double base_us = elapsed_us(start);
-      const pipeline::Frame frame = view_of(f);
-      start = std::chrono::steady_clock::now();
-      const Status s = pipeline->step(frame);
-      const double step_us = elapsed_us(start);
+      const std::uint64_t t1 = clock.now();
+      const Status s = pipeline->step(view_of(f));
+      const std::uint64_t t2 = clock.now();
       if (s != Status::ok && s != Status::capacity_exceeded) {
         std::fprintf(stderr, "frame %u: step failed (status %d)\n", f.index, static_cast<int>(s));
         std::exit(1);
       }
       if (samples == nullptr) continue;
-      samples->baseline_us.push_back(base_us);
-      samples->step_us.push_back(step_us);
+      samples->baseline_us.push_back(static_cast<double>(t1 - t0));
+      samples->step_us.push_back(static_cast<double>(t2 - t1));
       for (std::size_t k = 0; k < pipeline::StageTimes::kCount; ++k) {
         samples->stage_us[k].push_back(static_cast<double>(pipeline->times().us[k]));
       }
@@ -141,9 +151,15 @@ struct Bench {
   }
 };
 
-void print_row(const char* name, const Spread& s, const Spread& base) {
-  std::printf("  %-30s median %9.1f us  p99 %9.1f us  x%.1f of baseline\n", name, s.median_us, s.p99_us,
-              s.median_us / base.median_us);
+/// One table row: median and p99 under each clock, and the wall median's ratio to the
+/// wall baseline.
+void print_row(const char* name, const std::vector<double>* per_clock[kClockCount], const Spread base[kClockCount]) {
+  std::printf("  %-28s", name);
+  for (std::size_t c = 0; c < kClockCount; ++c) {
+    const Spread s = spread_of(*per_clock[c]);
+    std::printf("  %s %8.0f / %8.0f us", kClocks[c].name, s.median_us, s.p99_us);
+  }
+  std::printf("  x%.1f\n", spread_of(*per_clock[0]).median_us / base[0].median_us);
 }
 
 void print_forest(const orf::Forest& forest) {
@@ -164,8 +180,8 @@ void print_forest(const orf::Forest& forest) {
 }
 
 /// Where the preprocessing time goes: the Preprocessor alone with its steps switched on one
-/// after another (each row includes the ones above it), median over frames x repetitions,
-/// and the points left after each.
+/// after another (each row includes the ones above it), median thread CPU time over frames
+/// x repetitions, and the points left after each.
 void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, const Spread& base) {
   cluster::PreprocessConfig config = cluster::PreprocessConfig::paper();
   config.voxel_grid = false;
@@ -182,7 +198,7 @@ void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, co
   };
   const Step steps[] = {{"crop (range 2..100 m)", nullptr}, {"+ voxel grid 0.1 m", voxel}, {"+ z clip", clip},
                         {"+ RANSAC ground, 100 it", ransac}, {"+ least-squares refit (paper)", refine}};
-  std::printf("preprocessing alone, steps added one by one:\n");
+  std::printf("preprocessing alone, steps added one by one (thread CPU time; x = of the cpu baseline):\n");
   for (const Step& step : steps) {
     if (step.enable != nullptr) step.enable(config);
     std::vector<unsigned char> buffer(cluster::Preprocessor::required_bytes(config) +
@@ -198,10 +214,10 @@ void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, co
     std::size_t kept = 0;
     for (int r = 0; r <= repeat; ++r) {  // r == 0: warm-up
       for (const LoadedFrame& f : frames) {
-        const auto start = std::chrono::steady_clock::now();
+        const std::uint64_t start = thread_cpu_us();
         pre.run(PointView(f.points.data(), f.points.size()), out, Span<std::uint32_t>());
         if (r == 0) continue;
-        us.push_back(elapsed_us(start));
+        us.push_back(static_cast<double>(thread_cpu_us() - start));
         kept += out.size();
       }
     }
@@ -237,29 +253,37 @@ int main(int argc, char** argv) {
 
   Bench bench;
   bench.scratch.resize(max_points);
-  bench.replay(frames, nullptr);  // warm-up: caches, page faults of the arena
-  Samples samples;
-  for (int r = 0; r < options.repeat; ++r) bench.replay(frames, &samples);
+  bench.replay(frames, kClocks[0], nullptr);  // warm-up: caches, page faults of the arena
+  Samples samples[kClockCount];
+  for (int r = 0; r < options.repeat; ++r) {
+    for (std::size_t c = 0; c < kClockCount; ++c) bench.replay(frames, kClocks[c], &samples[c]);
+  }
 
-  const Spread base = spread_of(samples.baseline_us);
-  const Spread step = spread_of(samples.step_us);
+  Spread base[kClockCount];
+  for (std::size_t c = 0; c < kClockCount; ++c) base[c] = spread_of(samples[c].baseline_us);
   std::printf("KITTI tracking 0000 frames %u..%u (%zu frames, %zu points on average), paper preset, full wiring, %s, "
-              "oxts poses; %d repetitions x %zu frames, fresh pipeline per repetition\n",
+              "oxts poses; %d repetitions x %zu frames per clock, fresh pipeline per repetition\n",
               frames.front().index, frames.back().index, frames.size(), total_points / frames.size(),
               source.value().detector.c_str(), options.repeat, frames.size());
-  std::printf("  %-30s median %9.1f us  p99 %9.1f us\n", "memcpy + one pass (baseline)", base.median_us, base.p99_us);
-  print_row("step (outer wall time)", step, base);
+  std::printf("  %-28s  per frame: median / p99 under each clock; x = wall median / wall baseline median\n", "");
+  const std::vector<double>* rows[kClockCount];
+  for (std::size_t c = 0; c < kClockCount; ++c) rows[c] = &samples[c].baseline_us;
+  print_row("memcpy + one pass (baseline)", rows, base);
+  for (std::size_t c = 0; c < kClockCount; ++c) rows[c] = &samples[c].step_us;
+  print_row("step (outside)", rows, base);
   for (std::size_t k = 0; k < pipeline::StageTimes::kCount; ++k) {
-    print_row(pipeline::stage_name(k), spread_of(samples.stage_us[k]), base);
+    for (std::size_t c = 0; c < kClockCount; ++c) rows[c] = &samples[c].stage_us[k];
+    print_row(pipeline::stage_name(k), rows, base);
   }
-  std::printf("frames per second (median step): %.0f\n", 1e6 / step.median_us);
+  std::printf("frames per second at the median step: %.0f (wall), %.0f (cpu)\n",
+              1e6 / spread_of(samples[0].step_us).median_us, 1e6 / spread_of(samples[1].step_us).median_us);
   print_forest(bench.pipeline->forest());
   std::printf("samples learned per class (car/pedestrian/cyclist): %llu / %llu / %llu; clusters per frame: %.1f\n",
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[0]),
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[1]),
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[2]),
               static_cast<double>(bench.pipeline->counters().clusters) / static_cast<double>(frames.size()));
-  preprocess_breakdown(frames, options.smoke ? 1 : std::max(1, options.repeat / 5), base);
+  preprocess_breakdown(frames, options.smoke ? 1 : std::max(1, options.repeat / 5), base[1]);
   std::printf("Pipeline::required_bytes %zu (%.1f MiB); peak RSS %ld kB after reading the frames, %ld kB at the end\n",
               bench.bytes, static_cast<double>(bench.bytes) / (1024.0 * 1024.0), rss_loaded_kb, posix::peak_rss_kb());
   return 0;
