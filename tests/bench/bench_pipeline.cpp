@@ -19,6 +19,7 @@
 
 #include "bench.hpp"
 #include "otl/cluster/preprocess.hpp"
+#include "otl/core/crc32.hpp"
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/velodyne.hpp"
 #include "otl/pipeline/pipeline.hpp"
@@ -179,6 +180,21 @@ void print_forest(const orf::Forest& forest) {
               static_cast<unsigned long long>(forest.stats().splits), depth, forest.compact_model_bytes());
 }
 
+/// What a speed change must leave alone: the CRC-32 of the final compact model and the
+/// run's counters (the same in every repetition: a fresh pipeline each time).
+void print_fingerprint(const pipeline::Pipeline& p) {
+  std::vector<std::uint8_t> model(p.compact_model_bytes());
+  std::size_t written = 0;
+  if (p.write_compact_model(ByteSpan(model.data(), model.size()), written) != Status::ok) {
+    std::fprintf(stderr, "write_compact_model failed\n");
+    std::exit(1);
+  }
+  const pipeline::RunCounters& c = p.counters();
+  std::printf("result fingerprint: compact model crc32 %08x, %llu clusters, %llu samples emitted, %llu kept\n",
+              crc32(ConstByteSpan(model.data(), written)), static_cast<unsigned long long>(c.clusters),
+              static_cast<unsigned long long>(c.samples_emitted), static_cast<unsigned long long>(c.samples_kept));
+}
+
 /// Where the preprocessing time goes: the Preprocessor alone with its steps switched on one
 /// after another (each row includes the ones above it), median thread CPU time over frames
 /// x repetitions, and the points left after each.
@@ -278,6 +294,7 @@ int main(int argc, char** argv) {
   std::printf("frames per second at the median step: %.0f (wall), %.0f (cpu)\n",
               1e6 / spread_of(samples[0].step_us).median_us, 1e6 / spread_of(samples[1].step_us).median_us);
   print_forest(bench.pipeline->forest());
+  print_fingerprint(*bench.pipeline);
   std::printf("samples learned per class (car/pedestrian/cyclist): %llu / %llu / %llu; clusters per frame: %.1f\n",
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[0]),
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[1]),
