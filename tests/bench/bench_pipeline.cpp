@@ -180,8 +180,9 @@ void print_forest(const orf::Forest& forest) {
               static_cast<unsigned long long>(forest.stats().splits), depth, forest.compact_model_bytes());
 }
 
-/// What a speed change must leave alone: the CRC-32 of the final compact model and the
-/// run's counters (the same in every repetition: a fresh pipeline each time).
+/// What a speed change must leave alone: the CRC-32 of the final compact model (without its
+/// own trailing CRC, over which the CRC is the constant residue) and the run's counters (the
+/// same in every repetition: a fresh pipeline each time).
 void print_fingerprint(const pipeline::Pipeline& p) {
   std::vector<std::uint8_t> model(p.compact_model_bytes());
   std::size_t written = 0;
@@ -191,7 +192,7 @@ void print_fingerprint(const pipeline::Pipeline& p) {
   }
   const pipeline::RunCounters& c = p.counters();
   std::printf("result fingerprint: compact model crc32 %08x, %llu clusters, %llu samples emitted, %llu kept\n",
-              crc32(ConstByteSpan(model.data(), written)), static_cast<unsigned long long>(c.clusters),
+              crc32(ConstByteSpan(model.data(), written - 4)), static_cast<unsigned long long>(c.clusters),
               static_cast<unsigned long long>(c.samples_emitted), static_cast<unsigned long long>(c.samples_kept));
 }
 
