@@ -196,50 +196,57 @@ void print_fingerprint(const pipeline::Pipeline& p) {
               static_cast<unsigned long long>(c.samples_emitted), static_cast<unsigned long long>(c.samples_kept));
 }
 
-/// Where the preprocessing time goes: the Preprocessor alone with its steps switched on one
-/// after another (each row includes the ones above it), median thread CPU time over frames
-/// x repetitions, and the points left after each.
-void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, const Spread& base) {
-  cluster::PreprocessConfig config = cluster::PreprocessConfig::paper();
-  config.voxel_grid = false;
-  config.z_clip = false;
-  config.remove_ground = false;
-  config.ground_refine = false;
-  const auto voxel = [](cluster::PreprocessConfig& c) { c.voxel_grid = true; };
-  const auto clip = [](cluster::PreprocessConfig& c) { c.z_clip = true; };
-  const auto ransac = [](cluster::PreprocessConfig& c) { c.remove_ground = true; };
-  const auto refine = [](cluster::PreprocessConfig& c) { c.ground_refine = true; };
-  struct Step {
-    const char* name;
-    void (*enable)(cluster::PreprocessConfig&);
-  };
-  const Step steps[] = {{"crop (range 2..100 m)", nullptr}, {"+ voxel grid 0.1 m", voxel}, {"+ z clip", clip},
-                        {"+ RANSAC ground, 100 it", ransac}, {"+ least-squares refit (paper)", refine}};
-  std::printf("preprocessing alone, steps added one by one (thread CPU time; x = of the cpu baseline):\n");
-  for (const Step& step : steps) {
-    if (step.enable != nullptr) step.enable(config);
-    std::vector<unsigned char> buffer(cluster::Preprocessor::required_bytes(config) +
-                                      Arena::bytes_for<PointXYZI>(config.max_input_points));
+/// One Preprocessor with its own arena and output cloud.
+struct PreprocessRunner {
+  std::vector<unsigned char> buffer;
+  cluster::Preprocessor pre;
+  BoundedVector<PointXYZI> out;
+  std::vector<double> us;
+  std::size_t kept = 0;
+
+  explicit PreprocessRunner(const cluster::PreprocessConfig& config)
+      : buffer(cluster::Preprocessor::required_bytes(config) + Arena::bytes_for<PointXYZI>(config.max_input_points)) {
     Arena arena(buffer.data(), buffer.size());
-    cluster::Preprocessor pre;
-    BoundedVector<PointXYZI> out;
     if (pre.init(config, arena) != Status::ok || out.init(arena, config.max_input_points) != Status::ok) {
       std::fprintf(stderr, "preprocessor init failed\n");
       std::exit(1);
     }
-    std::vector<double> us;
-    std::size_t kept = 0;
-    for (int r = 0; r <= repeat; ++r) {  // r == 0: warm-up
-      for (const LoadedFrame& f : frames) {
-        const std::uint64_t start = thread_cpu_us();
-        pre.run(PointView(f.points.data(), f.points.size()), out, Span<std::uint32_t>());
-        if (r == 0) continue;
-        us.push_back(static_cast<double>(thread_cpu_us() - start));
-        kept += out.size();
-      }
+  }
+  void run(const LoadedFrame& f, bool record) {
+    const std::uint64_t start = thread_cpu_us();
+    pre.run(PointView(f.points.data(), f.points.size()), out, Span<std::uint32_t>());
+    if (!record) return;
+    us.push_back(static_cast<double>(thread_cpu_us() - start));
+    kept += out.size();
+  }
+};
+
+/// Where the preprocessing time goes: the Preprocessor alone with its steps switched on one
+/// after another (each row includes the ones above it), all variants on the same frame one
+/// after the other (so load changes hit them alike), median thread CPU time over frames x
+/// repetitions, and the points left after each.
+void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, const Spread& base) {
+  const char* const names[] = {"crop (range 2..100 m)", "+ voxel grid 0.1 m", "+ z clip", "+ RANSAC ground, 100 it",
+                               "+ least-squares refit (paper)"};
+  cluster::PreprocessConfig config = cluster::PreprocessConfig::paper();
+  config.voxel_grid = config.z_clip = config.remove_ground = config.ground_refine = false;
+  bool* const switches[] = {nullptr, &config.voxel_grid, &config.z_clip, &config.remove_ground, &config.ground_refine};
+  std::vector<std::unique_ptr<PreprocessRunner>> runners;
+  for (bool* on : switches) {
+    if (on != nullptr) *on = true;
+    runners.push_back(std::make_unique<PreprocessRunner>(config));
+  }
+  for (int r = 0; r <= repeat; ++r) {  // r == 0: warm-up
+    for (const LoadedFrame& f : frames) {
+      for (auto& runner : runners) runner->run(f, r > 0);
     }
-    std::printf("  %-30s median %9.1f us  x%.1f of baseline, %zu points left on average\n", step.name,
-                spread_of(us).median_us, spread_of(us).median_us / base.median_us, kept / us.size());
+  }
+  std::printf("preprocessing alone, steps added one by one (thread CPU time; x = of the cpu baseline):\n");
+  for (std::size_t i = 0; i < runners.size(); ++i) {
+    const PreprocessRunner& runner = *runners[i];
+    const double median = spread_of(runner.us).median_us;
+    std::printf("  %-30s median %9.1f us  x%.1f of baseline, %zu points left on average\n", names[i], median,
+                median / base.median_us, runner.kept / runner.us.size());
   }
 }
 
@@ -275,6 +282,7 @@ int main(int argc, char** argv) {
   for (int r = 0; r < options.repeat; ++r) {
     for (std::size_t c = 0; c < kClockCount; ++c) bench.replay(frames, kClocks[c], &samples[c]);
   }
+  const long rss_replayed_kb = posix::peak_rss_kb();  // before the breakdown's own arenas
 
   Spread base[kClockCount];
   for (std::size_t c = 0; c < kClockCount; ++c) base[c] = spread_of(samples[c].baseline_us);
@@ -302,7 +310,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(bench.pipeline->counters().samples_learned[2]),
               static_cast<double>(bench.pipeline->counters().clusters) / static_cast<double>(frames.size()));
   preprocess_breakdown(frames, options.smoke ? 1 : std::max(1, options.repeat / 5), base[1]);
-  std::printf("Pipeline::required_bytes %zu (%.1f MiB); peak RSS %ld kB after reading the frames, %ld kB at the end\n",
-              bench.bytes, static_cast<double>(bench.bytes) / (1024.0 * 1024.0), rss_loaded_kb, posix::peak_rss_kb());
+  std::printf("Pipeline::required_bytes %zu (%.1f MiB); peak RSS %ld kB after reading the frames, %ld kB after "
+              "the replays\n",
+              bench.bytes, static_cast<double>(bench.bytes) / (1024.0 * 1024.0), rss_loaded_kb, rss_replayed_kb);
   return 0;
 }
