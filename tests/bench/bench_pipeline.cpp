@@ -6,8 +6,13 @@
 // in the same arena), so every repetition sees the same forest state at the same frame and
 // the per-frame distribution is over identical work; continuing to learn across
 // repetitions would need the timestamps and poses rewound, which the tracker refuses.
-// Baseline in the same run: a memcpy of the frame's points plus one pass over them.
-// `--smoke` (ctest): 3 frames, one repetition.  SKIPs without the data.
+// Every repetition runs once under the wall clock and once under the thread CPU clock (the
+// shared machine preempts us: wall times then include other processes' slices).  Baseline
+// in the same run: a memcpy of the frame's points plus one pass over them.  Then: the
+// forest at the end, a result fingerprint (what a speed change must not move), the
+// Preprocessor's steps switched on one by one, Pipeline::required_bytes and peak RSS.
+// docs/benchmarks.md § pipeline.  `--smoke` (ctest): 3 frames, one repetition.  SKIPs
+// without the data.
 #include <algorithm>
 #include <ctime>
 #include <cstdio>
