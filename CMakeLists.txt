@@ -20,6 +20,10 @@ if(OTL_BAREMETAL)
 endif()
 option(OTL_BUILD_TESTS    "Build the Catch2 tests"                         ${OTL_TOP_LEVEL})
 option(OTL_BUILD_EXAMPLES "Build the host examples (KITTI I/O, otl tool)"  ${OTL_TOP_LEVEL})
+# The host tools on top of the library (report, replay, the otl command line) are host-only
+# code: the cross presets leave them out to keep emulated CI short (their tests run on the
+# host and under ASan); KITTI I/O and the synthetic drives stay, the ARM tests use them.
+option(OTL_BUILD_HOST_TOOLS "Build otl::report, otl::replay and the otl tool" ON)
 option(OTL_WERROR         "Treat warnings as errors"                        OFF)
 option(OTL_SANITIZE       "Build with AddressSanitizer + UBSan"             OFF)
 option(OTL_FUZZ           "Build the libFuzzer targets (clang only)"        OFF)
