@@ -19,6 +19,7 @@ otl_add_module(cluster
     src/kdtree_clusterer.cpp
     src/clusterer.cpp
     src/preprocess.cpp
+    src/voxel_grid.cpp
     src/volumetric.cpp
     src/self_test.cpp
   DEPENDS otl::core)

@@ -23,17 +23,7 @@ float deterministic_cos(float x) noexcept {
 
 namespace {
 
-constexpr std::uint64_t kVoxelMask = (std::uint64_t{1} << 21) - 1;
-
 bool within(float v, float limit) noexcept { return v <= limit && v >= -limit; }
-
-std::uint64_t voxel_key(const PointXYZI& p, float inv_leaf) noexcept {
-  const auto index = [inv_leaf](float v) {
-    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(v * inv_leaf)))) &
-           kVoxelMask;
-  };
-  return (index(p.x) << 42) | (index(p.y) << 21) | index(p.z);
-}
 
 /// Keeps the points for which keep(p) holds, in order; remap[k] = new index or kRemoved.
 template <class Keep>
@@ -57,8 +47,7 @@ std::uint32_t compact(VectorRef<PointXYZI>& points, std::uint32_t* remap, Keep&&
 
 std::size_t Preprocessor::required_bytes(const PreprocessConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
-  return detail::CellHash::required_bytes(n) + 2 * Arena::bytes_for<std::uint32_t>(n) +
-         Arena::bytes_for<PointXYZI>(n) + Arena::bytes_for<Vec4f>(n);
+  return detail::VoxelGrid::required_bytes(n) + Arena::bytes_for<std::uint32_t>(n);
 }
 
 Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept {
@@ -68,39 +57,36 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
   const std::size_t n = config.max_input_points;
   if (voxels_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
   remap_ = arena.allocate<std::uint32_t>(n);
-  voxel_count_ = arena.allocate<std::uint32_t>(n);
-  voxel_ref_ = arena.allocate<PointXYZI>(n);
-  voxel_sum_ = arena.allocate<Vec4f>(n);
-  if (remap_ == nullptr || voxel_count_ == nullptr || voxel_ref_ == nullptr || voxel_sum_ == nullptr) {
-    return Status::capacity_exceeded;
-  }
+  if (remap_ == nullptr) return Status::capacity_exceeded;
   min_normal_z_ = detail::deterministic_cos(config.ground_max_tilt_rad);
   initialized_ = true;
   return Status::ok;
 }
 
+bool Preprocessor::in_range_crop(const PointXYZI& p) const noexcept {
+  if (!config_.range_crop) return true;
+  const float range = std::sqrt(p.x * p.x + p.y * p.y);
+  return range > config_.min_range_m && range < config_.max_range_m;
+}
+
 bool Preprocessor::keep_input_point(const PointXYZI& p) noexcept {
+  // Fast path, taken by nearly every point: within() is false for NaN and infinities, and
+  // x - x == 0 only for a finite x, so passing these tests means no drop counter applies.
+  const float limit = config_.max_abs_coordinate_m;
+  if (within(p.x, limit) && within(p.y, limit) && within(p.z, limit) && p.intensity - p.intensity == 0.0F &&
+      !(p.x == 0.0F && p.y == 0.0F && p.z == 0.0F)) {
+    if (in_range_crop(p)) return true;
+    ++stats_.range_cropped;
+    return false;
+  }
   if (!is_finite(p)) {
     ++stats_.non_finite_points;
-    return false;
-  }
-  if (p.x == 0.0F && p.y == 0.0F && p.z == 0.0F) {
+  } else if (p.x == 0.0F && p.y == 0.0F && p.z == 0.0F) {
     ++stats_.zero_range_points;
-    return false;
-  }
-  const float limit = config_.max_abs_coordinate_m;
-  if (!within(p.x, limit) || !within(p.y, limit) || !within(p.z, limit)) {
+  } else {
     ++stats_.out_of_range_points;
-    return false;
   }
-  if (config_.range_crop) {
-    const float range = std::sqrt(p.x * p.x + p.y * p.y);
-    if (!(range > config_.min_range_m && range < config_.max_range_m)) {
-      ++stats_.range_cropped;
-      return false;
-    }
-  }
-  return true;
+  return false;
 }
 
 void Preprocessor::apply_remap(std::uint32_t* origin, std::size_t n) const noexcept {
@@ -111,33 +97,9 @@ void Preprocessor::apply_remap(std::uint32_t* origin, std::size_t n) const noexc
 }
 
 void Preprocessor::voxelize(VectorRef<PointXYZI>& points) noexcept {
-  voxels_.clear_for(points.size());
-  const float inv_leaf = 1.0F / config_.voxel_leaf_m;
   const std::size_t n = points.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const PointXYZI& p = points[k];
-    const std::uint32_t before = voxels_.size();
-    const std::uint32_t v = voxels_.find_or_insert(voxel_key(p, inv_leaf));  // never full: voxels <= points
-    if (v == before) {
-      voxel_ref_[v] = p;
-      voxel_sum_[v] = Vec4f::Zero();
-      voxel_count_[v] = 0;
-    }
-    // Sums relative to the voxel's first point: exact enough and order-deterministic.
-    const PointXYZI& r = voxel_ref_[v];
-    voxel_sum_[v] += Vec4f(p.x - r.x, p.y - r.y, p.z - r.z, p.intensity - r.intensity);
-    ++voxel_count_[v];
-    remap_[k] = v;
-  }
-  const std::uint32_t count = voxels_.size();
-  for (std::uint32_t v = 0; v < count; ++v) {
-    const float inv = 1.0F / static_cast<float>(voxel_count_[v]);
-    const PointXYZI& r = voxel_ref_[v];
-    const Vec4f& s = voxel_sum_[v];
-    points[v] = PointXYZI{r.x + s.x() * inv, r.y + s.y() * inv, r.z + s.z() * inv, r.intensity + s.w() * inv};
-  }
+  const std::uint32_t count = voxels_.apply(points, config_.voxel_leaf_m, remap_);
   stats_.voxel_merged = static_cast<std::uint32_t>(n - count);
-  points.resize(count);
 }
 
 void Preprocessor::clip_z(VectorRef<PointXYZI>& points) noexcept {

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "otl/cluster/config.hpp"
-#include "otl/cluster/detail/cell_hash.hpp"
+#include "otl/cluster/detail/voxel_grid.hpp"
 #include "otl/core/arena.hpp"
 #include "otl/core/geometry.hpp"
 #include "otl/core/span.hpp"
@@ -52,6 +52,7 @@ class Preprocessor {
 
  private:
   bool keep_input_point(const PointXYZI& p) noexcept;
+  bool in_range_crop(const PointXYZI& p) const noexcept;
   void voxelize(VectorRef<PointXYZI>& points) noexcept;
   void clip_z(VectorRef<PointXYZI>& points) noexcept;
   void remove_ground(VectorRef<PointXYZI>& points) noexcept;
@@ -63,11 +64,8 @@ class Preprocessor {
 
   PreprocessConfig config_;
   PreprocessStats stats_;
-  detail::CellHash voxels_;
-  std::uint32_t* remap_ = nullptr;       // per point: its index after the current step
-  PointXYZI* voxel_ref_ = nullptr;       // per voxel: first point
-  Vec4f* voxel_sum_ = nullptr;           // per voxel: sum of (p - first point)
-  std::uint32_t* voxel_count_ = nullptr;
+  detail::VoxelGrid voxels_;
+  std::uint32_t* remap_ = nullptr;  // per point: its index after the current step
   float min_normal_z_ = 1.0F;
   bool initialized_ = false;
 };
