@@ -20,6 +20,7 @@ otl_add_module(cluster
     src/clusterer.cpp
     src/preprocess.cpp
     src/voxel_grid.cpp
+    src/inlier_counter.cpp
     src/volumetric.cpp
     src/self_test.cpp
   DEPENDS otl::core)

@@ -23,7 +23,6 @@ float deterministic_cos(float x) noexcept {
 
 namespace {
 
-bool within(float v, float limit) noexcept { return v <= limit && v >= -limit; }
 
 /// Keeps the points for which keep(p) holds, in order; remap[k] = new index or kRemoved.
 template <class Keep>
@@ -47,7 +46,8 @@ std::uint32_t compact(VectorRef<PointXYZI>& points, std::uint32_t* remap, Keep&&
 
 std::size_t Preprocessor::required_bytes(const PreprocessConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
-  return detail::VoxelGrid::required_bytes(n) + Arena::bytes_for<std::uint32_t>(n);
+  return detail::VoxelGrid::required_bytes(n) + detail::InlierCounter::required_bytes(n) +
+         3 * Arena::bytes_for<std::uint32_t>(n);
 }
 
 Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept {
@@ -55,9 +55,11 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
   if (config.validate() != Status::ok) return Status::invalid_config;
   config_ = config;
   const std::size_t n = config.max_input_points;
-  if (voxels_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
-  remap_ = arena.allocate<std::uint32_t>(n);
-  if (remap_ == nullptr) return Status::capacity_exceeded;
+  if (voxels_.init(arena, n) != Status::ok || inliers_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
+  voxel_of_ = arena.allocate<std::uint32_t>(n);
+  step_ = arena.allocate<std::uint32_t>(n);
+  tail_ = arena.allocate<std::uint32_t>(n);
+  if (voxel_of_ == nullptr || step_ == nullptr || tail_ == nullptr) return Status::capacity_exceeded;
   min_normal_z_ = detail::deterministic_cos(config.ground_max_tilt_rad);
   initialized_ = true;
   return Status::ok;
@@ -66,19 +68,10 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
 bool Preprocessor::in_range_crop(const PointXYZI& p) const noexcept {
   if (!config_.range_crop) return true;
   const float range = std::sqrt(p.x * p.x + p.y * p.y);
-  return range > config_.min_range_m && range < config_.max_range_m;
+  return (range > config_.min_range_m) & (range < config_.max_range_m);
 }
 
-bool Preprocessor::keep_input_point(const PointXYZI& p) noexcept {
-  // Fast path, taken by nearly every point: within() is false for NaN and infinities, and
-  // x - x == 0 only for a finite x, so passing these tests means no drop counter applies.
-  const float limit = config_.max_abs_coordinate_m;
-  if (within(p.x, limit) && within(p.y, limit) && within(p.z, limit) && p.intensity - p.intensity == 0.0F &&
-      !(p.x == 0.0F && p.y == 0.0F && p.z == 0.0F)) {
-    if (in_range_crop(p)) return true;
-    ++stats_.range_cropped;
-    return false;
-  }
+void Preprocessor::count_dropped(const PointXYZI& p) noexcept {
   if (!is_finite(p)) {
     ++stats_.non_finite_points;
   } else if (p.x == 0.0F && p.y == 0.0F && p.z == 0.0F) {
@@ -86,37 +79,68 @@ bool Preprocessor::keep_input_point(const PointXYZI& p) noexcept {
   } else {
     ++stats_.out_of_range_points;
   }
-  return false;
 }
 
-void Preprocessor::apply_remap(std::uint32_t* origin, std::size_t n) const noexcept {
-  if (origin == nullptr) return;
+template <bool kMap>
+void Preprocessor::drop_input(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out,
+                              std::uint32_t* map) noexcept {
+  const float limit = config_.max_abs_coordinate_m;
   for (std::size_t i = 0; i < n; ++i) {
-    if (origin[i] != kRemoved) origin[i] = remap_[origin[i]];
+    const PointXYZI& p = in[i];
+    // |v| <= limit is false for NaN and infinities, and x - x == 0 only for a finite x: a
+    // point passing these tests is subject to no drop counter (nearly every point: the fast
+    // path, evaluated without branches; count_dropped() is the rare one).
+    bool keep = (std::fabs(p.x) <= limit) & (std::fabs(p.y) <= limit) & (std::fabs(p.z) <= limit) &
+                (p.intensity - p.intensity == 0.0F) & ((p.x != 0.0F) | (p.y != 0.0F) | (p.z != 0.0F));
+    if (!keep) {
+      count_dropped(p);
+    } else if (!in_range_crop(p)) {
+      ++stats_.range_cropped;
+      keep = false;
+    }
+    if (kMap) map[i] = keep ? static_cast<std::uint32_t>(out.size()) : kRemoved;
+    if (keep) out.push_back(p);
+  }
+}
+
+void Preprocessor::start_tail(std::size_t n) noexcept {
+  for (std::size_t k = 0; k < n; ++k) tail_[k] = static_cast<std::uint32_t>(k);
+  tail_size_ = n;
+}
+
+void Preprocessor::compose_tail() noexcept {
+  for (std::size_t k = 0; k < tail_size_; ++k) {
+    if (tail_[k] != kRemoved) tail_[k] = step_[tail_[k]];
+  }
+}
+
+void Preprocessor::finish_origin(std::uint32_t* origin, std::size_t n) const noexcept {
+  // origin[i] is the index of input i after the drops; one pass through the voxel map and
+  // the composed compactions (rather than one pass over the input per step).
+  const std::uint32_t* voxel_of = config_.voxel_grid ? voxel_of_ : nullptr;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t j = origin[i];
+    if (j == kRemoved) continue;
+    origin[i] = tail_[voxel_of != nullptr ? voxel_of[j] : j];
   }
 }
 
 void Preprocessor::voxelize(VectorRef<PointXYZI>& points) noexcept {
   const std::size_t n = points.size();
-  const std::uint32_t count = voxels_.apply(points, config_.voxel_leaf_m, remap_);
+  const std::uint32_t count = voxels_.apply(points, config_.voxel_leaf_m, voxel_of_);
   stats_.voxel_merged = static_cast<std::uint32_t>(n - count);
 }
 
 void Preprocessor::clip_z(VectorRef<PointXYZI>& points) noexcept {
   const float lo = config_.z_min_m;
   const float hi = config_.z_max_m;
-  stats_.z_clipped = compact(points, remap_, [lo, hi](const PointXYZI& p) { return p.z >= lo && p.z <= hi; });
+  stats_.z_clipped = compact(points, step_, [lo, hi](const PointXYZI& p) { return p.z >= lo && p.z <= hi; });
+  compose_tail();
 }
 
 bool Preprocessor::is_inlier(const PointXYZI& p, const Vec4f& plane) const noexcept {
   const float distance = plane.x() * p.x + plane.y() * p.y + plane.z() * p.z + plane.w();
   return std::fabs(distance) < config_.ground_distance_m;
-}
-
-std::uint32_t Preprocessor::count_inliers(const VectorRef<PointXYZI>& points, const Vec4f& plane) const noexcept {
-  std::uint32_t inliers = 0;
-  for (const PointXYZI& p : points) inliers += is_inlier(p, plane) ? 1U : 0U;
-  return inliers;
 }
 
 namespace {
@@ -174,6 +198,7 @@ bool Preprocessor::refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane
 void Preprocessor::remove_ground(VectorRef<PointXYZI>& points) noexcept {
   const auto n = static_cast<std::uint32_t>(points.size());
   if (n < 3) return;
+  inliers_.prepare(points);
   Pcg32 rng(config_.ground_seed);
   Vec4f best = Vec4f::Zero();
   std::uint32_t best_inliers = 0;
@@ -188,7 +213,7 @@ void Preprocessor::remove_ground(VectorRef<PointXYZI>& points) noexcept {
     k += k >= hi ? 1U : 0U;
     Vec4f plane;
     if (!plane_through(points[i], points[j], points[k], plane) || plane.z() < min_normal_z_) continue;
-    const std::uint32_t inliers = count_inliers(points, plane);
+    const std::uint32_t inliers = inliers_.count(plane, config_.ground_distance_m, best_inliers);
     if (inliers > best_inliers) {
       best_inliers = inliers;
       best = plane;
@@ -198,7 +223,8 @@ void Preprocessor::remove_ground(VectorRef<PointXYZI>& points) noexcept {
   if (config_.ground_refine) refine_plane(points, best);
   stats_.ground_found = true;
   stats_.ground_plane = best;
-  stats_.ground_points = compact(points, remap_, [this, &best](const PointXYZI& p) { return !is_inlier(p, best); });
+  stats_.ground_points = compact(points, step_, [this, &best](const PointXYZI& p) { return !is_inlier(p, best); });
+  compose_tail();
 }
 
 Status Preprocessor::run(PointView in, VectorRef<PointXYZI>& out, Span<std::uint32_t> origin) noexcept {
@@ -211,23 +237,17 @@ Status Preprocessor::run(PointView in, VectorRef<PointXYZI>& out, Span<std::uint
   const std::size_t used = in.size() < limit ? in.size() : limit;
   stats_.input_points = static_cast<std::uint32_t>(in.size());
   stats_.over_capacity_points = static_cast<std::uint32_t>(in.size() - used);
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const bool keep = i < used && keep_input_point(in[i]);
-    if (keep) out.push_back(in[i]);
-    if (map != nullptr) map[i] = keep ? static_cast<std::uint32_t>(out.size() - 1) : kRemoved;
+  if (map != nullptr) {
+    drop_input<true>(in.data(), used, out, map);
+    for (std::size_t i = used; i < in.size(); ++i) map[i] = kRemoved;
+  } else {
+    drop_input<false>(in.data(), used, out, map);
   }
-  if (config_.voxel_grid) {
-    voxelize(out);
-    apply_remap(map, in.size());
-  }
-  if (config_.z_clip) {
-    clip_z(out);
-    apply_remap(map, in.size());
-  }
-  if (config_.remove_ground) {
-    remove_ground(out);
-    if (stats_.ground_found) apply_remap(map, in.size());
-  }
+  if (config_.voxel_grid) voxelize(out);
+  start_tail(out.size());
+  if (config_.z_clip) clip_z(out);
+  if (config_.remove_ground) remove_ground(out);
+  if (map != nullptr) finish_origin(map, used);
   stats_.output_points = static_cast<std::uint32_t>(out.size());
   if (stats_.over_capacity_points > 0) return Status::capacity_exceeded;
   return in.empty() ? Status::empty_input : Status::ok;

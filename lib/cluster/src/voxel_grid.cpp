@@ -1,5 +1,7 @@
 #include "otl/cluster/detail/voxel_grid.hpp"
 
+#include <cstring>
+
 namespace otl::cluster::detail {
 namespace {
 
@@ -15,16 +17,20 @@ constexpr std::uint32_t kFirstPoint = 0x80000000U;
 /// Without SSE4.1 the compiler expands std::floor into ~15 instructions per call.
 std::int32_t floor_to_int(float f) noexcept {
   const auto t = static_cast<std::int32_t>(f);
-  return f < static_cast<float>(t) ? t - 1 : t;
+  return t - (f < static_cast<float>(t) ? 1 : 0);
 }
 
-/// 21 bits per axis: PreprocessConfig::validate() bounds |coordinate| / leaf by 1e6 < 2^20,
-/// so two voxels have the same key iff they have the same integer indices.
-std::uint64_t voxel_key(const PointXYZI& p, float inv_leaf) noexcept {
-  const auto index = [inv_leaf](float v) {
-    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(floor_to_int(v * inv_leaf))) & kVoxelMask;
-  };
-  return (index(p.x) << 42) | (index(p.y) << 21) | index(p.z);
+/// The voxel key of p, 21 bits per axis: PreprocessConfig::validate() bounds
+/// |coordinate| / leaf by 1e6 < 2^20, so two points have the same key iff they have the
+/// same integer indices floor(p / leaf).
+std::uint64_t voxel_key(const PointXYZI& p, const float (&scale)[4]) noexcept {
+  // Four lanes (x, y, z, intensity scaled by 0) so the compiler can vectorise the floors.
+  float f[4];
+  std::memcpy(f, &p, sizeof f);
+  std::int32_t index[4];
+  for (int a = 0; a < 4; ++a) index[a] = floor_to_int(f[a] * scale[a]);
+  const auto bits = [](std::int32_t i) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) & kVoxelMask; };
+  return (bits(index[0]) << 42) | (bits(index[1]) << 21) | bits(index[2]);
 }
 
 std::uint32_t bucket_of(std::uint64_t key, std::uint32_t buckets) noexcept {
@@ -61,11 +67,11 @@ Status VoxelGrid::init(Arena& arena, std::size_t max_points) noexcept {
   return Status::ok;
 }
 
-void VoxelGrid::partition(const VectorRef<PointXYZI>& points, float inv_leaf, std::uint32_t buckets) noexcept {
-  const auto n = static_cast<std::uint32_t>(points.size());
+void VoxelGrid::partition(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint32_t buckets) noexcept {
+  const float scale[4] = {inv_leaf, inv_leaf, inv_leaf, 0.0F};
   std::uint32_t count[kMaxBuckets] = {};
   for (std::uint32_t k = 0; k < n; ++k) {
-    key_[k] = voxel_key(points[k], inv_leaf);
+    key_[k] = voxel_key(points[k], scale);
     ++count[bucket_of(key_[k], buckets)];
   }
   std::uint32_t start = 0;
@@ -134,7 +140,7 @@ std::uint32_t VoxelGrid::apply(VectorRef<PointXYZI>& points, float leaf_m, std::
   voxels_ = 0;
   if (points.size() > max_points_) points.resize(max_points_);  // the Preprocessor never passes more
   const std::uint32_t buckets = bucket_count(points.size());
-  partition(points, 1.0F / leaf_m, buckets);
+  partition(points.data(), static_cast<std::uint32_t>(points.size()), 1.0F / leaf_m, buckets);
   for (std::uint32_t b = 0; b < buckets; ++b) accumulate_bucket(bucket_start_[b], bucket_start_[b + 1], remap);
   write_means(points, remap);
   return voxels_;

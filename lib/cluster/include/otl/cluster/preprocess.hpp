@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "otl/cluster/config.hpp"
+#include "otl/cluster/detail/inlier_counter.hpp"
 #include "otl/cluster/detail/voxel_grid.hpp"
 #include "otl/core/arena.hpp"
 #include "otl/core/geometry.hpp"
@@ -51,21 +52,31 @@ class Preprocessor {
   const PreprocessStats& stats() const noexcept { return stats_; }
 
  private:
-  bool keep_input_point(const PointXYZI& p) noexcept;
+  template <bool kMap>
+  void drop_input(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out, std::uint32_t* map) noexcept;
+  void count_dropped(const PointXYZI& p) noexcept;
   bool in_range_crop(const PointXYZI& p) const noexcept;
   void voxelize(VectorRef<PointXYZI>& points) noexcept;
   void clip_z(VectorRef<PointXYZI>& points) noexcept;
   void remove_ground(VectorRef<PointXYZI>& points) noexcept;
   bool sample_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) noexcept;
-  std::uint32_t count_inliers(const VectorRef<PointXYZI>& points, const Vec4f& plane) const noexcept;
   bool refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) const noexcept;
   bool is_inlier(const PointXYZI& p, const Vec4f& plane) const noexcept;
-  void apply_remap(std::uint32_t* origin, std::size_t n) const noexcept;
+  // The origin map is composed, not rewritten per step: voxel_of_ maps a point after the
+  // drops to its voxel, tail_ maps a point after the voxel grid to its current index
+  // (compactions compose their step_ maps into it).
+  void start_tail(std::size_t n) noexcept;
+  void compose_tail() noexcept;
+  void finish_origin(std::uint32_t* origin, std::size_t n) const noexcept;
 
   PreprocessConfig config_;
   PreprocessStats stats_;
   detail::VoxelGrid voxels_;
-  std::uint32_t* remap_ = nullptr;  // per point: its index after the current step
+  detail::InlierCounter inliers_;
+  std::uint32_t* voxel_of_ = nullptr;
+  std::uint32_t* step_ = nullptr;
+  std::uint32_t* tail_ = nullptr;
+  std::size_t tail_size_ = 0;
   float min_normal_z_ = 1.0F;
   bool initialized_ = false;
 };

@@ -39,7 +39,7 @@ class VoxelGrid {
   static constexpr std::uint32_t kMaxBuckets = 256;
 
  private:
-  void partition(const VectorRef<PointXYZI>& points, float inv_leaf, std::uint32_t buckets) noexcept;
+  void partition(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint32_t buckets) noexcept;
   void accumulate_bucket(std::uint32_t begin, std::uint32_t end, std::uint32_t* voxel_of) noexcept;
   void write_means(VectorRef<PointXYZI>& points, std::uint32_t* voxel_of) noexcept;
 
