@@ -1,6 +1,7 @@
 #include "otl/cluster/preprocess.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "otl/core/random.hpp"
 
@@ -23,6 +24,21 @@ float deterministic_cos(float x) noexcept {
 
 namespace {
 
+
+/// True iff p is subject to none of the always-on drops (finite, not at the origin, every
+/// |coordinate| <= the limit), on the bits without branches: for non-negative floats the
+/// bit patterns order like the values, and NaN and infinities lie above every finite limit.
+/// Nearly every point passes; count_dropped() then sorts out the rare rest.
+bool passes_drops(const PointXYZI& p, std::uint32_t limit_bits) noexcept {
+  constexpr std::uint32_t kAbs = 0x7FFFFFFFU;
+  constexpr std::uint32_t kInfinity = 0x7F800000U;
+  std::uint32_t b[4];
+  std::memcpy(b, &p, sizeof b);
+  const bool within = ((b[0] & kAbs) <= limit_bits) & ((b[1] & kAbs) <= limit_bits) & ((b[2] & kAbs) <= limit_bits);
+  const bool finite_intensity = (b[3] & kAbs) < kInfinity;
+  const bool off_origin = ((b[0] | b[1] | b[2]) & kAbs) != 0;
+  return within & finite_intensity & off_origin;
+}
 
 /// Keeps the points for which keep(p) holds, in order; remap[k] = new index or kRemoved.
 template <class Keep>
@@ -84,14 +100,11 @@ void Preprocessor::count_dropped(const PointXYZI& p) noexcept {
 template <bool kMap>
 void Preprocessor::drop_input(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out,
                               std::uint32_t* map) noexcept {
-  const float limit = config_.max_abs_coordinate_m;
+  std::uint32_t limit_bits = 0;
+  std::memcpy(&limit_bits, &config_.max_abs_coordinate_m, sizeof limit_bits);
   for (std::size_t i = 0; i < n; ++i) {
     const PointXYZI& p = in[i];
-    // |v| <= limit is false for NaN and infinities, and x - x == 0 only for a finite x: a
-    // point passing these tests is subject to no drop counter (nearly every point: the fast
-    // path, evaluated without branches; count_dropped() is the rare one).
-    bool keep = (std::fabs(p.x) <= limit) & (std::fabs(p.y) <= limit) & (std::fabs(p.z) <= limit) &
-                (p.intensity - p.intensity == 0.0F) & ((p.x != 0.0F) | (p.y != 0.0F) | (p.z != 0.0F));
+    bool keep = passes_drops(p, limit_bits);
     if (!keep) {
       count_dropped(p);
     } else if (!in_range_crop(p)) {

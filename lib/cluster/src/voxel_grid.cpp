@@ -6,11 +6,9 @@ namespace otl::cluster::detail {
 namespace {
 
 constexpr std::uint64_t kVoxelMask = (std::uint64_t{1} << 21) - 1;
-// Not CellHash's multiplier: within a bucket the bucket bits are constant, and the table's
-// home slot must not depend on them.
-constexpr std::uint64_t kBucketMultiplier = 0xFF51AFD7ED558CCDULL;
-// Set in the per-point voxel id by the bucket pass on a voxel's first point.
-constexpr std::uint32_t kFirstPoint = 0x80000000U;
+constexpr std::uint32_t kWindowBits = 6;  // 4 x 4 x 4 voxels per tile
+// Clears the two low bits of each 21-bit axis field: the key of the voxel's tile.
+constexpr std::uint64_t kTileMask = ~((std::uint64_t{3} << 42) | (std::uint64_t{3} << 21) | std::uint64_t{3});
 
 /// std::floor(f) as an int32 for |f| < 2^31: truncation, minus one below a negative
 /// non-integer (above 2^24 every float is an integer and the conversion back is exact).
@@ -20,89 +18,118 @@ std::int32_t floor_to_int(float f) noexcept {
   return t - (f < static_cast<float>(t) ? 1 : 0);
 }
 
-/// The voxel key of p, 21 bits per axis: PreprocessConfig::validate() bounds
-/// |coordinate| / leaf by 1e6 < 2^20, so two points have the same key iff they have the
-/// same integer indices floor(p / leaf).
-std::uint64_t voxel_key(const PointXYZI& p, const float (&scale)[4]) noexcept {
-  // Four lanes (x, y, z, intensity scaled by 0) so the compiler can vectorise the floors.
-  float f[4];
-  std::memcpy(f, &p, sizeof f);
-  std::int32_t index[4];
-  for (int a = 0; a < 4; ++a) index[a] = floor_to_int(f[a] * scale[a]);
+constexpr std::uint32_t kKeyChunk = 64;
+
+/// Voxel keys of points[0, n), n <= kKeyChunk, 21 bits per axis: PreprocessConfig::validate()
+/// bounds |coordinate| / leaf by 1e6 < 2^20, so two points have the same key iff they
+/// have the same integer indices floor(p / leaf).  Written as flat loops over the chunk's
+/// floats (intensity lanes scaled by 0) so the compiler vectorises the floors.
+void voxel_keys(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint64_t* keys) noexcept {
+  float f[4 * kKeyChunk];
+  std::memcpy(f, points, n * sizeof(PointXYZI));
+  std::int32_t index[4 * kKeyChunk];
+  for (std::uint32_t j = 0; j < 4 * n; ++j) index[j] = floor_to_int(f[j] * ((j & 3U) == 3U ? 0.0F : inv_leaf));
   const auto bits = [](std::int32_t i) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) & kVoxelMask; };
-  return (bits(index[0]) << 42) | (bits(index[1]) << 21) | bits(index[2]);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    keys[k] = (bits(index[4 * k]) << 42) | (bits(index[4 * k + 1]) << 21) | bits(index[4 * k + 2]);
+  }
 }
 
-std::uint32_t bucket_of(std::uint64_t key, std::uint32_t buckets) noexcept {
-  return static_cast<std::uint32_t>((key * kBucketMultiplier) >> 56) & (buckets - 1);
+/// Position of the voxel in its tile: two low bits of each axis.
+std::uint32_t offset_in_tile(std::uint64_t key) noexcept {
+  return static_cast<std::uint32_t>(((key >> 42) & 3U) << 4 | ((key >> 21) & 3U) << 2 | (key & 3U));
 }
 
 }  // namespace
 
-std::uint32_t VoxelGrid::bucket_count(std::size_t n) noexcept {
-  std::uint32_t buckets = 1;
-  while (buckets < kMaxBuckets && static_cast<std::size_t>(buckets) * kPointsPerBucket < n) buckets *= 2;
-  return buckets;
+std::size_t VoxelGrid::slot_count(std::size_t entries) noexcept {
+  std::size_t slots = std::size_t{1} << kWindowBits;
+  while (slots < entries) slots *= 2;
+  return slots;
 }
 
 std::size_t VoxelGrid::required_bytes(std::size_t max_points) noexcept {
   const std::size_t n = max_points;
-  return CellHash::required_bytes(n) + Arena::bytes_for<std::uint64_t>(n) + Arena::bytes_for<Entry>(n) +
-         2 * Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<PointXYZI>(n) + Arena::bytes_for<Vec4f>(n);
+  return Arena::bytes_for<std::uint32_t>(slot_count(2 * n)) + Arena::bytes_for<std::uint64_t>(n) +
+         Arena::bytes_for<PointXYZI>(n) + Arena::bytes_for<Vec4f>(n) + Arena::bytes_for<std::uint32_t>(n);
 }
 
 Status VoxelGrid::init(Arena& arena, std::size_t max_points) noexcept {
-  const std::size_t n = max_points;
-  if (table_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
-  key_ = arena.allocate<std::uint64_t>(n);
-  sorted_ = arena.allocate<Entry>(n);
-  voxel_ref_ = arena.allocate<PointXYZI>(n);
-  voxel_sum_ = arena.allocate<Vec4f>(n);
-  voxel_count_ = arena.allocate<std::uint32_t>(n);
-  voxel_rank_ = arena.allocate<std::uint32_t>(n);
-  if (key_ == nullptr || sorted_ == nullptr || voxel_ref_ == nullptr || voxel_sum_ == nullptr || voxel_count_ == nullptr || voxel_rank_ == nullptr) {
+  const std::size_t slots = slot_count(2 * max_points);
+  slots_ = arena.allocate<std::uint32_t>(slots);
+  voxel_key_ = arena.allocate<std::uint64_t>(max_points);
+  voxel_ref_ = arena.allocate<PointXYZI>(max_points);
+  voxel_sum_ = arena.allocate<Vec4f>(max_points);
+  voxel_count_ = arena.allocate<std::uint32_t>(max_points);
+  if (slots_ == nullptr || voxel_key_ == nullptr || voxel_ref_ == nullptr || voxel_sum_ == nullptr ||
+      voxel_count_ == nullptr) {
     return Status::capacity_exceeded;
   }
-  max_points_ = static_cast<std::uint32_t>(n);
+  full_slots_ = static_cast<std::uint32_t>(slots);
+  max_points_ = static_cast<std::uint32_t>(max_points);
   return Status::ok;
 }
 
-void VoxelGrid::partition(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint32_t buckets) noexcept {
-  const float scale[4] = {inv_leaf, inv_leaf, inv_leaf, 0.0F};
-  std::uint32_t count[kMaxBuckets] = {};
-  for (std::uint32_t k = 0; k < n; ++k) {
-    key_[k] = voxel_key(points[k], scale);
-    ++count[bucket_of(key_[k], buckets)];
-  }
-  std::uint32_t start = 0;
-  for (std::uint32_t b = 0; b < buckets; ++b) {
-    bucket_start_[b] = start;
-    start += count[b];
-    count[b] = bucket_start_[b];  // becomes the write cursor
-  }
-  bucket_start_[buckets] = start;
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const std::uint32_t at = count[bucket_of(key_[k], buckets)]++;
-    sorted_[at] = Entry{points[k], key_[k], k, 0};  // the bucket pass then reads sequentially
-  }
+void VoxelGrid::use_slots(std::size_t slots) noexcept {
+  if (slots > full_slots_) slots = full_slots_;
+  for (std::size_t s = 0; s < slots; ++s) slots_[s] = kEmpty;  // 4 bytes a slot: cheaper than a miss
+  mask_ = static_cast<std::uint32_t>(slots - 1);
+  window_shift_ = 64;
+  for (std::size_t s = slots >> kWindowBits; s > 1; s /= 2) --window_shift_;
 }
 
-void VoxelGrid::accumulate_bucket(std::uint32_t begin, std::uint32_t end, std::uint32_t* voxel_of) noexcept {
-  table_.clear_for(end - begin);
+std::uint32_t VoxelGrid::home_slot(std::uint64_t key) const noexcept {
+  // window_shift_ == 64 (a single window) must not shift by 64.
+  const std::uint64_t tile_hash = (key & kTileMask) * 0x9E3779B97F4A7C15ULL;
+  const std::uint64_t window = window_shift_ < 64 ? tile_hash >> window_shift_ : 0;
+  return static_cast<std::uint32_t>(window << kWindowBits) | offset_in_tile(key);
+}
+
+void VoxelGrid::insert_slot(std::uint64_t key, std::uint32_t id) noexcept {
+  std::uint32_t s = home_slot(key);
+  while (slots_[s] != kEmpty) s = (s + 1) & mask_;
+  slots_[s] = id;
+}
+
+void VoxelGrid::grow(std::uint32_t voxels) noexcept {
+  use_slots(2 * (static_cast<std::size_t>(mask_) + 1));
+  for (std::uint32_t v = 0; v < voxels; ++v) insert_slot(voxel_key_[v], v);
+}
+
+std::uint32_t VoxelGrid::find_or_insert(std::uint64_t key) noexcept {
+  std::uint32_t s = home_slot(key);
+  std::uint32_t probe = 0;
+  for (std::uint32_t id = slots_[s]; id != kEmpty; id = slots_[s]) {
+    if (voxel_key_[id] == key) return id;
+    s = (s + 1) & mask_;
+    ++probe;
+  }
+  max_probe_ = probe > max_probe_ ? probe : max_probe_;
+  const std::uint32_t id = voxels_;
+  voxel_key_[id] = key;
+  slots_[s] = id;
+  // Keep the load <= 1/2, growing at most to the 2 slots per point reserved at init().
+  if (2 * (id + 1) > mask_ + 1 && mask_ + 1 < full_slots_) grow(id + 1);
+  return id;
+}
+
+void VoxelGrid::accumulate(const PointXYZI* points, std::uint32_t n, float inv_leaf,
+                           std::uint32_t* voxel_of) noexcept {
   std::uint64_t last_key = 0;
-  std::uint32_t v = CellHash::kNotFound;
-  for (std::uint32_t at = begin; at < end; ++at) {
-    const Entry& e = sorted_[at];
-    const std::uint32_t k = e.index;
-    const PointXYZI& p = e.point;
-    if (v == CellHash::kNotFound || e.key != last_key) {  // consecutive scan points share voxels
-      last_key = e.key;
-      v = table_.find_or_insert(last_key, voxels_);  // never full: a bucket has <= max_points keys
+  std::uint32_t v = 0;
+  std::uint64_t keys[kKeyChunk];
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (k % kKeyChunk == 0) voxel_keys(points + k, n - k < kKeyChunk ? n - k : kKeyChunk, inv_leaf, keys);
+    const PointXYZI& p = points[k];
+    const std::uint64_t key = keys[k % kKeyChunk];
+    if (k == 0 || key != last_key) {  // consecutive scan points often share a voxel
+      last_key = key;
+      v = find_or_insert(key);
       if (v == voxels_) {
         voxel_ref_[v] = p;
-        voxel_sum_[v] = Vec4f::Zero();
-        voxel_count_[v] = 1;  // its own p - r is zero
-        voxel_of[k] = v | kFirstPoint;
+        voxel_sum_[v] = Vec4f::Zero();  // its own p - r is zero
+        voxel_count_[v] = 1;
+        voxel_of[k] = v;
         ++voxels_;
         continue;
       }
@@ -114,35 +141,20 @@ void VoxelGrid::accumulate_bucket(std::uint32_t begin, std::uint32_t end, std::u
   }
 }
 
-void VoxelGrid::write_means(VectorRef<PointXYZI>& points, std::uint32_t* voxel_of) noexcept {
-  // Voxels were numbered bucket by bucket; the output keeps the order of first points.
-  const auto n = static_cast<std::uint32_t>(points.size());
-  std::uint32_t next = 0;
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const std::uint32_t first = voxel_of[k] >> 31;  // kFirstPoint; branch-free: the flag is random
-    const std::uint32_t v = voxel_of[k] & ~kFirstPoint;
-    const std::uint32_t rank = first != 0 ? next : voxel_rank_[v];
-    voxel_rank_[v] = rank;
-    voxel_of[k] = rank;
-    next += first;
-  }
+std::uint32_t VoxelGrid::apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept {
+  if (points.size() > max_points_) points.resize(max_points_);  // the Preprocessor never passes more
+  voxels_ = 0;
+  max_probe_ = 0;
+  use_slots(slot_count(points.size()));
+  accumulate(points.data(), static_cast<std::uint32_t>(points.size()), 1.0F / leaf_m, voxel_of);
+  PointXYZI* out = points.data();
   for (std::uint32_t v = 0; v < voxels_; ++v) {
     const float inv = 1.0F / static_cast<float>(voxel_count_[v]);
     const PointXYZI& r = voxel_ref_[v];
     const Vec4f& s = voxel_sum_[v];
-    points[voxel_rank_[v]] =
-        PointXYZI{r.x + s.x() * inv, r.y + s.y() * inv, r.z + s.z() * inv, r.intensity + s.w() * inv};
+    out[v] = PointXYZI{r.x + s.x() * inv, r.y + s.y() * inv, r.z + s.z() * inv, r.intensity + s.w() * inv};
   }
   points.resize(voxels_);
-}
-
-std::uint32_t VoxelGrid::apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* remap) noexcept {
-  voxels_ = 0;
-  if (points.size() > max_points_) points.resize(max_points_);  // the Preprocessor never passes more
-  const std::uint32_t buckets = bucket_count(points.size());
-  partition(points.data(), static_cast<std::uint32_t>(points.size()), 1.0F / leaf_m, buckets);
-  for (std::uint32_t b = 0; b < buckets; ++b) accumulate_bucket(bucket_start_[b], bucket_start_[b + 1], remap);
-  write_means(points, remap);
   return voxels_;
 }
 

@@ -1,21 +1,23 @@
 #pragma once
 // Voxel-grid downsampling for the Preprocessor: one point per occupied cubic voxel
 // floor(p / leaf), the mean of x, y, z and intensity, voxels in order of their first point,
-// sums relative to that first point and accumulated in input order (so the output is the
-// same bits as a single hash table pass over the points would give).
+// sums relative to that first point and accumulated in input order.
 //
-// Why buckets: one table sized for a whole 120 k-point sweep (4 MiB of slots) misses the
-// cache on nearly every probe.  The points are first partitioned (stable counting sort) by
-// a hash of their voxel key into buckets of ~2 k points; every voxel lies in exactly one
-// bucket, and each bucket is voxelised with a table sized for it, which stays in L1/L2.
-// All storage comes from the arena at init(); the work is O(n) per frame whatever the
-// key distribution (a bucket holding every point just uses a table sized for n).
-// Internal to otl::cluster.
+// Why its own table: a table with hashed (scattered) home slots and 16-byte slots, sized
+// for a 120 k-point sweep, misses the cache on nearly every probe (4 MiB; this was 2/3 of
+// the preprocessing time).  Here a slot is a 4-byte voxel id (the key lives with the
+// voxel), the table is sized for the voxels the frame has (it starts at one slot per
+// point, load <= 1/2 when at most half the points open a voxel, and doubles and re-inserts
+// when that does not hold, up to 2 slots per point), and the home slot keeps space
+// together: the voxel's 4 x 4 x 4 tile picks a 64-slot window by hash, the voxel's
+// position in the tile the slot in it.  A scan visits neighbouring voxels one after the
+// other, so consecutive probes touch the same few cache lines.  Linear probing; a
+// one-entry cache for runs of points in the same voxel.  All storage from the arena at
+// init(); never full (at most one voxel per point).  Internal to otl::cluster.
 
 #include <cstddef>
 #include <cstdint>
 
-#include "otl/cluster/detail/cell_hash.hpp"
 #include "otl/core/arena.hpp"
 #include "otl/core/eigen.hpp"
 #include "otl/core/geometry.hpp"
@@ -29,36 +31,38 @@ class VoxelGrid {
   static std::size_t required_bytes(std::size_t max_points) noexcept;
   Status init(Arena& arena, std::size_t max_points) noexcept;
 
-  /// Replaces points (at most max_points) by their voxel means; remap[k] = the index of
+  /// Replaces points (at most max_points) by their voxel means; voxel_of[k] = the index of
   /// point k's voxel in the result.  Returns the voxel count.
-  std::uint32_t apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* remap) noexcept;
+  std::uint32_t apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept;
 
-  /// Buckets used for n points: a power of two giving ~kPointsPerBucket points each.
-  static std::uint32_t bucket_count(std::size_t n) noexcept;
-  static constexpr std::uint32_t kPointsPerBucket = 2048;
-  static constexpr std::uint32_t kMaxBuckets = 256;
+  /// Longest probe sequence of the last apply() and the slots it ended with (tests).
+  std::uint32_t last_max_probe() const noexcept { return max_probe_; }
+  std::uint32_t slots_in_use() const noexcept { return mask_ + 1; }
 
  private:
-  void partition(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint32_t buckets) noexcept;
-  void accumulate_bucket(std::uint32_t begin, std::uint32_t end, std::uint32_t* voxel_of) noexcept;
-  void write_means(VectorRef<PointXYZI>& points, std::uint32_t* voxel_of) noexcept;
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFU;
+  static std::size_t slot_count(std::size_t entries) noexcept;
+  /// Empties slots [0, slots) and uses them (a power of two).
+  void use_slots(std::size_t slots) noexcept;
+  std::uint32_t home_slot(std::uint64_t key) const noexcept;
+  /// Voxel id of key, inserting it (id = voxels so far) when absent.
+  std::uint32_t find_or_insert(std::uint64_t key) noexcept;
+  void insert_slot(std::uint64_t key, std::uint32_t id) noexcept;
+  /// Doubles the slots in use and re-inserts voxels [0, voxels).
+  void grow(std::uint32_t voxels) noexcept;
+  void accumulate(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint32_t* voxel_of) noexcept;
 
-  CellHash table_;
-  std::uint64_t* key_ = nullptr;         // per point: its voxel key
-  struct Entry {  // 32 bytes: one write stream per bucket in the partition pass
-    PointXYZI point;
-    std::uint64_t key;
-    std::uint32_t index;
-    std::uint32_t unused;
-  };
-  Entry* sorted_ = nullptr;  // bucket-major, input order within a bucket
-  std::uint32_t bucket_start_[kMaxBuckets + 1] = {};
-  PointXYZI* voxel_ref_ = nullptr;       // per voxel: its first point
-  Vec4f* voxel_sum_ = nullptr;           // per voxel: sum of (p - first point)
+  std::uint32_t* slots_ = nullptr;  // voxel id or kEmpty
+  std::uint32_t full_slots_ = 0;
+  std::uint32_t mask_ = 0;
+  std::uint32_t window_shift_ = 0;
+  std::uint64_t* voxel_key_ = nullptr;
+  PointXYZI* voxel_ref_ = nullptr;  // per voxel: its first point
+  Vec4f* voxel_sum_ = nullptr;      // per voxel: sum of (p - first point)
   std::uint32_t* voxel_count_ = nullptr;
-  std::uint32_t* voxel_rank_ = nullptr;   // per voxel: output index (first-appearance order)
   std::uint32_t voxels_ = 0;
   std::uint32_t max_points_ = 0;
+  std::uint32_t max_probe_ = 0;
 };
 
 }  // namespace otl::cluster::detail
