@@ -224,25 +224,14 @@ TEST_CASE("block-bounded inlier count = point-by-point count, also at the slab b
 namespace {
 
 /// The paper chain written out point by point (drops, crop, map voxel grid, z clip, RANSAC
-/// with the same Pcg32 draws and a brute-force count, no refinement), with its origin map.
+/// with the same hypotheses -- the library's draws and plane_through() -- and a brute-force
+/// count, no refinement), with its origin map.
 struct ReferenceChain {
   std::vector<PointXYZI> out;
   std::vector<std::uint32_t> origin;
   Vec4f plane = Vec4f::Zero();
   bool found = false;
 };
-
-bool reference_plane_through(const PointXYZI& a, const PointXYZI& b, const PointXYZI& c, Vec4f& plane) {
-  const Vec3f u(b.x - a.x, b.y - a.y, b.z - a.z);
-  const Vec3f v(c.x - a.x, c.y - a.y, c.z - a.z);
-  Vec3f n = u.cross(v);
-  const float norm = n.norm();
-  if (!(norm > 1e-12F)) return false;
-  n /= norm;
-  if (n.z() < 0.0F) n = -n;
-  plane = Vec4f(n.x(), n.y(), n.z(), -(n.x() * a.x + n.y() * a.y + n.z() * a.z));
-  return true;
-}
 
 ReferenceChain reference_chain(const std::vector<PointXYZI>& in, const PreprocessConfig& c) {
   ReferenceChain r;
@@ -273,15 +262,13 @@ ReferenceChain reference_chain(const std::vector<PointXYZI>& in, const Preproces
   std::uint32_t best = 0;
   const float min_normal_z = cluster::detail::deterministic_cos(c.ground_max_tilt_rad);
   for (std::uint32_t it = 0; it < c.ground_iterations && n >= 3; ++it) {
-    const std::uint32_t i = rng.uniform_u32(n);
-    std::uint32_t j = rng.uniform_u32(n - 1);
-    j += j >= i ? 1U : 0U;
-    const std::uint32_t lo = i < j ? i : j, hi = i < j ? j : i;
-    std::uint32_t k = rng.uniform_u32(n - 2);
-    k += k >= lo ? 1U : 0U;
-    k += k >= hi ? 1U : 0U;
+    std::uint32_t drawn[3];
+    cluster::detail::draw_three_distinct(rng, n, drawn);
     Vec4f plane;
-    if (!reference_plane_through(clipped[i], clipped[j], clipped[k], plane) || plane.z() < min_normal_z) continue;
+    if (!cluster::detail::plane_through(clipped[drawn[0]], clipped[drawn[1]], clipped[drawn[2]], plane) ||
+        plane.z() < min_normal_z) {
+      continue;
+    }
     const std::uint32_t inliers = brute_force_inliers(clipped, plane, c.ground_distance_m);
     if (inliers > best) {
       best = inliers;

@@ -20,6 +20,32 @@ float deterministic_cos(float x) noexcept {
   return sum;
 }
 
+bool plane_through(const PointXYZI& a, const PointXYZI& b, const PointXYZI& c, Vec4f& plane) noexcept {
+  const Vec3f u(b.x - a.x, b.y - a.y, b.z - a.z);
+  const Vec3f v(c.x - a.x, c.y - a.y, c.z - a.z);
+  Vec3f n = u.cross(v);
+  const float norm = n.norm();
+  if (!(norm > 1e-12F)) return false;
+  n /= norm;
+  if (n.z() < 0.0F) n = -n;
+  plane = Vec4f(n.x(), n.y(), n.z(), -(n.x() * a.x + n.y() * a.y + n.z() * a.z));
+  return true;
+}
+
+void draw_three_distinct(Pcg32& rng, std::uint32_t n, std::uint32_t index[3]) noexcept {
+  // Exactly three draws, no rejection loop: a fixed number of draws per iteration.
+  const std::uint32_t i = rng.uniform_u32(n);
+  std::uint32_t j = rng.uniform_u32(n - 1);
+  j += j >= i ? 1U : 0U;
+  const std::uint32_t lo = i < j ? i : j, hi = i < j ? j : i;
+  std::uint32_t k = rng.uniform_u32(n - 2);
+  k += k >= lo ? 1U : 0U;
+  k += k >= hi ? 1U : 0U;
+  index[0] = i;
+  index[1] = j;
+  index[2] = k;
+}
+
 }  // namespace detail
 
 namespace {
@@ -156,23 +182,6 @@ bool Preprocessor::is_inlier(const PointXYZI& p, const Vec4f& plane) const noexc
   return std::fabs(distance) < config_.ground_distance_m;
 }
 
-namespace {
-
-/// Plane through three points with a unit normal pointing up; false when degenerate.
-bool plane_through(const PointXYZI& a, const PointXYZI& b, const PointXYZI& c, Vec4f& plane) noexcept {
-  const Vec3f u(b.x - a.x, b.y - a.y, b.z - a.z);
-  const Vec3f v(c.x - a.x, c.y - a.y, c.z - a.z);
-  Vec3f n = u.cross(v);
-  const float norm = n.norm();
-  if (!(norm > 1e-12F)) return false;
-  n /= norm;
-  if (n.z() < 0.0F) n = -n;
-  plane = Vec4f(n.x(), n.y(), n.z(), -(n.x() * a.x + n.y() * a.y + n.z() * a.z));
-  return true;
-}
-
-}  // namespace
-
 bool Preprocessor::refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) const noexcept {
   // Least squares z = alpha x + beta y + gamma over the inliers, centred for conditioning;
   // only + - * / and sqrt, so every platform refines to the same bits.
@@ -216,16 +225,13 @@ void Preprocessor::remove_ground(VectorRef<PointXYZI>& points) noexcept {
   Vec4f best = Vec4f::Zero();
   std::uint32_t best_inliers = 0;
   for (std::uint32_t it = 0; it < config_.ground_iterations; ++it) {
-    // Three distinct indices without rejection loops: a fixed number of draws per iteration.
-    const std::uint32_t i = rng.uniform_u32(n);
-    std::uint32_t j = rng.uniform_u32(n - 1);
-    j += j >= i ? 1U : 0U;
-    const std::uint32_t lo = i < j ? i : j, hi = i < j ? j : i;
-    std::uint32_t k = rng.uniform_u32(n - 2);
-    k += k >= lo ? 1U : 0U;
-    k += k >= hi ? 1U : 0U;
+    std::uint32_t index[3];
+    detail::draw_three_distinct(rng, n, index);
     Vec4f plane;
-    if (!plane_through(points[i], points[j], points[k], plane) || plane.z() < min_normal_z_) continue;
+    if (!detail::plane_through(points[index[0]], points[index[1]], points[index[2]], plane) ||
+        plane.z() < min_normal_z_) {
+      continue;
+    }
     const std::uint32_t inliers = inliers_.count(plane, config_.ground_distance_m, best_inliers);
     if (inliers > best_inliers) {
       best_inliers = inliers;

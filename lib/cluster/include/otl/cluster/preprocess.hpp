@@ -12,6 +12,7 @@
 #include "otl/cluster/detail/voxel_grid.hpp"
 #include "otl/core/arena.hpp"
 #include "otl/core/geometry.hpp"
+#include "otl/core/random.hpp"
 #include "otl/core/span.hpp"
 #include "otl/core/static_vector.hpp"
 
@@ -84,6 +85,10 @@ class Preprocessor {
 namespace detail {
 /// cos(x) for |x| <= 1.5 from its Taylor series (only + and *): the same bits everywhere.
 float deterministic_cos(float x) noexcept;
+/// Plane through three points with a unit normal pointing up (n.z >= 0); false when degenerate.
+bool plane_through(const PointXYZI& a, const PointXYZI& b, const PointXYZI& c, Vec4f& plane) noexcept;
+/// Three distinct indices in [0, n), n >= 3, from exactly three draws of rng.
+void draw_three_distinct(Pcg32& rng, std::uint32_t n, std::uint32_t index[3]) noexcept;
 }  // namespace detail
 
 }  // namespace otl::cluster
