@@ -1,6 +1,7 @@
 #include "otl/cluster/preprocess.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "otl/core/random.hpp"
 
@@ -19,20 +20,50 @@ float deterministic_cos(float x) noexcept {
   return sum;
 }
 
+bool plane_through(const PointXYZI& a, const PointXYZI& b, const PointXYZI& c, Vec4f& plane) noexcept {
+  const Vec3f u(b.x - a.x, b.y - a.y, b.z - a.z);
+  const Vec3f v(c.x - a.x, c.y - a.y, c.z - a.z);
+  Vec3f n = u.cross(v);
+  const float norm = n.norm();
+  if (!(norm > 1e-12F)) return false;
+  n /= norm;
+  if (n.z() < 0.0F) n = -n;
+  plane = Vec4f(n.x(), n.y(), n.z(), -(n.x() * a.x + n.y() * a.y + n.z() * a.z));
+  return true;
+}
+
+void draw_three_distinct(Pcg32& rng, std::uint32_t n, std::uint32_t index[3]) noexcept {
+  // Exactly three draws, no rejection loop: a fixed number of draws per iteration.
+  const std::uint32_t i = rng.uniform_u32(n);
+  std::uint32_t j = rng.uniform_u32(n - 1);
+  j += j >= i ? 1U : 0U;
+  const std::uint32_t lo = i < j ? i : j, hi = i < j ? j : i;
+  std::uint32_t k = rng.uniform_u32(n - 2);
+  k += k >= lo ? 1U : 0U;
+  k += k >= hi ? 1U : 0U;
+  index[0] = i;
+  index[1] = j;
+  index[2] = k;
+}
+
 }  // namespace detail
 
 namespace {
 
-constexpr std::uint64_t kVoxelMask = (std::uint64_t{1} << 21) - 1;
 
-bool within(float v, float limit) noexcept { return v <= limit && v >= -limit; }
-
-std::uint64_t voxel_key(const PointXYZI& p, float inv_leaf) noexcept {
-  const auto index = [inv_leaf](float v) {
-    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(static_cast<std::int32_t>(std::floor(v * inv_leaf)))) &
-           kVoxelMask;
-  };
-  return (index(p.x) << 42) | (index(p.y) << 21) | index(p.z);
+/// True iff p is subject to none of the always-on drops (finite, not at the origin, every
+/// |coordinate| <= the limit), on the bits without branches: for non-negative floats the
+/// bit patterns order like the values, and NaN and infinities lie above every finite limit.
+/// Nearly every point passes; count_dropped() then sorts out the rare rest.
+bool passes_drops(const PointXYZI& p, std::uint32_t limit_bits) noexcept {
+  constexpr std::uint32_t kAbs = 0x7FFFFFFFU;
+  constexpr std::uint32_t kInfinity = 0x7F800000U;
+  std::uint32_t b[4];
+  std::memcpy(b, &p, sizeof b);
+  const bool within = ((b[0] & kAbs) <= limit_bits) & ((b[1] & kAbs) <= limit_bits) & ((b[2] & kAbs) <= limit_bits);
+  const bool finite_intensity = (b[3] & kAbs) < kInfinity;
+  const bool off_origin = ((b[0] | b[1] | b[2]) & kAbs) != 0;
+  return within & finite_intensity & off_origin;
 }
 
 /// Keeps the points for which keep(p) holds, in order; remap[k] = new index or kRemoved.
@@ -57,8 +88,8 @@ std::uint32_t compact(VectorRef<PointXYZI>& points, std::uint32_t* remap, Keep&&
 
 std::size_t Preprocessor::required_bytes(const PreprocessConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
-  return detail::CellHash::required_bytes(n) + 2 * Arena::bytes_for<std::uint32_t>(n) +
-         Arena::bytes_for<PointXYZI>(n) + Arena::bytes_for<Vec4f>(n);
+  return detail::VoxelGrid::required_bytes(n) + detail::InlierCounter::required_bytes(n) +
+         3 * Arena::bytes_for<std::uint32_t>(n);
 }
 
 Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept {
@@ -66,113 +97,90 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
   if (config.validate() != Status::ok) return Status::invalid_config;
   config_ = config;
   const std::size_t n = config.max_input_points;
-  if (voxels_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
-  remap_ = arena.allocate<std::uint32_t>(n);
-  voxel_count_ = arena.allocate<std::uint32_t>(n);
-  voxel_ref_ = arena.allocate<PointXYZI>(n);
-  voxel_sum_ = arena.allocate<Vec4f>(n);
-  if (remap_ == nullptr || voxel_count_ == nullptr || voxel_ref_ == nullptr || voxel_sum_ == nullptr) {
-    return Status::capacity_exceeded;
-  }
+  if (voxels_.init(arena, n) != Status::ok || inliers_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
+  voxel_of_ = arena.allocate<std::uint32_t>(n);
+  step_ = arena.allocate<std::uint32_t>(n);
+  tail_ = arena.allocate<std::uint32_t>(n);
+  if (voxel_of_ == nullptr || step_ == nullptr || tail_ == nullptr) return Status::capacity_exceeded;
   min_normal_z_ = detail::deterministic_cos(config.ground_max_tilt_rad);
   initialized_ = true;
   return Status::ok;
 }
 
-bool Preprocessor::keep_input_point(const PointXYZI& p) noexcept {
-  if (!is_finite(p)) {
-    ++stats_.non_finite_points;
-    return false;
-  }
-  if (p.x == 0.0F && p.y == 0.0F && p.z == 0.0F) {
-    ++stats_.zero_range_points;
-    return false;
-  }
-  const float limit = config_.max_abs_coordinate_m;
-  if (!within(p.x, limit) || !within(p.y, limit) || !within(p.z, limit)) {
-    ++stats_.out_of_range_points;
-    return false;
-  }
-  if (config_.range_crop) {
-    const float range = std::sqrt(p.x * p.x + p.y * p.y);
-    if (!(range > config_.min_range_m && range < config_.max_range_m)) {
-      ++stats_.range_cropped;
-      return false;
-    }
-  }
-  return true;
+bool Preprocessor::in_range_crop(const PointXYZI& p) const noexcept {
+  if (!config_.range_crop) return true;
+  const float range = std::sqrt(p.x * p.x + p.y * p.y);
+  return (range > config_.min_range_m) & (range < config_.max_range_m);
 }
 
-void Preprocessor::apply_remap(std::uint32_t* origin, std::size_t n) const noexcept {
-  if (origin == nullptr) return;
+void Preprocessor::count_dropped(const PointXYZI& p) noexcept {
+  if (!is_finite(p)) {
+    ++stats_.non_finite_points;
+  } else if (p.x == 0.0F && p.y == 0.0F && p.z == 0.0F) {
+    ++stats_.zero_range_points;
+  } else {
+    ++stats_.out_of_range_points;
+  }
+}
+
+template <bool kMap>
+void Preprocessor::drop_input(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out,
+                              std::uint32_t* map) noexcept {
+  std::uint32_t limit_bits = 0;
+  std::memcpy(&limit_bits, &config_.max_abs_coordinate_m, sizeof limit_bits);
   for (std::size_t i = 0; i < n; ++i) {
-    if (origin[i] != kRemoved) origin[i] = remap_[origin[i]];
+    const PointXYZI& p = in[i];
+    bool keep = passes_drops(p, limit_bits);
+    if (!keep) {
+      count_dropped(p);
+    } else if (!in_range_crop(p)) {
+      ++stats_.range_cropped;
+      keep = false;
+    }
+    if (kMap) map[i] = keep ? static_cast<std::uint32_t>(out.size()) : kRemoved;
+    if (keep) out.push_back(p);
+  }
+}
+
+void Preprocessor::start_tail(std::size_t n) noexcept {
+  for (std::size_t k = 0; k < n; ++k) tail_[k] = static_cast<std::uint32_t>(k);
+  tail_size_ = n;
+}
+
+void Preprocessor::compose_tail() noexcept {
+  for (std::size_t k = 0; k < tail_size_; ++k) {
+    if (tail_[k] != kRemoved) tail_[k] = step_[tail_[k]];
+  }
+}
+
+void Preprocessor::finish_origin(std::uint32_t* origin, std::size_t n) const noexcept {
+  // origin[i] is the index of input i after the drops; one pass through the voxel map and
+  // the composed compactions (rather than one pass over the input per step).
+  const std::uint32_t* voxel_of = config_.voxel_grid ? voxel_of_ : nullptr;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t j = origin[i];
+    if (j == kRemoved) continue;
+    origin[i] = tail_[voxel_of != nullptr ? voxel_of[j] : j];
   }
 }
 
 void Preprocessor::voxelize(VectorRef<PointXYZI>& points) noexcept {
-  voxels_.clear_for(points.size());
-  const float inv_leaf = 1.0F / config_.voxel_leaf_m;
   const std::size_t n = points.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const PointXYZI& p = points[k];
-    const std::uint32_t before = voxels_.size();
-    const std::uint32_t v = voxels_.find_or_insert(voxel_key(p, inv_leaf));  // never full: voxels <= points
-    if (v == before) {
-      voxel_ref_[v] = p;
-      voxel_sum_[v] = Vec4f::Zero();
-      voxel_count_[v] = 0;
-    }
-    // Sums relative to the voxel's first point: exact enough and order-deterministic.
-    const PointXYZI& r = voxel_ref_[v];
-    voxel_sum_[v] += Vec4f(p.x - r.x, p.y - r.y, p.z - r.z, p.intensity - r.intensity);
-    ++voxel_count_[v];
-    remap_[k] = v;
-  }
-  const std::uint32_t count = voxels_.size();
-  for (std::uint32_t v = 0; v < count; ++v) {
-    const float inv = 1.0F / static_cast<float>(voxel_count_[v]);
-    const PointXYZI& r = voxel_ref_[v];
-    const Vec4f& s = voxel_sum_[v];
-    points[v] = PointXYZI{r.x + s.x() * inv, r.y + s.y() * inv, r.z + s.z() * inv, r.intensity + s.w() * inv};
-  }
+  const std::uint32_t count = voxels_.apply(points, config_.voxel_leaf_m, voxel_of_);
   stats_.voxel_merged = static_cast<std::uint32_t>(n - count);
-  points.resize(count);
 }
 
 void Preprocessor::clip_z(VectorRef<PointXYZI>& points) noexcept {
   const float lo = config_.z_min_m;
   const float hi = config_.z_max_m;
-  stats_.z_clipped = compact(points, remap_, [lo, hi](const PointXYZI& p) { return p.z >= lo && p.z <= hi; });
+  stats_.z_clipped = compact(points, step_, [lo, hi](const PointXYZI& p) { return p.z >= lo && p.z <= hi; });
+  compose_tail();
 }
 
 bool Preprocessor::is_inlier(const PointXYZI& p, const Vec4f& plane) const noexcept {
   const float distance = plane.x() * p.x + plane.y() * p.y + plane.z() * p.z + plane.w();
   return std::fabs(distance) < config_.ground_distance_m;
 }
-
-std::uint32_t Preprocessor::count_inliers(const VectorRef<PointXYZI>& points, const Vec4f& plane) const noexcept {
-  std::uint32_t inliers = 0;
-  for (const PointXYZI& p : points) inliers += is_inlier(p, plane) ? 1U : 0U;
-  return inliers;
-}
-
-namespace {
-
-/// Plane through three points with a unit normal pointing up; false when degenerate.
-bool plane_through(const PointXYZI& a, const PointXYZI& b, const PointXYZI& c, Vec4f& plane) noexcept {
-  const Vec3f u(b.x - a.x, b.y - a.y, b.z - a.z);
-  const Vec3f v(c.x - a.x, c.y - a.y, c.z - a.z);
-  Vec3f n = u.cross(v);
-  const float norm = n.norm();
-  if (!(norm > 1e-12F)) return false;
-  n /= norm;
-  if (n.z() < 0.0F) n = -n;
-  plane = Vec4f(n.x(), n.y(), n.z(), -(n.x() * a.x + n.y() * a.y + n.z() * a.z));
-  return true;
-}
-
-}  // namespace
 
 bool Preprocessor::refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) const noexcept {
   // Least squares z = alpha x + beta y + gamma over the inliers, centred for conditioning;
@@ -212,21 +220,19 @@ bool Preprocessor::refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane
 void Preprocessor::remove_ground(VectorRef<PointXYZI>& points) noexcept {
   const auto n = static_cast<std::uint32_t>(points.size());
   if (n < 3) return;
+  inliers_.prepare(points);
   Pcg32 rng(config_.ground_seed);
   Vec4f best = Vec4f::Zero();
   std::uint32_t best_inliers = 0;
   for (std::uint32_t it = 0; it < config_.ground_iterations; ++it) {
-    // Three distinct indices without rejection loops: a fixed number of draws per iteration.
-    const std::uint32_t i = rng.uniform_u32(n);
-    std::uint32_t j = rng.uniform_u32(n - 1);
-    j += j >= i ? 1U : 0U;
-    const std::uint32_t lo = i < j ? i : j, hi = i < j ? j : i;
-    std::uint32_t k = rng.uniform_u32(n - 2);
-    k += k >= lo ? 1U : 0U;
-    k += k >= hi ? 1U : 0U;
+    std::uint32_t index[3];
+    detail::draw_three_distinct(rng, n, index);
     Vec4f plane;
-    if (!plane_through(points[i], points[j], points[k], plane) || plane.z() < min_normal_z_) continue;
-    const std::uint32_t inliers = count_inliers(points, plane);
+    if (!detail::plane_through(points[index[0]], points[index[1]], points[index[2]], plane) ||
+        plane.z() < min_normal_z_) {
+      continue;
+    }
+    const std::uint32_t inliers = inliers_.count(plane, config_.ground_distance_m, best_inliers);
     if (inliers > best_inliers) {
       best_inliers = inliers;
       best = plane;
@@ -236,7 +242,8 @@ void Preprocessor::remove_ground(VectorRef<PointXYZI>& points) noexcept {
   if (config_.ground_refine) refine_plane(points, best);
   stats_.ground_found = true;
   stats_.ground_plane = best;
-  stats_.ground_points = compact(points, remap_, [this, &best](const PointXYZI& p) { return !is_inlier(p, best); });
+  stats_.ground_points = compact(points, step_, [this, &best](const PointXYZI& p) { return !is_inlier(p, best); });
+  compose_tail();
 }
 
 Status Preprocessor::run(PointView in, VectorRef<PointXYZI>& out, Span<std::uint32_t> origin) noexcept {
@@ -249,23 +256,17 @@ Status Preprocessor::run(PointView in, VectorRef<PointXYZI>& out, Span<std::uint
   const std::size_t used = in.size() < limit ? in.size() : limit;
   stats_.input_points = static_cast<std::uint32_t>(in.size());
   stats_.over_capacity_points = static_cast<std::uint32_t>(in.size() - used);
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const bool keep = i < used && keep_input_point(in[i]);
-    if (keep) out.push_back(in[i]);
-    if (map != nullptr) map[i] = keep ? static_cast<std::uint32_t>(out.size() - 1) : kRemoved;
+  if (map != nullptr) {
+    drop_input<true>(in.data(), used, out, map);
+    for (std::size_t i = used; i < in.size(); ++i) map[i] = kRemoved;
+  } else {
+    drop_input<false>(in.data(), used, out, map);
   }
-  if (config_.voxel_grid) {
-    voxelize(out);
-    apply_remap(map, in.size());
-  }
-  if (config_.z_clip) {
-    clip_z(out);
-    apply_remap(map, in.size());
-  }
-  if (config_.remove_ground) {
-    remove_ground(out);
-    if (stats_.ground_found) apply_remap(map, in.size());
-  }
+  if (config_.voxel_grid) voxelize(out);
+  start_tail(out.size());
+  if (config_.z_clip) clip_z(out);
+  if (config_.remove_ground) remove_ground(out);
+  if (map != nullptr) finish_origin(map, used);
   stats_.output_points = static_cast<std::uint32_t>(out.size());
   if (stats_.over_capacity_points > 0) return Status::capacity_exceeded;
   return in.empty() ? Status::empty_input : Status::ok;
