@@ -24,6 +24,9 @@ option(OTL_BUILD_EXAMPLES "Build the host examples (KITTI I/O, otl tool)"  ${OTL
 # code: the cross presets leave them out to keep emulated CI short (their tests run on the
 # host and under ASan); KITTI I/O and the synthetic drives stay, the ARM tests use them.
 option(OTL_BUILD_HOST_TOOLS "Build otl::report, otl::replay and the otl tool" ON)
+# The benchmark programs (tests/bench; ctest runs each with --smoke).  Off in the sanitizer
+# and emulated presets, where timings mean nothing and CI time is scarce.
+option(OTL_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 option(OTL_WERROR         "Treat warnings as errors"                        OFF)
 option(OTL_SANITIZE       "Build with AddressSanitizer + UBSan"             OFF)
 option(OTL_FUZZ           "Build the libFuzzer targets (clang only)"        OFF)

@@ -59,7 +59,9 @@ if(NOT OTL_SANITIZE)
   set_tests_properties(otl_consumer PROPERTIES TIMEOUT 300)
 endif()
 
-add_subdirectory(bench)
+if(OTL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 # Every TEST_CASE name survives ctest discovery (no ';'), with a negative control.
 add_test(NAME otl_test_names

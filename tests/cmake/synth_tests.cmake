@@ -30,5 +30,7 @@ if(TARGET otl_synth)
 
   # The bench programs are globbed in tests/bench (read after this file): link otl::synth
   # into ours once that directory exists.
-  cmake_language(DEFER CALL target_link_libraries otl_bench_synth PRIVATE otl::synth)
+  if(OTL_BUILD_BENCHMARKS)
+    cmake_language(DEFER CALL target_link_libraries otl_bench_synth PRIVATE otl::synth)
+  endif()
 endif()
