@@ -226,7 +226,10 @@ std::size_t drop_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const E
 /// a before b in (x, y) order; branch-free (the sort's comparisons are data-dependent and
 /// would mispredict about every other time).
 bool before(const Vec2f& a, const Vec2f& b) noexcept {
-  return (a.x() < b.x()) | ((a.x() == b.x()) & (a.y() < b.y()));
+  const int less_x = a.x() < b.x() ? 1 : 0;
+  const int equal_x = a.x() == b.x() ? 1 : 0;
+  const int less_y = a.y() < b.y() ? 1 : 0;
+  return (less_x | (equal_x & less_y)) != 0;
 }
 
 /// Merges the sorted runs a[0, na) and b[0, nb) into out.

@@ -32,7 +32,7 @@ std::uint32_t make_scene(PointXYZI* points) noexcept {
 
 bool near(float a, float b, float tol) noexcept { return std::fabs(a - b) <= tol; }
 
-alignas(16) unsigned char g_arena_buffer[24 * 1024];
+alignas(16) unsigned char g_arena_buffer[96 * 1024];  // the grid's radix histograms take 32 KiB
 PointXYZI g_scene[kScenePoints];
 
 }  // namespace
