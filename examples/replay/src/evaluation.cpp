@@ -107,6 +107,13 @@ void PseudoLabelScorer::add_samples(const label::SampleBatch& samples) {
   }
 }
 
+bool PseudoLabelScorer::truth(std::uint32_t frame, std::uint32_t cluster, std::uint32_t& class_id) const {
+  const auto it = entries_.find(Key{frame, cluster});
+  if (it == entries_.end()) return false;
+  class_id = it->second.truth;
+  return true;
+}
+
 report::PseudoLabelQuality PseudoLabelScorer::quality() const {
   report::PseudoLabelQuality q;
   for (const auto& [key, entry] : entries_) {

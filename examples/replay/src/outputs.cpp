@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 
-#include "otl/posix/file.hpp"
 #include "otl/report/html.hpp"
 #include "otl/report/summary.hpp"
 #include "otl/report/svg.hpp"
@@ -54,12 +52,6 @@ report::LineChart learning_chart(const RunSummary& s) {
   chart.series = {f1, acc, tf1, tacc};
   return chart;
 }
-
-bool write_text(const std::string& path, const std::string& text, std::string& error) {
-  return posix::write_file_atomic(path, text.data(), text.size(), error);
-}
-
-std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
 
 void add_scores(report::HtmlReport& html, const RunSummary& s) {
   std::vector<std::pair<std::string, std::string>> rows;

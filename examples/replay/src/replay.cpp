@@ -112,11 +112,8 @@ bool load_frame(const Source& source, std::size_t i, LoadedFrame& out, std::stri
   return true;
 }
 
-std::string join(const std::string& dir, const std::string& name) { return (std::filesystem::path(dir) / name).string(); }
-
-bool write_text(const std::string& path, const std::string& text, std::string& error) {
-  return posix::write_file_atomic(path, text.data(), text.size(), error);
-}
+using detail::join;
+using detail::write_text;
 
 bool write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes, std::string& error) {
   return posix::write_file_atomic(path, bytes.data(), bytes.size(), error);
@@ -134,7 +131,7 @@ std::vector<std::uint8_t> serialize(std::size_t size, Writer&& write) {
 const char* kFlagNames[] = {"refused", "empty", "points_capped", "non_finite_points", "cluster_cap",
                             "descriptor_rejected", "annotator_cap", "bad_detections", "bad_camera",
                             "tracker_reset", "tracker_fault", "sample_cap", "unlearned_dropped", "learn_rejected"};
-static_assert(sizeof(kFlagNames) / sizeof(kFlagNames[0]) == 14, "one name per FrameFlag bit");
+static_assert(sizeof(kFlagNames) / sizeof(kFlagNames[0]) == pipeline::kFrameFlagCount, "one name per FrameFlag bit");
 
 /// Training / held-out frames: positions into a source's frames.
 struct Split {
@@ -171,7 +168,7 @@ class Run {
   void teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying);
   void append_samples();
   void append_tracks(const kitti::Frame& f);
-  void update_trails(const pipeline::Frame& frame);
+  void update_trails();
   void draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error);
   CurvePoint curve_point() const;
   bool save(std::string& error);
@@ -188,7 +185,6 @@ class Run {
   std::unique_ptr<OwnedForest> teacher_;
   std::vector<LabelledRow> eval_rows_;
   PseudoLabelScorer scorer_;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> truth_of_;  // (frame, cluster) -> class
   std::map<std::uint32_t, std::deque<Vec2f>> trails_;  // track id -> tracking-frame positions
   std::string samples_text_;
   std::string tracks_text_;
@@ -285,17 +281,17 @@ void Run::collect_eval_rows() {
       std::fprintf(stderr, "warning: %s (held-out frame skipped)\n", error.c_str());
       continue;
     }
-    if (eval.p.step(lf.frame) == Status::ok || !(eval.p.flags() & pipeline::kFrameRefused)) {
-      collect_labelled_rows(eval.p, truth_of_step(eval.p, eval_.sequence.frames[i]), eval_rows_);
-      ++s_.eval_frames;
-    }
+    eval.p.step(lf.frame);
+    if ((eval.p.flags() & pipeline::kFrameRefused) != 0U) continue;
+    collect_labelled_rows(eval.p, truth_of_step(eval.p, eval_.sequence.frames[i]), eval_rows_);
+    ++s_.eval_frames;
   }
   s_.eval_rows = eval_rows_.size();
 }
 
 void Run::count(Status status, std::uint32_t flags) {
   ++s_.status_counts[std::string("status_") + to_string(status)];
-  for (std::size_t bit = 0; bit < 14; ++bit) {
+  for (std::size_t bit = 0; bit < pipeline::kFrameFlagCount; ++bit) {
     if ((flags >> bit) & 1U) ++s_.status_counts[std::string("flag_") + kFlagNames[bit]];
   }
 }
@@ -330,12 +326,13 @@ void Run::append_samples() {
       std::snprintf(buffer, sizeof(buffer), " %zu:%.9g", k + 1, static_cast<double>(f[k]));
       samples_text_ += buffer;
     }
-    const auto truth = truth_of_.find({info.frame, info.cluster});
+    std::uint32_t truth = 0;
+    const bool known = scorer_.truth(info.frame, info.cluster, truth);
     std::snprintf(buffer, sizeof(buffer), " # frame %u cluster %u track %u", info.frame, info.cluster, info.track_id);
     samples_text_ += buffer;
-    samples_text_ += truth == truth_of_.end()       ? " truth unknown\n"
-                     : truth->second == report::kUnlabelled ? " truth none\n"
-                                                    : " truth " + std::to_string(truth->second) + "\n";
+    samples_text_ += !known                        ? " truth unknown\n"
+                     : truth == report::kUnlabelled ? " truth none\n"
+                                                    : " truth " + std::to_string(truth) + "\n";
   }
 }
 
@@ -354,7 +351,7 @@ void Run::append_tracks(const kitti::Frame& f) {
   }
 }
 
-void Run::update_trails(const pipeline::Frame& frame) {
+void Run::update_trails() {
   std::map<std::uint32_t, std::deque<Vec2f>> alive;
   for (const pipeline::TrackOutput& t : pipeline_->p.tracks()) {
     std::deque<Vec2f>& trail = trails_[t.track.id];
@@ -363,7 +360,6 @@ void Run::update_trails(const pipeline::Frame& frame) {
     alive[t.track.id] = trail;
   }
   trails_.swap(alive);
-  (void)frame;
 }
 
 void Run::draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error) {
@@ -483,10 +479,6 @@ void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
   s_.status_counts["detections_below_score"] += a.detections_below_score;
   s_.status_counts["detections_malformed"] += a.detections_malformed;
   const std::vector<kitti::ClusterTruth> truths = truth_of_step(p, f);
-  for (std::size_t c = 0; c < truths.size(); ++c) {
-    std::uint32_t cls = 0;
-    if (truth_class(truths[c], cls)) truth_of_[{lf.frame.index, static_cast<std::uint32_t>(c)}] = cls;
-  }
   scorer_.add_frame(lf.frame.index, truths);
   scorer_.add_samples(p.emitted_samples());
   if (!replaying) score_prequential(truths);
@@ -495,7 +487,7 @@ void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
     append_samples();
     append_tracks(f);
   }
-  update_trails(lf.frame);
+  update_trails();
 }
 
 /// A frame number between the previous training frame and this one has no cloud file (the
@@ -560,7 +552,7 @@ int Run::execute(RunSummary& summary) {
     ++frames_done_;
     if (!replaying) {
       if (std::find(picture_positions_.begin(), picture_positions_.end(), k) != picture_positions_.end()) {
-        if (!error.empty()) error.clear();
+        error.clear();
         draw(lf, train_.sequence.frames[split_.train[k]], error);
         if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
       }

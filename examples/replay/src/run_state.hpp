@@ -4,16 +4,27 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "otl/pipeline/pipeline.hpp"
+#include "otl/posix/file.hpp"
 #include "otl/replay/evaluation.hpp"
 #include "otl/report/json.hpp"
 #include "otl/report/metrics.hpp"
 
 namespace otl::replay::detail {
+
+inline std::string join(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+/// Atomic (ports/posix write_file_atomic); false with "path: reason" in error.
+inline bool write_text(const std::string& path, const std::string& text, std::string& error) {
+  return posix::write_file_atomic(path, text.data(), text.size(), error);
+}
 
 /// One point of the held-out learning curve.
 struct CurvePoint {

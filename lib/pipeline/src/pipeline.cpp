@@ -13,6 +13,7 @@ namespace otl::pipeline {
 namespace {
 
 constexpr std::size_t kK = label::kClassCount;
+constexpr std::uint32_t kNoSlot = 0xFFFFFFFFU;
 
 /// Severity order of the statuses a processed frame can end with (higher wins).
 int severity(Status s) noexcept {
@@ -58,7 +59,7 @@ std::size_t Pipeline::required_bytes(const PipelineConfig& c) noexcept {
          Arena::bytes_for<float>(clusters * f) + Arena::bytes_for<label::Annotation>(clusters) +
          Arena::bytes_for<track::Measurement>(clusters) + Arena::bytes_for<track::TrackOutput>(tracks) +
          Arena::bytes_for<TrackOutput>(tracks) + 2 * Arena::bytes_for<std::uint32_t>(tracks) +
-         Arena::bytes_for<float>(tracks * kK);
+         Arena::bytes_for<float>(tracks * kK) + Arena::bytes_for<std::uint32_t>(clusters);
 }
 
 Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock) noexcept {
@@ -91,6 +92,7 @@ Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock)
       live_ids_.init(arena, tracks),
       slot_ids_.init(arena, tracks),
       slot_votes_.init(arena, tracks * kK),
+      cluster_slots_.init(arena, clusters),
   };
   for (const Status s : parts) {
     if (s != Status::ok) return s == Status::invalid_config ? s : Status::capacity_exceeded;
@@ -299,15 +301,28 @@ void Pipeline::run_tracker(const Frame& frame) noexcept {
   }
   if (track_report_.faults != 0) raise(kFrameTrackerFault, s);
   live_ids_.clear();
+  cluster_slots_.clear();
+  cluster_slots_.resize(clusters_.size());
+  for (std::uint32_t& slot : cluster_slots_) slot = kNoSlot;
   for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
     if (!tracker_.slot_alive(slot)) continue;
     const track::Track& t = tracker_.track(slot);
     live_ids_.push_back(t.id);
-    if (!t.history.empty() && t.history.back().frame == step_number) {
-      const std::uint32_t c = t.history.back().measurement_index;
-      if (c < clusters_.size()) clusters_[c].track_id = t.id;
+    if (slot_ids_[slot] != t.id) {  // a new track in this slot: its learned-class vote starts empty
+      slot_ids_[slot] = t.id;
+      for (std::size_t k = 0; k < kK; ++k) slot_votes_[slot * kK + k] = 0.0F;
     }
+    const std::int32_t c = associated_cluster(t);
+    if (c < 0 || static_cast<std::size_t>(c) >= clusters_.size()) continue;
+    clusters_[static_cast<std::size_t>(c)].track_id = t.id;
+    cluster_slots_[static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(slot);
   }
+}
+
+std::int32_t Pipeline::associated_cluster(const track::Track& t) const noexcept {
+  // The tracker's frame number is the pipeline's step count (see run_tracker).
+  if (t.history.empty() || t.history.back().frame != static_cast<std::uint32_t>(counters_.frames)) return -1;
+  return static_cast<std::int32_t>(t.history.back().measurement_index);
 }
 
 void Pipeline::discriminate(const Frame& frame) noexcept {
@@ -363,23 +378,12 @@ void Pipeline::select_samples() noexcept {
 
 void Pipeline::predict_tracks() noexcept {
   // Per-slot vote: the sum of the learned distributions of the clusters the track was
-  // associated with, reset when the slot's id changes.
-  for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
-    if (!tracker_.slot_alive(slot)) continue;
-    const track::Track& t = tracker_.track(slot);
-    float* votes = slot_votes_.data() + slot * kK;
-    if (slot_ids_[slot] != t.id) {
-      slot_ids_[slot] = t.id;
-      for (std::size_t k = 0; k < kK; ++k) votes[k] = 0.0F;
-    }
-  }
-  for (const ClusterOutput& c : clusters_) {
-    if (c.track_id == 0 || c.predicted_class == label::kUnknownClass) continue;
-    for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
-      if (slot_ids_[slot] != c.track_id || !tracker_.slot_alive(slot)) continue;
-      for (std::size_t k = 0; k < kK; ++k) slot_votes_[slot * kK + k] += c.distribution[k];
-      break;
-    }
+  // associated with (reset in run_tracker when the slot's id changes).
+  for (std::size_t i = 0; i < clusters_.size(); ++i) {
+    const ClusterOutput& c = clusters_[i];
+    if (cluster_slots_[i] == kNoSlot || c.predicted_class == label::kUnknownClass) continue;
+    float* votes = slot_votes_.data() + cluster_slots_[i] * kK;
+    for (std::size_t k = 0; k < kK; ++k) votes[k] += c.distribution[k];
   }
   tracks_.clear();
   if (tracker_.collect_output(track_outputs_) != Status::ok) raise(kFrameTrackerFault, Status::capacity_exceeded);
@@ -387,10 +391,7 @@ void Pipeline::predict_tracks() noexcept {
     TrackOutput t;
     t.track = out;
     const auto slot = static_cast<std::size_t>(out.track - &tracker_.track(0));
-    const track::Track& tr = *out.track;
-    if (!tr.history.empty() && tr.history.back().frame == static_cast<std::uint32_t>(counters_.frames)) {
-      t.cluster = static_cast<std::int32_t>(tr.history.back().measurement_index);
-    }
+    t.cluster = associated_cluster(*out.track);
     for (std::int32_t k = 0; k < static_cast<std::int32_t>(kK); ++k) {
       const float p = discriminator_.probability(out.id, k);
       if (p > t.probability) {
@@ -429,7 +430,7 @@ Status Pipeline::learn_kept() noexcept {
 }
 
 void Pipeline::finish_frame() noexcept {
-  for (std::size_t bit = 0; bit < 14; ++bit) {
+  for (std::size_t bit = 0; bit < kFrameFlagCount; ++bit) {
     if ((flags_ >> bit) & 1U) ++counters_.flag_counts[bit];
   }
 }

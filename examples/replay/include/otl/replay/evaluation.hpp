@@ -47,6 +47,9 @@ class PseudoLabelScorer {
   /// The quality so far (clusters without a sample yet count as unlabelled).
   report::PseudoLabelQuality quality() const;
   std::uint64_t samples_without_truth() const noexcept { return samples_without_truth_; }
+  /// The ground-truth class of a cluster given to add_frame (report::kUnlabelled for
+  /// background); false when it has none (no labels, ignored object, never added).
+  bool truth(std::uint32_t frame, std::uint32_t cluster, std::uint32_t& class_id) const;
 
  private:
   using Key = std::pair<std::uint32_t, std::uint32_t>;  // frame, cluster

@@ -72,6 +72,8 @@ enum FrameFlag : std::uint32_t {
   kFrameUnlearnedDropped = 1U << 12,  ///< deferred mode: learn() was not called, last frame's samples lost
   kFrameLearnRejected = 1U << 13,     ///< the forest refused a sample (counted in its stats)
 };
+/// Number of FrameFlag bits (RunCounters::flag_counts has one counter per bit).
+constexpr std::size_t kFrameFlagCount = 14;
 
 /// One kept cluster of the frame.
 struct ClusterOutput {
@@ -104,7 +106,7 @@ struct RunCounters {
   std::uint64_t samples_kept = 0;     ///< of them, kept by the class balance
   std::uint64_t samples_learned[label::kClassCount] = {};
   std::uint64_t samples_lost = 0;     ///< over a cap or not learned in deferred mode
-  std::uint64_t flag_counts[14] = {}; ///< frames with each FrameFlag bit (bit i -> index i)
+  std::uint64_t flag_counts[kFrameFlagCount] = {};  ///< frames with each FrameFlag bit (bit i -> index i)
 };
 
 class Pipeline {
@@ -194,6 +196,8 @@ class Pipeline {
   void label_clusters_directly(const Frame& frame) noexcept;
   void select_samples() noexcept;
   void predict_tracks() noexcept;
+  /// The cluster t was associated with in this step, -1 when it coasted.
+  std::int32_t associated_cluster(const track::Track& t) const noexcept;
   Status learn_kept() noexcept;
   void finish_frame() noexcept;
 
@@ -226,6 +230,7 @@ class Pipeline {
   /// Per tracker slot: the id it held and the sum of its clusters' predicted distributions.
   BoundedVector<std::uint32_t> slot_ids_;
   BoundedVector<float> slot_votes_;
+  BoundedVector<std::uint32_t> cluster_slots_;  ///< per cluster: the tracker slot associated with it, or none
   label::SampleBatch emitted_;               ///< the label source's samples of this frame
   label::SampleBatch kept_;                  ///< after the class balance
 
