@@ -35,10 +35,14 @@ std::vector<PointXYZI> rectangle(float cx, float cy, float length, float width, 
 Cluster describe(const std::vector<PointXYZI>& points) {
   std::vector<std::uint32_t> idx(points.size());
   for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
-  std::vector<Vec2f> scratch(cluster::detail::geometry_scratch_size(points.size()));
+  std::vector<Vec2f> scratch_points(cluster::detail::GeometryScratch::points_for(points.size()));
+  std::vector<std::uint64_t> scratch_keys(cluster::detail::GeometryScratch::keys_for(points.size()));
+  cluster::detail::GeometryScratch scratch;
+  scratch.points = scratch_points.data();
+  scratch.keys = scratch_keys.data();
   Cluster c;
   cluster::detail::describe_cluster(PointView(points.data(), points.size()), Span<const std::uint32_t>(idx.data(), idx.size()),
-                           scratch.data(), c);
+                                    scratch, c);
   return c;
 }
 

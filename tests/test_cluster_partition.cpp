@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "test_cluster_oracle.hpp"
@@ -207,4 +208,52 @@ TEST_CASE("all points in one cell, and one cluster of 30000 points", "[cluster][
     kdtree.run(disc);
     CHECK(partition_of(kdtree.set) == partition_of(big.set));
   }
+}
+
+TEST_CASE("a frame with rejected points clusters the others exactly as the usual frame", "[cluster][partition]") {
+  // Every point admitted takes the grid's fast path (no index table, extents from one vector
+  // pass); one NaN, infinite or out-of-range point sends the frame down the general path.
+  // Appended at the end, the rejected point leaves the others' indices unchanged, so the two
+  // outputs must agree to the bit: clusters, indices and geometry.
+  const std::vector<PointXYZI> usual = clumped_cloud(31, 20, 60, 0.35F);
+  ClusterConfig config = all_components(0.5F);
+  config.max_abs_coordinate_m = 500.0F;
+  Harness reference(config);
+  REQUIRE(reference.init_status == Status::ok);
+  REQUIRE(reference.run(usual) == Status::ok);
+  const float nan = std::nanf("");
+  const float inf = std::numeric_limits<float>::infinity();
+  for (const PointXYZI bad : {PointXYZI{nan, 0.0F, 0.0F, 0.0F}, PointXYZI{1.0F, 1.0F, -inf, 0.0F},
+                              PointXYZI{600.0F, 0.0F, 0.0F, 0.0F}, PointXYZI{0.0F, 0.0F, -501.0F, 0.0F}}) {
+    std::vector<PointXYZI> frame = usual;
+    frame.push_back(bad);
+    Harness h(config);
+    REQUIRE(h.init_status == Status::ok);
+    CHECK(h.run(frame) != Status::ok);  // non_finite_input or out_of_bounds
+    REQUIRE(h.set.size() == reference.set.size());
+    CHECK(partition_of(h.set) == partition_of(reference.set));
+    for (std::size_t k = 0; k < h.set.size(); ++k) {
+      const Cluster& a = h.set[k];
+      const Cluster& b = reference.set[k];
+      CHECK(a.centroid == b.centroid);
+      CHECK(a.min == b.min);
+      CHECK(a.max == b.max);
+      CHECK(a.box.center == b.box.center);
+      CHECK(a.box.size == b.box.size);
+      CHECK(a.box.yaw_rad == b.box.yaw_rad);
+    }
+  }
+}
+
+TEST_CASE("zeros and denormal coordinates: grid = kdtree = brute force", "[cluster][partition]") {
+  // The grid's cell extent comes from vector min / max over the frame, which ARMv7 NEON flushes
+  // to zero for denormals; the partition must not notice (one cell of slack per side).
+  const float tiny = 1.0e-39F;  // denormal
+  std::vector<PointXYZI> points;
+  for (const float x : {-tiny, -0.0F, 0.0F, tiny, -1.0e-45F, 0.26F}) {
+    for (const float y : {-tiny, 0.0F, tiny, -0.26F}) points.push_back(PointXYZI{x, y, -1.0F, 0.0F});
+  }
+  for (int k = 0; k < 6; ++k) points.push_back(PointXYZI{-0.6F - 0.3F * static_cast<float>(k), -tiny, -1.0F, 0.0F});
+  check_all_methods(points, all_components(0.5F));
+  check_all_methods(points, all_components(0.3F));
 }

@@ -13,6 +13,21 @@ constexpr std::uint32_t kLarge = 0xFFFFFFFDU;
 constexpr std::uint32_t kOverCapacity = 0xFFFFFFFCU;
 constexpr std::uint32_t kNoOutput = 0xFFFFFFFFU;
 
+/// Calls run(label, begin, end) for each maximal run of equal labels, kNoLabel runs skipped.
+/// Consecutive points mostly share a component (scan order), and per-run bookkeeping spares
+/// the per-point store-to-load dependency on one counter.
+template <class Run>
+void for_each_run(const std::uint32_t* labels, std::uint32_t n, Run&& run) noexcept {
+  std::uint32_t begin = 0;
+  while (begin < n) {
+    const std::uint32_t label = labels[begin];
+    std::uint32_t end = begin + 1;
+    while (end < n && labels[end] == label) ++end;
+    if (label != kNoLabel) run(label, begin, end);
+    begin = end;
+  }
+}
+
 }  // namespace
 
 std::uint32_t begin_frame(PointView points, const ClusterConfig& config, ClusterSet& out) noexcept {
@@ -41,7 +56,8 @@ std::size_t Assembler::required_bytes(const ClusterConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
   const std::size_t k = config.max_clusters;
   return 3 * Arena::bytes_for<std::uint32_t>(n) + 6 * Arena::bytes_for<std::uint32_t>(k) +
-         4 * Arena::bytes_for<float>(k) + Arena::bytes_for<Vec2f>(geometry_scratch_size(n));
+         4 * Arena::bytes_for<float>(k) + Arena::bytes_for<Vec2f>(GeometryScratch::points_for(n)) +
+         Arena::bytes_for<std::uint64_t>(GeometryScratch::keys_for(n));
 }
 
 Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -62,11 +78,12 @@ Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
   piece_cy_ = arena.allocate<float>(k);
   group_sx_ = arena.allocate<float>(k);
   group_sy_ = arena.allocate<float>(k);
-  scratch_ = arena.allocate<Vec2f>(geometry_scratch_size(n));
+  scratch_.points = arena.allocate<Vec2f>(GeometryScratch::points_for(n));
+  scratch_.keys = arena.allocate<std::uint64_t>(GeometryScratch::keys_for(n));
   if (label_size_ == nullptr || label_piece_ == nullptr || component_first_ == nullptr || piece_parent_ == nullptr || piece_count_ == nullptr ||
       piece_first_ == nullptr || group_n_ == nullptr || piece_output_ == nullptr || cursor_ == nullptr ||
       piece_cx_ == nullptr || piece_cy_ == nullptr || group_sx_ == nullptr || group_sy_ == nullptr ||
-      scratch_ == nullptr) {
+      scratch_.points == nullptr || scratch_.keys == nullptr) {
     return Status::capacity_exceeded;
   }
   initialized_ = true;
@@ -77,11 +94,10 @@ void Assembler::classify_components(const std::uint32_t* labels, std::uint32_t n
                                     ClusterStats& stats) noexcept {
   for (std::uint32_t label = 0; label < label_count; ++label) label_size_[label] = 0;
   component_total_ = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t label = labels[i];
-    if (label == kNoLabel) continue;
-    if (label_size_[label]++ == 0) component_first_[component_total_++] = i;
-  }
+  for_each_run(labels, n, [&](std::uint32_t label, std::uint32_t begin, std::uint32_t end) {
+    if (label_size_[label] == 0) component_first_[component_total_++] = begin;
+    label_size_[label] += end - begin;
+  });
   piece_total_ = 0;
   // Components in order of their first point number the pieces by smallest point index.
   for (std::uint32_t k = 0; k < component_total_; ++k) {
@@ -122,14 +138,18 @@ std::uint32_t Assembler::find_piece(std::uint32_t piece) noexcept {
 void Assembler::piece_centroids(PointView points, const std::uint32_t* labels, std::uint32_t n) noexcept {
   for (std::uint32_t p = 0; p < piece_total_; ++p) group_sx_[p] = group_sy_[p] = 0.0F;
   // Sums relative to the piece's first point keep float precision far from the sensor.
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (labels[i] == kNoLabel) continue;
-    const std::uint32_t piece = label_piece_[labels[i]];
-    if (piece >= kOverCapacity) continue;
+  for_each_run(labels, n, [&](std::uint32_t label, std::uint32_t begin, std::uint32_t end) {
+    const std::uint32_t piece = label_piece_[label];
+    if (piece >= kOverCapacity) return;
     const PointXYZI& ref = points[piece_first_[piece]];
-    group_sx_[piece] += points[i].x - ref.x;
-    group_sy_[piece] += points[i].y - ref.y;
-  }
+    float sx = group_sx_[piece], sy = group_sy_[piece];  // the same additions, in the same order
+    for (std::uint32_t i = begin; i < end; ++i) {
+      sx += points[i].x - ref.x;
+      sy += points[i].y - ref.y;
+    }
+    group_sx_[piece] = sx;
+    group_sy_[piece] = sy;
+  });
   for (std::uint32_t p = 0; p < piece_total_; ++p) {
     const PointXYZI& ref = points[piece_first_[p]];
     const float inv = 1.0F / static_cast<float>(piece_count_[p]);
@@ -218,11 +238,13 @@ Status Assembler::emit(PointView points, const std::uint32_t* labels, std::uint3
   }
   indices.resize(total);
   std::uint32_t* const index = indices.data();  // cursors stay inside [0, total) by construction
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (labels[i] == kNoLabel) continue;
-    const std::uint32_t output = label_piece_[labels[i]];
-    if (output != kNoOutput) index[cursor_[output]++] = i;
-  }
+  for_each_run(labels, n, [&](std::uint32_t label, std::uint32_t begin, std::uint32_t end) {
+    const std::uint32_t output = label_piece_[label];
+    if (output == kNoOutput) return;
+    std::uint32_t* const at = index + cursor_[output];
+    for (std::uint32_t i = begin; i < end; ++i) at[i - begin] = i;
+    cursor_[output] += end - begin;
+  });
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
     describe_cluster(points, out.indices(c), scratch_, c);

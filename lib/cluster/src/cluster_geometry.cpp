@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace otl::cluster::detail {
 namespace {
@@ -39,12 +40,18 @@ float wrap_half_turn(float yaw) noexcept {
 
 float dot(const Vec2f& a, const Vec2f& b) noexcept { return a.x() * b.x() + a.y() * b.y(); }
 
+/// The hull index after i (a compare, not a division: this runs several times per edge).
+std::size_t next_vertex(std::size_t i, std::size_t h) noexcept { return i + 1 == h ? 0 : i + 1; }
+
 /// Advances index i around the hull while the projection on axis does not decrease.
 std::size_t advance_max(const Vec2f* hull, std::size_t h, std::size_t i, const Vec2f& axis) noexcept {
+  float projection = dot(hull[i], axis);
   for (std::size_t steps = 0; steps < h; ++steps) {
-    const std::size_t next = (i + 1) % h;
-    if (dot(hull[next], axis) < dot(hull[i], axis)) break;
+    const std::size_t next = next_vertex(i, h);
+    const float next_projection = dot(hull[next], axis);
+    if (next_projection < projection) break;
     i = next;
+    projection = next_projection;
   }
   return i;
 }
@@ -83,25 +90,19 @@ void finish(const Rectangle& r, Vec2f& center, float& length, float& width, floa
 constexpr std::size_t kChunk = 16;
 constexpr std::size_t kMinPrefilterPoints = 32;
 
+/// Ranges of x, y, s = x + y and d = x - y: lanes (x, y, s, d) of lo and hi.
 struct Extremes {
-  float lo_x, hi_x, lo_y, hi_y, lo_s, hi_s, lo_d, hi_d;
+  Eigen::Array4f lo, hi;
 };
 
 Extremes extremes_of(float x, float y) noexcept {
-  const float s = x + y;
-  const float d = x - y;
-  return Extremes{x, x, y, y, s, s, d, d};
+  const Eigen::Array4f v(x, y, x + y, x - y);
+  return Extremes{v, v};
 }
 
 void extend(Extremes& e, const Extremes& p) noexcept {
-  e.lo_x = p.lo_x < e.lo_x ? p.lo_x : e.lo_x;
-  e.hi_x = p.hi_x > e.hi_x ? p.hi_x : e.hi_x;
-  e.lo_y = p.lo_y < e.lo_y ? p.lo_y : e.lo_y;
-  e.hi_y = p.hi_y > e.hi_y ? p.hi_y : e.hi_y;
-  e.lo_s = p.lo_s < e.lo_s ? p.lo_s : e.lo_s;
-  e.hi_s = p.hi_s > e.hi_s ? p.hi_s : e.hi_s;
-  e.lo_d = p.lo_d < e.lo_d ? p.lo_d : e.lo_d;
-  e.hi_d = p.hi_d > e.hi_d ? p.hi_d : e.hi_d;
+  e.lo = e.lo.min(p.lo);
+  e.hi = e.hi.max(p.hi);
 }
 
 struct VertexValues {
@@ -110,39 +111,36 @@ struct VertexValues {
 
 /// The 8 extreme values of e in the octagon's vertex order (see above).
 VertexValues vertex_values(const Extremes& e) noexcept {
-  return VertexValues{{e.lo_x, e.lo_s, e.lo_y, e.hi_d, e.hi_x, e.hi_s, e.hi_y, e.lo_d}};
+  return VertexValues{{e.lo[0], e.lo[2], e.lo[1], e.hi[3], e.hi[0], e.hi[2], e.hi[1], e.lo[3]}};
 }
 
 std::size_t chunk_count(std::size_t n) noexcept { return (n + kChunk - 1) / kChunk; }
 
 /// Chunk extremes live at the end of the scratch, as 4 Vec2f (lo, hi) pairs per chunk.
 void store(Vec2f* at, const Extremes& e) noexcept {
-  at[0] = Vec2f(e.lo_x, e.hi_x);
-  at[1] = Vec2f(e.lo_y, e.hi_y);
-  at[2] = Vec2f(e.lo_s, e.hi_s);
-  at[3] = Vec2f(e.lo_d, e.hi_d);
+  for (int k = 0; k < 4; ++k) at[k] = Vec2f(e.lo[k], e.hi[k]);
 }
 
 Extremes load(const Vec2f* at) noexcept {
-  return Extremes{at[0].x(), at[0].y(), at[1].x(), at[1].y(), at[2].x(), at[2].y(), at[3].x(), at[3].y()};
+  Extremes e;
+  for (int k = 0; k < 4; ++k) {
+    e.lo[k] = at[k].x();
+    e.hi[k] = at[k].y();
+  }
+  return e;
 }
 
-/// xy[k] = points[indices[k]] - origin (x, y), with the extremes of every chunk of kChunk
-/// points stored at chunks; returns the extremes of all points (indices not empty).
-Extremes relative_points(PointView points, Span<const std::uint32_t> indices, const Vec2f& origin, Vec2f* xy,
-                         Vec2f* chunks) noexcept {
-  const std::size_t n = indices.size();
-  const PointXYZI* const data = points.data();  // the clusterer's indices are < points.size()
-  const std::uint32_t* const index = indices.data();
+/// xy[k] -= origin for the n > 0 points of xy, with the extremes of every chunk of kChunk
+/// points stored at chunks; returns the extremes of all points.
+Extremes relative_points(Vec2f* xy, std::size_t n, const Vec2f& origin, Vec2f* chunks) noexcept {
   const auto relative = [&](std::size_t k) {
-    const PointXYZI& p = data[index[k]];
-    xy[k] = Vec2f(p.x - origin.x(), p.y - origin.y());
+    xy[k] = Vec2f(xy[k].x() - origin.x(), xy[k].y() - origin.y());
     return extremes_of(xy[k].x(), xy[k].y());
   };
-  Extremes all = relative(0);
+  Extremes all = relative(0);  // in place: point 0 is made relative once, here
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
     const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
-    Extremes chunk = relative(begin);
+    Extremes chunk = begin == 0 ? all : relative(begin);
     for (std::size_t k = begin + 1; k < end; ++k) extend(chunk, relative(k));
     store(chunks + 4 * (begin / kChunk), chunk);
     extend(all, chunk);
@@ -163,7 +161,8 @@ std::size_t first_extreme(const Vec2f* xy, std::size_t n, const Vec2f* chunks, i
 
 struct Octagon {
   Vec2f origin[8];
-  Vec2f direction[8];
+  Vec2f end[8];
+  Vec2f direction[8];  // end - origin
   int edges = 0;
 };
 
@@ -177,6 +176,7 @@ Octagon octagon_of(const Vec2f* xy, std::size_t n, const Vec2f* chunks, const Ex
     const Vec2f b = xy[vertex[(j + 1) % 8]];
     if (a == b) continue;
     o.origin[o.edges] = a;
+    o.end[o.edges] = b;
     o.direction[o.edges] = b - a;
     ++o.edges;
   }
@@ -192,20 +192,38 @@ float edge_value(const Octagon& o, int edge, float x, float y) noexcept {
 int edges_failed_by_box(const Octagon& o, const Extremes& box, int* failing) noexcept {
   int count = 0;
   for (int j = 0; j < o.edges; ++j) {
-    const float x = o.direction[j].y() > 0.0F ? box.hi_x : box.lo_x;
-    const float y = o.direction[j].x() > 0.0F ? box.lo_y : box.hi_y;
+    const float x = o.direction[j].y() > 0.0F ? box.hi[0] : box.lo[0];
+    const float y = o.direction[j].x() > 0.0F ? box.lo[1] : box.hi[1];
     failing[count] = j;
     count += edge_value(o, j, x, y) > 0.0F ? 0 : 1;
   }
   return count;
 }
 
+/// The same predicate for the line from origin along direction: > 0 strictly to its left.
+float side_value(const Vec2f& origin, const Vec2f& direction, const Vec2f& p) noexcept {
+  return direction.x() * (p.y() - origin.y()) - direction.y() * (p.x() - origin.x());
+}
+
+// Second stage: the cap beyond octagon edge e (from V_e to V_e+1) holds the triangle
+// (V_e, W_e, V_e+1), W_e the point farthest beyond e; its three corners are points of the
+// cluster, so a point strictly inside it is strictly inside the hull, not a vertex.  A point
+// beyond exactly one edge is tested against the triangle's two outer sides; points beyond two
+// edges (near an octagon vertex) are kept.  On a KITTI sweep the octagon keeps about a ninth
+// of the points and the caps drop three quarters of those (docs/design/cluster.md).
+constexpr std::uint64_t kSeveralEdges = 0xFF;
+
+struct Caps {
+  float depth[8] = {0.0F, 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, 0.0F};  // edge value of the farthest point (< 0)
+  Vec2f farthest[8];
+};
+
 /// Drops the points of xy[0, n) strictly inside the octagon, keeping the others in order in
-/// place; chunks and all are relative_points()'s.  Returns the count kept.
-std::size_t drop_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all) noexcept {
-  if (n < kMinPrefilterPoints) return n;
-  const Octagon o = octagon_of(xy, n, chunks, all);
-  if (o.edges < 3) return n;
+/// place, and records for each kept point k in beyond[k] the one edge it is beyond (or
+/// kSeveralEdges) and in caps the farthest point beyond each edge.  chunks and all are
+/// relative_points()'s.  Returns the count kept.
+std::size_t drop_octagon_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Octagon& o,
+                                  std::uint64_t* beyond, Caps& caps) noexcept {
   std::size_t kept = 0;
   int failing[8];
   for (std::size_t begin = 0; begin < n; begin += kChunk) {
@@ -214,34 +232,86 @@ std::size_t drop_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const E
     const std::size_t end = begin + kChunk < n ? begin + kChunk : n;
     for (std::size_t i = begin; i < end; ++i) {
       const Vec2f p = xy[i];
-      bool inside = true;
-      for (int k = 0; k < count; ++k) inside = inside & (edge_value(o, failing[k], p.x(), p.y()) > 0.0F);
+      std::uint64_t edges_beyond = 0, last = 0;
+      for (int k = 0; k < count; ++k) {
+        const int e = failing[k];
+        const float value = edge_value(o, e, p.x(), p.y());
+        const bool is_beyond = !(value > 0.0F);
+        edges_beyond += is_beyond ? 1U : 0U;
+        last = is_beyond ? static_cast<std::uint64_t>(e) : last;
+        if (value < caps.depth[e]) {  // rare after the first points: predictable
+          caps.depth[e] = value;
+          caps.farthest[e] = p;
+        }
+      }
       xy[kept] = p;
-      kept += inside ? 0U : 1U;
+      beyond[kept] = edges_beyond == 1 ? last : kSeveralEdges;
+      kept += edges_beyond > 0 ? 1U : 0U;
     }
   }
   return kept;
 }
 
-/// a before b in (x, y) order; branch-free (the sort's comparisons are data-dependent and
-/// would mispredict about every other time).
-bool before(const Vec2f& a, const Vec2f& b) noexcept {
-  const int less_x = a.x() < b.x() ? 1 : 0;
-  const int equal_x = a.x() == b.x() ? 1 : 0;
-  const int less_y = a.y() < b.y() ? 1 : 0;
-  return (less_x | (equal_x & less_y)) != 0;
+/// Drops the points of xy[0, n) strictly inside their cap's triangle (see Caps), in place.
+std::size_t drop_cap_interior(Vec2f* xy, std::size_t n, const Octagon& o, const std::uint64_t* beyond,
+                              const Caps& caps) noexcept {
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2f p = xy[k];
+    bool inside = false;
+    if (beyond[k] != kSeveralEdges) {
+      const auto e = static_cast<int>(beyond[k]);
+      const Vec2f& w = caps.farthest[e];
+      inside = caps.depth[e] < 0.0F && side_value(o.origin[e], w - o.origin[e], p) > 0.0F &&
+               side_value(w, o.end[e] - w, p) > 0.0F;
+    }
+    xy[kept] = p;
+    kept += inside ? 0U : 1U;
+  }
+  return kept;
 }
 
-/// Merges the sorted runs a[0, na) and b[0, nb) into out.
-void merge_runs(const Vec2f* a, std::size_t na, const Vec2f* b, std::size_t nb, Vec2f* out) noexcept {
+/// Drops points of xy[0, n) that cannot be hull vertices: the octagon's interior, then the
+/// caps' (beyond holds n entries of scratch).  Returns the count kept, in order, in place.
+std::size_t drop_interior(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all,
+                          std::uint64_t* beyond) noexcept {
+  if (n < kMinPrefilterPoints) return n;
+  const Octagon o = octagon_of(xy, n, chunks, all);
+  if (o.edges < 3) return n;
+  Caps caps;
+  const std::size_t kept = drop_octagon_interior(xy, n, chunks, o, beyond, caps);
+  return drop_cap_interior(xy, kept, o, beyond, caps);
+}
+
+/// A key whose unsigned order is the float order of v: the bits, with the sign bit flipped
+/// for v >= 0 and all bits flipped for v < 0.  v + 0 makes -0 and +0 one key, as they are
+/// one value to the float comparisons of the hull.
+std::uint32_t order_key(float v) noexcept {
+  v += 0.0F;
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits >> 31) != 0 ? ~bits : bits | 0x80000000U;
+}
+
+float from_order_key(std::uint32_t key) noexcept {
+  const std::uint32_t bits = (key >> 31) != 0 ? key & 0x7FFFFFFFU : ~key;
+  float v = 0.0F;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
+/// Merges the sorted runs a[0, na) and b[0, nb) into out; ties take a first (stable).
+void merge_runs(const std::uint64_t* a, std::size_t na, const std::uint64_t* b, std::size_t nb,
+                std::uint64_t* out) noexcept {
   std::size_t i = 0, j = 0, k = 0;
   while (i < na && j < nb) {
-    // Select through a two-entry table: the compiler keeps this branch-free.
-    const std::size_t take_b = before(b[j], a[i]) ? 1U : 0U;
-    const Vec2f* const next[2] = {a + i, b + j};
-    out[k++] = *next[take_b];
-    j += take_b;
-    i += 1U - take_b;
+    // Branch-free: the comparison is data-dependent and would mispredict about every other time.
+    const std::uint64_t from_a = a[i];
+    const std::uint64_t from_b = b[j];
+    const bool take_b = from_b < from_a;
+    out[k++] = take_b ? from_b : from_a;
+    j += take_b ? 1U : 0U;
+    i += take_b ? 0U : 1U;
   }
   while (i < na) out[k++] = a[i++];
   while (j < nb) out[k++] = b[j++];
@@ -249,42 +319,50 @@ void merge_runs(const Vec2f* a, std::size_t na, const Vec2f* b, std::size_t nb, 
 
 constexpr std::size_t kInsertionRun = 8;
 
-/// Sorts xy[0, n) by (x, y) with a bottom-up merge sort (runs of kInsertionRun by insertion,
-/// then branch-free merges), tmp holding n points.  Points equal in this order are equal
-/// values (x and y are differences to the centroid: never -0 unless an input coordinate is
-/// -0 and the centroid's +0), so the result is the array std::sort gives.
-void sort_points(Vec2f* xy, std::size_t n, Vec2f* tmp) noexcept {
+/// Sorts xy[0, n) by (x, y): each point becomes one 64-bit key (order_key(x), order_key(y)),
+/// one integer comparison instead of three float ones, sorted stably with a bottom-up merge
+/// sort (runs of kInsertionRun by insertion), and is read back.  keys holds 2n.  Points
+/// equal in this order are equal values (a -0 comes back as +0: the hull cannot tell them
+/// apart), so the result is the array std::stable_sort by (x, y) gives.
+void sort_points(Vec2f* xy, std::size_t n, std::uint64_t* keys) noexcept {
+  std::uint64_t* from = keys;
+  std::uint64_t* to = keys + n;
+  for (std::size_t i = 0; i < n; ++i) {
+    from[i] = (std::uint64_t{order_key(xy[i].x())} << 32) | order_key(xy[i].y());
+  }
   for (std::size_t begin = 0; begin < n; begin += kInsertionRun) {
     const std::size_t end = begin + kInsertionRun < n ? begin + kInsertionRun : n;
     for (std::size_t i = begin + 1; i < end; ++i) {
-      const Vec2f p = xy[i];
+      const std::uint64_t key = from[i];
       std::size_t j = i;
-      for (; j > begin && before(p, xy[j - 1]); --j) xy[j] = xy[j - 1];
-      xy[j] = p;
+      for (; j > begin && key < from[j - 1]; --j) from[j] = from[j - 1];
+      from[j] = key;
     }
   }
-  Vec2f* from = xy;
-  Vec2f* to = tmp;
   for (std::size_t run = kInsertionRun; run < n; run *= 2) {
     for (std::size_t begin = 0; begin < n; begin += 2 * run) {
       const std::size_t mid = begin + run < n ? begin + run : n;
       const std::size_t end = begin + 2 * run < n ? begin + 2 * run : n;
       merge_runs(from + begin, mid - begin, from + mid, end - mid, to + begin);
     }
-    Vec2f* const swap = from;
+    std::uint64_t* const swap = from;
     from = to;
     to = swap;
   }
-  if (from != xy) std::copy(from, from + n, xy);
+  for (std::size_t i = 0; i < n; ++i) {
+    xy[i] = Vec2f(from_order_key(static_cast<std::uint32_t>(from[i] >> 32)),
+                  from_order_key(static_cast<std::uint32_t>(from[i])));
+  }
 }
 
 /// Minimum-area rectangle of the n points in xy (reordered in place; chunks and all from
-/// relative_points()); hull receives the convex hull (room for 2n + 2 points).  Ties keep
+/// relative_points()); hull receives the convex hull (room for 2n + 2 points), keys is the
+/// sort's (2n).  Ties keep
 /// the first hull edge.  yaw in [-pi/2, pi/2).
 void min_area_rectangle(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Extremes& all, Vec2f* hull,
-                        Vec2f& center, float& length, float& width, float& yaw_rad) noexcept {
-  n = drop_interior(xy, n, chunks, all);
-  sort_points(xy, n, hull);
+                        std::uint64_t* keys, Vec2f& center, float& length, float& width, float& yaw_rad) noexcept {
+  n = drop_interior(xy, n, chunks, all, keys);
+  sort_points(xy, n, keys);
   const std::size_t h = convex_hull(xy, n, hull);
   Rectangle best;
   if (h <= 2) {  // a point or a segment: zero width
@@ -301,7 +379,7 @@ void min_area_rectangle(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Ext
   bool first = true;
   bool have_best = false;
   for (std::size_t e = 0; e < h; ++e) {
-    const Vec2f d = hull[(e + 1) % h] - hull[e];
+    const Vec2f d = hull[next_vertex(e, h)] - hull[e];
     const float norm = d.norm();
     if (!(norm > 0.0F)) continue;
     const Vec2f axis = d / norm;
@@ -329,34 +407,41 @@ void min_area_rectangle(Vec2f* xy, std::size_t n, const Vec2f* chunks, const Ext
 
 }  // namespace
 
-std::size_t geometry_scratch_size(std::size_t count) noexcept { return 3 * count + 2 + 4 * chunk_count(count); }
+std::size_t GeometryScratch::points_for(std::size_t count) noexcept { return 3 * count + 2 + 4 * chunk_count(count); }
 
-void describe_cluster(PointView points, Span<const std::uint32_t> indices, Vec2f* scratch, Cluster& c) noexcept {
+std::size_t GeometryScratch::keys_for(std::size_t count) noexcept { return 2 * count; }
+
+void describe_cluster(PointView points, Span<const std::uint32_t> indices, const GeometryScratch& scratch,
+                      Cluster& c) noexcept {
   const std::size_t n = indices.size();
   c.count = static_cast<std::uint32_t>(n);
   if (n == 0) return;
   // Sums relative to the first point keep float precision for clusters far from the sensor.
-  const PointXYZI& ref = points[indices[0]];
-  Vec3f lo(ref.x, ref.y, ref.z), hi = lo, sum = Vec3f::Zero();
+  // The one gather of the points also copies their x, y for the rectangle.
+  Vec2f* const xy = scratch.points;
+  const Eigen::Array4f ref = lanes_of(points[indices[0]]);
+  Eigen::Array4f lo = ref, hi = ref, sum = Eigen::Array4f::Zero();
   const PointXYZI* const data = points.data();  // the clusterer's indices are < points.size()
-  for (const std::uint32_t i : indices) {
-    const PointXYZI& p = data[i];
-    const Vec3f v(p.x, p.y, p.z);
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-    sum += Vec3f(p.x - ref.x, p.y - ref.y, p.z - ref.z);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Array4f v = lanes_of(data[indices[k]]);
+    xy[k] = Vec2f(v[0], v[1]);
+    lo = lo.min(v);
+    hi = hi.max(v);
+    sum += v - ref;
   }
   const float inv_n = 1.0F / static_cast<float>(n);
-  c.centroid = Vec3f(ref.x + sum.x() * inv_n, ref.y + sum.y() * inv_n, ref.z + sum.z() * inv_n);
-  c.min = lo;
-  c.max = hi;
-  c.height_m = hi.z() - lo.z();
-  Vec2f* chunks = scratch + 3 * n + 2;
-  const Extremes all = relative_points(points, indices, Vec2f(c.centroid.x(), c.centroid.y()), scratch, chunks);
+  c.centroid = Vec3f(ref[0] + sum[0] * inv_n, ref[1] + sum[1] * inv_n, ref[2] + sum[2] * inv_n);
+  // + 0: a zero extreme is +0 everywhere (vector min / max may keep either zero of a tie:
+  // SSE keeps the first operand, NEON's fmin prefers -0).
+  c.min = Vec3f(lo[0] + 0.0F, lo[1] + 0.0F, lo[2] + 0.0F);
+  c.max = Vec3f(hi[0] + 0.0F, hi[1] + 0.0F, hi[2] + 0.0F);
+  c.height_m = c.max.z() - c.min.z();
+  Vec2f* const chunks = xy + 3 * n + 2;
+  const Extremes all = relative_points(xy, n, Vec2f(c.centroid.x(), c.centroid.y()), chunks);
   Vec2f center;
   float length = 0.0F, width = 0.0F, yaw = 0.0F;
-  min_area_rectangle(scratch, n, chunks, all, scratch + n, center, length, width, yaw);
-  c.box.center = Vec3f(c.centroid.x() + center.x(), c.centroid.y() + center.y(), 0.5F * (lo.z() + hi.z()));
+  min_area_rectangle(xy, n, chunks, all, xy + n, scratch.keys, center, length, width, yaw);
+  c.box.center = Vec3f(c.centroid.x() + center.x(), c.centroid.y() + center.y(), 0.5F * (c.min.z() + c.max.z()));
   c.box.size = Vec3f(length, width, c.height_m);
   c.box.yaw_rad = yaw;
 }

@@ -51,16 +51,21 @@ class GridClusterer {
     std::uint32_t ring_shift = 0;  // x_bits + y_bits
     std::uint32_t passes = 0;      // radix passes of digit_bits each
     std::uint32_t digit_bits = 0;
+    std::uint32_t index_bits = 0;  // sort entries are key << index_bits | input index
   };
   static constexpr std::uint32_t kMaxDigitBits = 11;
   static constexpr std::uint32_t kMaxPasses = 4;  // keys have at most 3 + 2 * 19 bits (config.cpp bounds)
 
+  bool all_usual(PointView points, std::uint32_t n) noexcept;
+  void store_extent(const Eigen::Array4f& lo, const Eigen::Array4f& hi) noexcept;
   std::uint32_t admit_points(PointView points, std::uint32_t n, ClusterStats& stats) noexcept;
-  void make_keys(std::uint32_t m) noexcept;
+  void cell_extent(std::uint32_t n) noexcept;
+  void make_keys(PointView points, std::uint32_t m) noexcept;
   void sort_keys(std::uint32_t m) noexcept;
   std::uint32_t build_cells(PointView points, std::uint32_t m) noexcept;
   void connect_cells(std::uint32_t cells) noexcept;
-  void connect_pair(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
+  /// Unites cells a (root root_a) and b when they touch; returns a's root after.
+  std::uint32_t connect_pair(std::uint32_t a, std::uint32_t root_a, std::uint32_t b, float tol_squared) noexcept;
   bool cells_touch(std::uint32_t a, std::uint32_t b, float tol_squared) noexcept;
   void label_points(std::uint32_t cells) noexcept;
   std::uint32_t find(std::uint32_t cell) noexcept;
@@ -70,18 +75,23 @@ class GridClusterer {
   float inv_cell_[kRingCount] = {};
   float tol_squared_[kRingCount] = {};
   KeyLayout layout_;
-  // Frame extent in cells, from admit_points().
+  // Frame extent: of the admitted points (x, y, z, intensity lanes; from admit_points()) and
+  // in cells (cell_extent()); the highest ring; whether every point was admitted in ring 0.
+  float extent_lo_[4] = {};  // plain arrays: no alignment demand on the clusterer
+  float extent_hi_[4] = {};
   std::int32_t max_cx_ = 0;
   std::int32_t max_cy_ = 0;
   std::uint32_t max_ring_ = 0;
+  bool identity_ = false;
   // Per input point: its component label (or detail::kNoLabel).
   std::uint32_t* label_ = nullptr;
-  // Per admitted point, radix ping-pong: cell key and input index.  key_[1] / index_[1]
-  // first hold the raw (cx, cy) and the ring from admit_points().
+  // Per admitted point: its input index and ring (unused when identity_), and the radix
+  // ping-pong of the sort entries, cell key and input index in one word (one store per point
+  // and pass).
   std::uint64_t* key_[2] = {nullptr, nullptr};
-  std::uint32_t* index_[2] = {nullptr, nullptr};
-  std::uint64_t* sorted_key_ = nullptr;     // whichever buffer the sort ended in
-  std::uint32_t* sorted_index_ = nullptr;
+  std::uint32_t* admitted_index_ = nullptr;
+  std::uint8_t* admitted_ring_ = nullptr;
+  std::uint64_t* sorted_ = nullptr;  // whichever buffer the sort ended in
   std::uint32_t* histogram_ = nullptr;      // kMaxPasses x 2^kMaxDigitBits
   // Per admitted point, in cell order: x, y.
   float* sorted_xy_ = nullptr;

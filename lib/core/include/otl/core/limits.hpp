@@ -6,7 +6,8 @@
 #include <cstddef>
 
 #ifndef OTL_MAX_POINTS_PER_FRAME
-/// Largest LiDAR frame accepted (a KITTI HDL-64E sweep has about 120 000 points).
+/// Largest LiDAR frame accepted (a KITTI HDL-64E sweep has about 120 000 points); at most
+/// 2^23 (the grid clusterer packs a point index into 23 bits of its sort entries).
 #define OTL_MAX_POINTS_PER_FRAME 131072
 #endif
 

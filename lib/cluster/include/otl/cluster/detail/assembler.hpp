@@ -10,6 +10,7 @@
 
 #include "otl/cluster/cluster_set.hpp"
 #include "otl/cluster/config.hpp"
+#include "otl/cluster/detail/cluster_geometry.hpp"
 #include "otl/core/arena.hpp"
 #include "otl/core/geometry.hpp"
 
@@ -96,8 +97,8 @@ class Assembler {
   std::uint32_t piece_total_ = 0;
   // Per output cluster (max_clusters): write cursor into the index storage.
   std::uint32_t* cursor_ = nullptr;
-  // Geometry scratch: sorted points + hull (2 * max_input_points + 2).
-  Vec2f* scratch_ = nullptr;
+  // describe_cluster()'s working memory, for a cluster of up to max_input_points.
+  GeometryScratch scratch_;
   bool initialized_ = false;
 };
 
