@@ -1,11 +1,14 @@
 // Segmentor hot paths on the shared real KITTI frames: grid vs KD-tree clustering (same
 // run, same crop), preprocessing, and the grid's adversarial cases (all points in one
 // cell, one dense cluster, two dense cells just out of reach).  Baseline: the KD-tree
-// (nanoflann) BFS, and for the synthetic cases a single pass over the points.
+// (nanoflann) BFS, and for the synthetic cases a single pass over the points.  Also a digest of
+// the grid's output on every sample frame, so a speed round can show it changed nothing.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -15,6 +18,7 @@
 #include "otl/cluster/clusterer.hpp"
 #include "otl/cluster/grid_clusterer.hpp"
 #include "otl/cluster/preprocess.hpp"
+#include "otl/core/crc32.hpp"
 #include "otl/core/random.hpp"
 #include "otl/kitti/velodyne.hpp"
 
@@ -128,6 +132,47 @@ std::vector<PointXYZI> uniform_square(std::uint64_t seed, std::size_t n, float s
   return points;
 }
 
+/// Feeds the whole output of a clustering call: stats, and per cluster its points and every
+/// float of its geometry (bit patterns).
+void feed(Crc32& crc, const ClusterSet& set) {
+  const ClusterStats& stats = set.stats();
+  crc.update(&stats, sizeof stats);
+  for (const Cluster& c : set.clusters()) {
+    const auto indices = set.indices(c);
+    crc.update(indices.data(), indices.size() * sizeof(std::uint32_t));
+    const float values[] = {c.centroid.x(),   c.centroid.y(),   c.centroid.z(),   c.min.x(),      c.min.y(),
+                            c.min.z(),        c.max.x(),        c.max.y(),        c.max.z(),      c.box.center.x(),
+                            c.box.center.y(), c.box.center.z(), c.box.size.x(),   c.box.size.y(), c.box.size.z(),
+                            c.box.yaw_rad,    c.height_m};
+    crc.update(values, sizeof values);
+  }
+}
+
+/// CRC-32 of the grid's output on every .bin file under root (sorted paths), cropped as
+/// `otl cluster` does, single tolerance and rings: a speed round that claims an unchanged
+/// output must leave both digests as docs/benchmarks.md records them.
+void print_output_digest(const std::string& root) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".bin") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  ClusterConfig rings = command_config(Method::grid);
+  rings.use_rings = true;
+  Runner single_grid(command_config(Method::grid));
+  Runner ring_grid(rings);
+  Crc32 single_crc, ring_crc;
+  for (const std::string& file : files) {
+    const std::vector<PointXYZI> points = crop(read_velodyne(file));
+    single_grid.run(points);
+    feed(single_crc, single_grid.set);
+    ring_grid.run(points);
+    feed(ring_crc, ring_grid.set);
+  }
+  std::printf("output digest over %zu frames (cropped): single tolerance %08x, rings %08x\n", files.size(),
+              single_crc.value(), ring_crc.value());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -166,6 +211,7 @@ int main(int argc, char** argv) {
     bench::report("  preprocess (paper, RANSAC 100 it)", pre_time);
     bench::report("  grid, rings + merge", ring_time);
     bench::report("  grid, single 0.5 m (pipeline default)", single_time);
+    print_output_digest(root);
   } else {
     std::printf("KITTI frames not found under %s: real-frame cases skipped\n", root.c_str());
   }
