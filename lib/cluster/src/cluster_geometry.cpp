@@ -183,8 +183,13 @@ Octagon octagon_of(const Vec2f* xy, std::size_t n, const Vec2f* chunks, const Ex
   return o;
 }
 
+/// The edge predicate for the line from origin along direction: > 0 strictly to its left.
+float side_value(const Vec2f& origin, const Vec2f& direction, const Vec2f& p) noexcept {
+  return direction.x() * (p.y() - origin.y()) - direction.y() * (p.x() - origin.x());
+}
+
 float edge_value(const Octagon& o, int edge, float x, float y) noexcept {
-  return o.direction[edge].x() * (y - o.origin[edge].y()) - o.direction[edge].y() * (x - o.origin[edge].x());
+  return side_value(o.origin[edge], o.direction[edge], Vec2f(x, y));
 }
 
 /// Edges whose predicate the box's minimising corner (see above) fails: the only edges a
@@ -200,10 +205,6 @@ int edges_failed_by_box(const Octagon& o, const Extremes& box, int* failing) noe
   return count;
 }
 
-/// The same predicate for the line from origin along direction: > 0 strictly to its left.
-float side_value(const Vec2f& origin, const Vec2f& direction, const Vec2f& p) noexcept {
-  return direction.x() * (p.y() - origin.y()) - direction.y() * (p.x() - origin.x());
-}
 
 // Second stage: the cap beyond octagon edge e (from V_e to V_e+1) holds the triangle
 // (V_e, W_e, V_e+1), W_e the point farthest beyond e; its three corners are points of the

@@ -89,18 +89,13 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
-void GridClusterer::store_extent(const Eigen::Array4f& lo, const Eigen::Array4f& hi) noexcept {
-  for (int k = 0; k < 4; ++k) {
-    extent_lo_[k] = lo[k];
-    extent_hi_[k] = hi[k];
-  }
-}
-
-bool GridClusterer::all_usual(PointView points, std::uint32_t n) noexcept {
+bool GridClusterer::all_usual(PointView points, std::uint32_t n, Eigen::Array4f& lo, Eigen::Array4f& hi) const noexcept {
   // Vector min / max ignore NaN, so finiteness is checked apart: v - v is 0 for a finite
   // value and NaN for NaN or an infinity, and a NaN stays in the sum.
   const PointXYZI* const data = points.data();  // n <= points.size()
-  Eigen::Array4f lo = Eigen::Array4f::Constant(kInfinity), hi = -lo, nan_sum = Eigen::Array4f::Zero();
+  lo = Eigen::Array4f::Constant(kInfinity);
+  hi = -lo;
+  Eigen::Array4f nan_sum = Eigen::Array4f::Zero();
   for (std::uint32_t i = 0; i < n; ++i) {
     const Eigen::Array4f v = detail::lanes_of(data[i]);
     lo = lo.min(v);
@@ -111,19 +106,19 @@ bool GridClusterer::all_usual(PointView points, std::uint32_t n) noexcept {
   for (int k = 0; k < 3; ++k) {
     if (!(nan_sum[k] == 0.0F && -lo[k] <= limit && hi[k] <= limit)) return false;
   }
-  store_extent(lo, hi);
   return true;
 }
 
-std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, ClusterStats& stats) noexcept {
+std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, ClusterStats& stats, Eigen::Array4f& lo,
+                                          Eigen::Array4f& hi) noexcept {
   max_ring_ = 0;
-  identity_ = !config_.use_rings && all_usual(points, n);
   // The usual frame: every point admitted in ring 0 (label_points() labels them all), extents known.
-  if (identity_) return n;
+  if (!config_.use_rings && all_usual(points, n, lo, hi)) return n;
   std::uint32_t m = 0;
   const float limit = config_.max_abs_coordinate_m;
   const PointXYZI* const data = points.data();  // n <= points.size(): no per-point bounds check
-  Eigen::Array4f lo = Eigen::Array4f::Constant(kInfinity), hi = -lo;
+  lo = Eigen::Array4f::Constant(kInfinity);
+  hi = -lo;
   for (std::uint32_t i = 0; i < n; ++i) {
     label_[i] = detail::kNoLabel;
     const PointXYZI& p = data[i];
@@ -139,11 +134,10 @@ std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, Clu
     admitted_index_[m] = i;
     ++m;
   }
-  store_extent(lo, hi);
   return m;
 }
 
-void GridClusterer::cell_extent(std::uint32_t n) noexcept {
+void GridClusterer::cell_extent(std::uint32_t n, const Eigen::Array4f& lo, const Eigen::Array4f& hi) noexcept {
   // floor(x * inv_cell) is monotone in x, so the extreme cells of a ring are those of its
   // extreme points; the frame's extremes bound every ring's (the key fields get at most the
   // widths of the validated worst case, and the keys' order is the same).
@@ -152,8 +146,8 @@ void GridClusterer::cell_extent(std::uint32_t n) noexcept {
   max_cx_ = max_cy_ = -0x7FFFFFFF;
   for (std::uint32_t ring = 0; ring <= max_ring_; ++ring) {
     const float inv = inv_cell_[ring];
-    const std::int32_t lo_x = floor_to_int(extent_lo_[0] * inv), hi_x = floor_to_int(extent_hi_[0] * inv);
-    const std::int32_t lo_y = floor_to_int(extent_lo_[1] * inv), hi_y = floor_to_int(extent_hi_[1] * inv);
+    const std::int32_t lo_x = floor_to_int(lo[0] * inv), hi_x = floor_to_int(hi[0] * inv);
+    const std::int32_t lo_y = floor_to_int(lo[1] * inv), hi_y = floor_to_int(hi[1] * inv);
     l.min_cx = lo_x < l.min_cx ? lo_x : l.min_cx;
     l.min_cy = lo_y < l.min_cy ? lo_y : l.min_cy;
     max_cx_ = hi_x > max_cx_ ? hi_x : max_cx_;
@@ -169,7 +163,7 @@ void GridClusterer::cell_extent(std::uint32_t n) noexcept {
   l.index_bits = bits_for(n);
 }
 
-void GridClusterer::make_keys(PointView points, std::uint32_t m) noexcept {
+void GridClusterer::make_keys(PointView points, std::uint32_t n, std::uint32_t m) noexcept {
   KeyLayout& l = layout_;
   // Margins: cy - min_cy + 2 +- 2 and cx - min_cx + 2 stay inside their fields.
   const std::uint64_t x_range = static_cast<std::uint64_t>(static_cast<std::int64_t>(max_cx_) - l.min_cx) + 3;
@@ -184,7 +178,9 @@ void GridClusterer::make_keys(PointView points, std::uint32_t m) noexcept {
   for (std::uint32_t d = 0; d < l.passes * digits; ++d) histogram_[d] = 0;
   // Locals: the histogram's stores could alias the members (uint32_t), forcing reloads.
   const KeyLayout layout = l;
-  const bool identity = identity_;
+  // Every point admitted without rings (only the fast path admits all with rings off): the
+  // index and ring tables were not written.
+  const bool identity = !config_.use_rings && m == n;
   float inv_cell[kRingCount];
   for (std::uint32_t r = 0; r < kRingCount; ++r) inv_cell[r] = inv_cell_[r];
   const PointXYZI* const data = points.data();  // admitted indices are < points.size()
@@ -352,11 +348,12 @@ Status GridClusterer::cluster(PointView points, ClusterSet& out) noexcept {
   const std::uint32_t n = detail::begin_frame(points, config_, out);
   ClusterStats& stats = out.mutable_stats();
   pair_tests_ = 0;
-  const std::uint32_t m = admit_points(points, n, stats);
+  Eigen::Array4f lo, hi;  // x, y, z, intensity range of the admitted points
+  const std::uint32_t m = admit_points(points, n, stats, lo, hi);
   std::uint32_t cells = 0;
   if (m > 0) {
-    cell_extent(n);
-    make_keys(points, m);
+    cell_extent(n, lo, hi);
+    make_keys(points, n, m);
     sort_keys(m);
     cells = build_cells(points, m);
     connect_cells(cells);

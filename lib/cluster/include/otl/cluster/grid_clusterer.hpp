@@ -56,11 +56,14 @@ class GridClusterer {
   static constexpr std::uint32_t kMaxDigitBits = 11;
   static constexpr std::uint32_t kMaxPasses = 4;  // keys have at most 3 + 2 * 19 bits (config.cpp bounds)
 
-  bool all_usual(PointView points, std::uint32_t n) noexcept;
-  void store_extent(const Eigen::Array4f& lo, const Eigen::Array4f& hi) noexcept;
-  std::uint32_t admit_points(PointView points, std::uint32_t n, ClusterStats& stats) noexcept;
-  void cell_extent(std::uint32_t n) noexcept;
-  void make_keys(PointView points, std::uint32_t m) noexcept;
+  /// True when every point is finite and within max_abs_coordinate_m; lo / hi get the range.
+  bool all_usual(PointView points, std::uint32_t n, Eigen::Array4f& lo, Eigen::Array4f& hi) const noexcept;
+  /// Admits points (all of them on a usual frame without rings, else recording index and
+  /// ring of each admitted one); returns the count and their range in lo / hi.
+  std::uint32_t admit_points(PointView points, std::uint32_t n, ClusterStats& stats, Eigen::Array4f& lo,
+                             Eigen::Array4f& hi) noexcept;
+  void cell_extent(std::uint32_t n, const Eigen::Array4f& lo, const Eigen::Array4f& hi) noexcept;
+  void make_keys(PointView points, std::uint32_t n, std::uint32_t m) noexcept;
   void sort_keys(std::uint32_t m) noexcept;
   std::uint32_t build_cells(PointView points, std::uint32_t m) noexcept;
   void connect_cells(std::uint32_t cells) noexcept;
@@ -75,19 +78,15 @@ class GridClusterer {
   float inv_cell_[kRingCount] = {};
   float tol_squared_[kRingCount] = {};
   KeyLayout layout_;
-  // Frame extent: of the admitted points (x, y, z, intensity lanes; from admit_points()) and
-  // in cells (cell_extent()); the highest ring; whether every point was admitted in ring 0.
-  float extent_lo_[4] = {};  // plain arrays: no alignment demand on the clusterer
-  float extent_hi_[4] = {};
+  // Frame extent in cells (cell_extent()) and the highest ring.
   std::int32_t max_cx_ = 0;
   std::int32_t max_cy_ = 0;
   std::uint32_t max_ring_ = 0;
-  bool identity_ = false;
   // Per input point: its component label (or detail::kNoLabel).
   std::uint32_t* label_ = nullptr;
-  // Per admitted point: its input index and ring (unused when identity_), and the radix
-  // ping-pong of the sort entries, cell key and input index in one word (one store per point
-  // and pass).
+  // Per admitted point: its input index and ring (not written when every point is admitted
+  // without rings), and the radix ping-pong of the sort entries, cell key and input index in
+  // one word (one store per point and pass).
   std::uint64_t* key_[2] = {nullptr, nullptr};
   std::uint32_t* admitted_index_ = nullptr;
   std::uint8_t* admitted_ring_ = nullptr;
