@@ -1,5 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <string>
+
 #include "otl/kitti/detections.hpp"
 #include "test_kitti_support.hpp"
 
@@ -20,6 +25,23 @@ std::size_t total(const otl::kitti::DetectionsByFrame& detections) {
   return n;
 }
 
+/// Non-empty lines of a file: one detection each in the comma formats.
+std::size_t line_count(const std::string& path) {
+  std::ifstream file(path);
+  std::size_t n = 0;
+  for (std::string line; std::getline(file, line);) n += line.empty() ? 0U : 1U;
+  return n;
+}
+
+/// Every frame of detections is a shipped sweep of tracking 0000.
+void check_frames_shipped(const std::string& data, const otl::kitti::DetectionsByFrame& detections) {
+  const std::set<int> shipped = otl::kitti::test::velodyne_frames(data + "/tracking/training/velodyne/0000");
+  for (const auto& entry : detections) {
+    INFO("frame " << entry.first);
+    CHECK(shipped.count(entry.first) == 1);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("detections: PointRCNN files of tracking 0000", "[kitti][detections][data]") {
@@ -28,20 +50,95 @@ TEST_CASE("detections: PointRCNN files of tracking 0000", "[kitti][detections][d
   const std::pair<const char*, DetectionClass> files[] = {
       {"pointrcnn_Car", DetectionClass::car}, {"pointrcnn_Pedestrian", DetectionClass::pedestrian},
       {"pointrcnn_Cyclist", DetectionClass::cyclist}};
-  const std::size_t expected[] = {267, 121, 47};
   bool negative_score = false;
   for (std::size_t i = 0; i < 3; ++i) {
-    auto detections = otl::kitti::read_detections(dir + files[i].first + "/0000.txt", DetectionFormat::pointrcnn);
+    const std::string path = dir + files[i].first + "/0000.txt";
+    auto detections = otl::kitti::read_detections(path, DetectionFormat::pointrcnn);
     REQUIRE(detections.ok());
-    CHECK(total(detections.value()) == expected[i]);
-    CHECK(count_of(detections.value(), files[i].second) == expected[i]);
-    CHECK(detections.value().begin()->first >= 100);
-    CHECK(detections.value().rbegin()->first <= 129);
+    const std::size_t expected = line_count(path);
+    CHECK(expected > 0);
+    CHECK(total(detections.value()) == expected);
+    CHECK(count_of(detections.value(), files[i].second) == expected);
+    check_frames_shipped(data, detections.value());
     for (const auto& entry : detections.value()) {
       for (const auto& d : entry.second) negative_score = negative_score || d.score < 0.0F;
     }
   }
   CHECK(negative_score);  // raw logits are kept, not clamped
+}
+
+TEST_CASE("detections: KITTI-trained 2d camera detectors (RRC, YOLOX) of tracking 0000", "[kitti][detections][data]") {
+  OTL_KITTI_DATA_OR_SKIP(data);
+  const std::string dir = data + "/detections/tracking/training/";
+  for (const char* detector : {"rrc_Car", "rrc_Pedestrian", "yolox_Car", "yolox_Pedestrian"}) {
+    INFO(detector);
+    const std::string path = dir + detector + "/0000.txt";
+    DetectionFormat format = DetectionFormat::kitti;
+    std::ifstream file(path);
+    const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    REQUIRE(otl::kitti::guess_detection_format(text, format));
+    CHECK(format == DetectionFormat::one_class_2d);
+    DetectionClass cls = DetectionClass::other;
+    REQUIRE(otl::kitti::class_of_detector_name(detector, cls));
+    auto detections = otl::kitti::read_detections(path, format, 0, cls);
+    REQUIRE(detections.ok());
+    CHECK(total(detections.value()) == line_count(path));
+    CHECK(count_of(detections.value(), cls) == line_count(path));
+    check_frames_shipped(data, detections.value());
+    for (const auto& entry : detections.value()) {
+      for (const auto& d : entry.second) {
+        CHECK(d.score >= 0.0F);  // probabilities, unlike PointRCNN's logits
+        CHECK(d.score <= 1.0F);
+        CHECK(d.box.x1 < d.box.x2);
+      }
+    }
+  }
+}
+
+TEST_CASE("detections: the 2d one-class format, its class from the caller", "[kitti][detections]") {
+  auto parsed = otl::kitti::parse_detections("7,10.5,20,30,40.25,0.9\r\n\n8, 1, 2, 3, 4, 0.4  \n", "rrc.txt",
+                                             DetectionFormat::one_class_2d, 0, DetectionClass::pedestrian);
+  REQUIRE(parsed.ok());
+  REQUIRE(parsed.value().size() == 2);
+  const auto& d = parsed.value().at(7).front();
+  CHECK(d.cls == DetectionClass::pedestrian);
+  CHECK(d.box.x1 == 10.5F);
+  CHECK(d.box.y2 == 40.25F);
+  CHECK(d.score == 0.9F);
+  CHECK(parsed.value().at(8).front().score == 0.4F);
+  // Without a class the file cannot be read: it does not name one.
+  auto no_class = otl::kitti::parse_detections("7,1,2,3,4,0.9\n", "rrc.txt", DetectionFormat::one_class_2d);
+  REQUIRE_FALSE(no_class.ok());
+  check_error(no_class.error(), "rrc.txt", 0, "CLASS=FILE");
+  // A wrong field count names the line and every comma format's count.
+  auto wrong = otl::kitti::parse_detections("7,1,2,3,4,0.9\n7,1,2,3,4,0.9,2\n", "rrc.txt",
+                                            DetectionFormat::one_class_2d, 0, DetectionClass::car);
+  REQUIRE_FALSE(wrong.ok());
+  check_error(wrong.error(), "rrc.txt", 2, "7 fields, expected 6 (2d)");
+  CHECK(wrong.error().message.find("8 (yolov8") != std::string::npos);
+  CHECK(wrong.error().message.find("15 (pointrcnn") != std::string::npos);
+  DetectionFormat format = DetectionFormat::kitti;
+  CHECK(otl::kitti::guess_detection_format("20,286.4,174.7,409.6,269.9,0.65\n", format));
+  CHECK(format == DetectionFormat::one_class_2d);
+  CHECK(otl::kitti::parse_detection_format("2d", format));
+  CHECK(format == DetectionFormat::one_class_2d);
+  CHECK(otl::kitti::parse_detection_format("yolo", format));
+  CHECK(format == DetectionFormat::yolov8);
+}
+
+TEST_CASE("detections: detector folder names give class and family", "[kitti][detections]") {
+  DetectionClass cls = DetectionClass::other;
+  CHECK(otl::kitti::class_of_detector_name("rrc_Car", cls));
+  CHECK(cls == DetectionClass::car);
+  CHECK(otl::kitti::class_of_detector_name("yolox_Pedestrian", cls));
+  CHECK(cls == DetectionClass::pedestrian);
+  CHECK(otl::kitti::class_of_detector_name("pointrcnn_cyclist", cls));
+  CHECK(cls == DetectionClass::cyclist);
+  CHECK_FALSE(otl::kitti::class_of_detector_name("yolov8s_coco_filtered", cls));
+  CHECK_FALSE(otl::kitti::class_of_detector_name("kitti_2d", cls));
+  CHECK(otl::kitti::detector_family("rrc_Car") == "rrc");
+  CHECK(otl::kitti::detector_family("pointrcnn_Cyclist") == "pointrcnn");
+  CHECK(otl::kitti::detector_family("yolov8s_coco_filtered") == "yolov8s_coco_filtered");
 }
 
 TEST_CASE("detections: YOLOv8 files of tracking 0000 (COCO ids)", "[kitti][detections][data]") {

@@ -305,7 +305,8 @@ std::vector<RealFrame> shared_frames(const std::string& data) {
 TEST_CASE("ground truth: the shared real frames clustered by the otl cluster step", "[kitti][ground_truth][data]") {
   OTL_KITTI_DATA_OR_SKIP(data);
   const std::vector<RealFrame> frames = shared_frames(data);
-  CHECK(frames.size() == 34);  // tracking 0000 frames 100..129, object 000000..000002 and 000134
+  // Every shipped tracking 0000 sweep (20..129 today) and the object frames 000000..000002, 000134.
+  CHECK(frames.size() == otl::kitti::test::velodyne_frames(data + "/tracking/training/velodyne/0000").size() + 4);
   int big_cars = 0, big_cars_matched = 0, matched[3] = {0, 0, 0}, ignored = 0;
   for (const RealFrame& f : frames) {
     otl::cli::ClusterFrameOptions options;

@@ -66,7 +66,7 @@ TEST_CASE("labels: object frames of the real data", "[kitti][labels][data]") {
   CHECK(dont_care == 2);
 }
 
-TEST_CASE("labels: tracking 0000 has 30 frames and 11 track ids", "[kitti][labels][data]") {
+TEST_CASE("labels: tracking 0000 labels every shipped sweep, 11 track ids", "[kitti][labels][data]") {
   OTL_KITTI_DATA_OR_SKIP(data);
   auto labels = otl::kitti::read_tracking_labels(data + "/tracking/training/label_02/0000.txt");
   REQUIRE(labels.ok());
@@ -82,9 +82,8 @@ TEST_CASE("labels: tracking 0000 has 30 frames and 11 track ids", "[kitti][label
       types.insert(label.type);
     }
   }
-  CHECK(frames.size() == 30);
-  CHECK(*frames.begin() == 100);
-  CHECK(*frames.rbegin() == 129);
+  // The data README: labels trimmed to the shipped sweeps (frames 20..129 today).
+  CHECK(frames == otl::kitti::test::velodyne_frames(data + "/tracking/training/velodyne/0000"));
   CHECK(track_ids.size() == 11);
   CHECK(types == std::set<ObjectType>{ObjectType::car, ObjectType::van, ObjectType::cyclist});
 }
@@ -98,6 +97,7 @@ TEST_CASE("labels: every tracking 0000 box converted to the velodyne frame conta
   REQUIRE(calib.ok());
   std::map<int, otl::kitti::PointCloud> clouds;
   std::vector<std::size_t> counts;
+  std::vector<std::size_t> readme_window;
   for (const Label& label : labels.value()) {
     if (label.dont_care()) continue;
     if (clouds.count(label.frame) == 0) {
@@ -112,12 +112,17 @@ TEST_CASE("labels: every tracking 0000 box converted to the velodyne frame conta
     INFO("frame " << label.frame << " track " << label.track_id);
     CHECK(inside > 0);
     counts.push_back(inside);
+    if (label.frame >= 100) readme_window.push_back(inside);
   }
-  REQUIRE(counts.size() == 150);
-  std::sort(counts.begin(), counts.end());
-  // The data README measured a median of ~206 points per box.
-  CHECK(counts[counts.size() / 2] > 150);
-  CHECK(counts[counts.size() / 2] < 260);
+  const auto boxes = std::count_if(labels.value().begin(), labels.value().end(),
+                                   [](const Label& l) { return !l.dont_care(); });
+  REQUIRE(counts.size() == static_cast<std::size_t>(boxes));
+  // The data README measured a median of ~206 points per box over frames 100..129 (the
+  // boxes of the earlier frames are nearer: ~384 over 20..129).
+  REQUIRE(!readme_window.empty());
+  std::sort(readme_window.begin(), readme_window.end());
+  CHECK(readme_window[readme_window.size() / 2] > 150);
+  CHECK(readme_window[readme_window.size() / 2] < 260);
 }
 
 TEST_CASE("labels: object boxes contain points (000000 pedestrian ~376)", "[kitti][labels][data]") {

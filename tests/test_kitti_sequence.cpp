@@ -1,5 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
 #include "otl/kitti/dataset.hpp"
 #include "otl/kitti/sequence.hpp"
 #include "otl/kitti/velodyne.hpp"
@@ -40,10 +45,13 @@ TEST_CASE("sequence: tracking 0000 frames in order with labels and detections", 
   auto sequence = otl::kitti::open_tracking_sequence(data + "/tracking/training", "0000", source);
   REQUIRE(sequence.ok());
   const auto& frames = sequence.value().frames;
-  REQUIRE(frames.size() == 30);
+  // The shipped sweeps (frames 20..129 today, consecutive: the data README).
+  const std::set<int> shipped = otl::kitti::test::velodyne_frames(data + "/tracking/training/velodyne/0000");
+  REQUIRE(frames.size() == shipped.size());
+  REQUIRE(*shipped.rbegin() - *shipped.begin() + 1 == static_cast<int>(shipped.size()));
   std::size_t detections = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    CHECK(frames[i].index == static_cast<int>(100 + i));
+    CHECK(frames[i].index == static_cast<int>(static_cast<std::size_t>(*shipped.begin()) + i));
     CHECK(frames[i].timestamp_s == Approx(frames[i].index * 0.1));
     CHECK(frames[i].has_labels);
     CHECK(frames[i].oxts.has_value());
@@ -57,7 +65,11 @@ TEST_CASE("sequence: tracking 0000 frames in order with labels and detections", 
     CHECK(objects <= 9);
     detections += frames[i].detections.size();
   }
-  CHECK(detections == 267);
+  // Every line of the detection file is for a shipped frame (detections trimmed to the sweeps).
+  std::ifstream file(source.path);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(file, line);) lines += line.empty() ? 0U : 1U;
+  CHECK(detections == lines);
   CHECK(sequence.value().oxts.size() == 154);
   auto first = otl::kitti::read_velodyne(frames.front().cloud_path);
   REQUIRE(first.ok());
@@ -87,7 +99,7 @@ TEST_CASE("sequence: raw drive of the real data", "[kitti][sequence][data]") {
   CHECK(sequence.value().frames[0].calibration->has_imu_to_velo);
 }
 
-TEST_CASE("dataset: the data root holds tracking, object, raw and five detector files", "[kitti][sequence][data]") {
+TEST_CASE("dataset: the data root holds tracking, object, raw and its detector files", "[kitti][sequence][data]") {
   OTL_KITTI_DATA_OR_SKIP(data);
   auto layout = otl::kitti::discover_dataset(data);
   REQUIRE(layout.ok());
@@ -96,10 +108,21 @@ TEST_CASE("dataset: the data root holds tracking, object, raw and five detector 
   CHECK(layout.value().groups[0].sequence == "0000");
   CHECK(layout.value().groups[1].kind == SequenceKind::object);
   CHECK(layout.value().groups[2].kind == SequenceKind::raw);
-  REQUIRE(layout.value().detector_files.size() == 5);
+  // One file per detector folder of detections/tracking/training.
+  std::size_t folders = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(data + "/detections/tracking/training")) {
+    folders += entry.is_directory() ? 1U : 0U;
+  }
+  REQUIRE(layout.value().detector_files.size() == folders);
   for (const auto& file : layout.value().detector_files) {
+    INFO(file.detector);
     const bool pointrcnn = file.detector.rfind("pointrcnn", 0) == 0;
-    CHECK(file.format == (pointrcnn ? otl::kitti::DetectionFormat::pointrcnn : otl::kitti::DetectionFormat::yolov8));
+    const bool yolov8 = file.detector.rfind("yolov8", 0) == 0;
+    CHECK(file.format == (pointrcnn ? otl::kitti::DetectionFormat::pointrcnn
+                          : yolov8  ? otl::kitti::DetectionFormat::yolov8
+                                    : otl::kitti::DetectionFormat::one_class_2d));
+    // A <family>_<Class> folder names its class (rrc_Car, yolox_Pedestrian, pointrcnn_Cyclist).
+    CHECK((file.cls != otl::kitti::DetectionClass::other) == !yolov8);
   }
   for (const char* sub : {"/tracking/training", "/tracking", "/object/training", "/raw/2011_09_26",
                           "/raw/2011_09_26/2011_09_26_drive_unknown_sync"}) {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include <unistd.h>
@@ -30,6 +31,16 @@ inline std::string data_dir() {
     WARN("real KITTI data not found ($OTL_DATA_DIR, " OTL_DEFAULT_DATA_DIR "): skipped"); \
     return;                                                                            \
   }
+
+/// The frame numbers of the .bin files of a velodyne directory (the shipped sweeps), so
+/// tests follow the data instead of pinning its shape.
+inline std::set<int> velodyne_frames(const std::string& dir) {
+  std::set<int> frames;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".bin") frames.insert(std::stoi(entry.path().stem().string()));
+  }
+  return frames;
+}
 
 /// A fresh directory under the system temp dir, removed with the object.
 class ScratchDir {

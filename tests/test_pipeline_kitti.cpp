@@ -1,8 +1,9 @@
-// The pipeline on the real shared KITTI tracking sequence 0000 (frames 100..129) with its
-// YOLOv8 detections (yolov8s_coco_filtered: person -> pedestrian, car -> car, bicycle ->
-// cyclist), scored against the ground-truth boxes: issue 9's pseudo-label precision bar
-// for cars, with the paper's thresholds.  Recall at the paper thresholds and at 0.5 for
-// every class is printed for docs/design/label.md.  SKIPs without the data.
+// The pipeline on the real shared KITTI tracking sequence 0000 (every shipped sweep, 20..129
+// today) with its camera detections, scored against the ground-truth boxes: issue 9's
+// pseudo-label precision bar for cars with the paper's thresholds, for the COCO-trained
+// YOLOv8 (yolov8s_coco_filtered: frames 100..129 only) and the KITTI-trained RRC
+// (rrc_Car + rrc_Pedestrian, the auto-discovered default).  Recall at the paper thresholds
+// and at 0.5 for every class is printed for docs/design/label.md.  SKIPs without the data.
 
 #include <catch2/catch.hpp>
 
@@ -94,19 +95,52 @@ void print(const char* name, const Run& run) {
 
 }  // namespace
 
-TEST_CASE("pipeline on KITTI 0000 with YOLOv8: car pseudo-labels >= 90 % precise at the paper thresholds",
-          "[pipeline][kitti]") {
+namespace {
+
+/// The sequence with one detector family's files; false (SKIP) without the data.
+bool open_with(const std::string& detector, otl::replay::Source& out) {
   otl::replay::SourceOptions options;
+  options.detector = detector;
   auto source = otl::replay::open_source(data_dir(), options);
   if (!source) {
     WARN("SKIP: no KITTI tracking data at " << data_dir() << " (" << source.error().message << ")");
-    return;
+    return false;
   }
-  REQUIRE(source.value().detector == "yolov8s_coco_filtered");
-  REQUIRE(source.value().sequence.frames.size() == 30);
+  out = source.take();
+  // Every frame of the sequence is replayed, and every detection is for one of them.
+  std::size_t on_other_frames = 0;
+  for (const auto& f : out.detection_files) on_other_frames += f.no_frame;
+  CHECK(on_other_frames == 0);
+  CHECK(!out.detection_files.empty());
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline on KITTI 0000 with RRC: car pseudo-labels >= 90 % precise at the paper thresholds",
+          "[pipeline][kitti]") {
+  otl::replay::Source source;
+  if (!open_with("", source)) return;
+  REQUIRE(source.detector == "rrc");  // auto-discovery prefers the KITTI-trained camera detector
+  REQUIRE(source.detection_files.size() == 2);
+  const Run at_paper = run_sequence(source, otl::pipeline::PipelineConfig::paper());
+  print("RRC, paper thresholds (car 0.7, pedestrian 0.5, cyclist 0.5)", at_paper);
+  const auto car = at_paper.quality.scores(0);
+  CHECK(at_paper.frames == source.sequence.frames.size());
+  CHECK(at_paper.quality.labelled(0) >= 100);
+  CHECK(car.precision >= 0.90);
+  CHECK(car.recall > 0.3);
+  CHECK(at_paper.learned > 0);
+}
+
+TEST_CASE("pipeline on KITTI 0000 with YOLOv8: car pseudo-labels >= 90 % precise at the paper thresholds",
+          "[pipeline][kitti]") {
+  otl::replay::Source source;
+  if (!open_with("yolov8s_coco_filtered", source)) return;
+  REQUIRE(source.detector == "yolov8s_coco_filtered");
 
   const otl::pipeline::PipelineConfig paper = otl::pipeline::PipelineConfig::paper();
-  const Run at_paper = run_sequence(source.value(), paper);
+  const Run at_paper = run_sequence(source, paper);
   print("paper thresholds (car 0.7, pedestrian 0.5, cyclist 0.5)", at_paper);
   const auto car = at_paper.quality.scores(0);
   CHECK(at_paper.quality.labelled(0) >= 20);
@@ -116,7 +150,7 @@ TEST_CASE("pipeline on KITTI 0000 with YOLOv8: car pseudo-labels >= 90 % precise
 
   otl::pipeline::PipelineConfig loose = paper;
   for (float& t : loose.annotator.iou_threshold) t = 0.5F;
-  const Run at_half = run_sequence(source.value(), loose);
+  const Run at_half = run_sequence(source, loose);
   print("IoU 0.5 for every class", at_half);
   CHECK(at_half.quality.scores(0).recall >= car.recall);
 }

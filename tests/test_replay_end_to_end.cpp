@@ -52,8 +52,8 @@ std::vector<std::vector<std::uint64_t>> matrix_of(const Json& m, std::size_t n) 
 /// accuracy, macro-F1 and samples recomputed from the confusion matrix (the oracle).
 void check_evaluation(const Json& e, std::uint64_t expected_samples) {
   const auto m = matrix_of(at(e, "confusion"), 3);
-  std::uint64_t total = 0, correct = 0;
-  double f1_sum = 0.0;
+  std::uint64_t total = 0, correct = 0, present = 0;
+  double f1_sum = 0.0, f1_present_sum = 0.0;
   for (std::size_t k = 0; k < 3; ++k) {
     std::uint64_t truth = 0, predicted = 0;
     for (std::size_t j = 0; j < 3; ++j) {
@@ -64,13 +64,22 @@ void check_evaluation(const Json& e, std::uint64_t expected_samples) {
     correct += m[k][k];
     const double p = predicted == 0 ? 0.0 : static_cast<double>(m[k][k]) / static_cast<double>(predicted);
     const double r = truth == 0 ? 0.0 : static_cast<double>(m[k][k]) / static_cast<double>(truth);
-    f1_sum += p + r == 0.0 ? 0.0 : 2.0 * p * r / (p + r);
+    const double f1 = p + r == 0.0 ? 0.0 : 2.0 * p * r / (p + r);
+    f1_sum += f1;
+    if (truth > 0) {
+      f1_present_sum += f1;
+      ++present;
+    }
   }
   CHECK(total == expected_samples);
   CHECK(at(e, "samples").as_uint() == total);
   REQUIRE(total > 0);
   CHECK(num(e, "accuracy") == Approx(static_cast<double>(correct) / static_cast<double>(total)));
-  CHECK(num(e, "macro_f1") == Approx(f1_sum / 3.0));
+  // macro-F1 over the classes present in the held-out set; the all-class mean beside it.
+  CHECK(num(e, "macro_f1") == Approx(present == 0 ? 0.0 : f1_present_sum / static_cast<double>(present)));
+  CHECK(num(e, "macro_f1_all_classes") == Approx(f1_sum / 3.0));
+  CHECK(at(e, "classes_present").size() == present);
+  CHECK(at(e, "classes_absent").size() == 3 - present);
   check_unit(num(e, "accuracy"), "accuracy");
   check_unit(num(e, "macro_f1"), "macro_f1");
 }
@@ -179,6 +188,31 @@ void check_tracks(const std::string& out) {
   }
 }
 
+/// metrics.json "comparators": every one scored on the same held-out clusters; the majority
+/// baseline predicts one class; the perfect camera ran as a whole replay of its own.
+void check_comparators(const Json& metrics, std::uint64_t held_out) {
+  const Json& c = at(metrics, "comparators");
+  for (const char* name : {"learned", "gt_balanced_teacher", "perfect_camera", "majority"}) {
+    INFO(name);
+    check_evaluation(at(c, name), held_out);
+  }
+  CHECK(at(c, "learned").find("samples_learned_per_class") != nullptr);
+  const std::string majority = at(c, "majority.class").as_string();
+  const auto m = matrix_of(at(c, "majority.confusion"), 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (kClasses[j] != majority) CHECK(m[k][j] == 0);
+    }
+  }
+  // The majority class is the most frequent class of the training ground truth.
+  const Json& train = at(c, "majority.training_truth_per_class");
+  for (const char* k : kClasses) CHECK(at(train, k).as_uint() <= at(train, majority).as_uint());
+  CHECK(num(c, "learned_over_gt_balanced_teacher") ==
+        Approx(num(c, "learned.macro_f1") / num(c, "gt_balanced_teacher.macro_f1")));
+  CHECK(at(c, "perfect_camera.samples_learned_per_class.car").as_uint() > 0);
+  CHECK(at(metrics, "warnings").size() == 0);
+}
+
 }  // namespace
 
 TEST_CASE("replay e2e: a synthetic drive gives valid files and consistent metrics", "[replay]") {
@@ -218,8 +252,9 @@ TEST_CASE("replay e2e: a synthetic drive gives valid files and consistent metric
   check_pseudo_labels(at(metrics, "pseudo_labels"));
   const std::uint64_t held_out = at(metrics, "held_out.clusters").as_uint();
   check_evaluation(at(metrics, "learned"), held_out);
-  check_evaluation(at(metrics, "ground_truth_teacher"), held_out);
-  CHECK(at(metrics, "ground_truth_teacher.samples_learned").as_uint() > 0);
+  check_evaluation(at(metrics, "gt_balanced_teacher"), held_out);
+  CHECK(at(metrics, "gt_balanced_teacher.samples_learned").as_uint() > 0);
+  check_comparators(metrics, held_out);
 
   const Json& timing = at(metrics, "timing_ms");
   for (const char* stage : {"preprocess", "cluster", "describe", "predict", "annotate", "track", "discriminate",
@@ -280,14 +315,14 @@ TEST_CASE("replay e2e: --ablation puts the three wirings side by side", "[replay
     CHECK(at(run, "frames").as_uint() == kTrainFrames);
     check_pseudo_labels(at(run, "pseudo_labels"));
     check_evaluation(at(run, "learned"), at(metrics, "held_out.clusters").as_uint());
-    check_evaluation(at(run, "ground_truth_teacher"), at(metrics, "held_out.clusters").as_uint());
+    check_evaluation(at(run, "gt_balanced_teacher"), at(metrics, "held_out.clusters").as_uint());
     if (i > 0) CHECK(fs::is_regular_file(fs::path(out) / "ablation" / ablation.key_at(i) / "model.otl"));
   }
   // The main run is the full wiring's entry.
   CHECK(at(ablation, "full.samples_learned") == at(metrics, "samples_learned"));
   CHECK(at(ablation, "full.learned") == at(metrics, "learned"));
-  // The teacher learns from ground truth, whatever the wiring.
-  CHECK(at(ablation, "no-tracker.ground_truth_teacher") == at(metrics, "ground_truth_teacher"));
+  // The main run's teacher is the full wiring's (the teacher follows each wiring's candidates).
+  CHECK(at(ablation, "full.gt_balanced_teacher") == at(metrics, "gt_balanced_teacher"));
   CHECK(otl::report::missing_references(out + "/index.html").empty());
 }
 

@@ -127,7 +127,7 @@ void print_calibration(const kitti::Calibration& calibration, const char* sequen
 bool print_detector_files(const kitti::DatasetLayout& layout, const std::string& sequence) {
   for (const kitti::DetectorFile& file : layout.detector_files) {
     if (file.sequence != sequence) continue;
-    auto detections = kitti::read_detections(file.path, file.format);
+    auto detections = kitti::read_detections(file.path, file.format, 0, file.cls);
     if (!detections) {
       std::fprintf(stderr, "%s\n", detections.error().message.c_str());
       return false;

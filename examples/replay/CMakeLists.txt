@@ -6,6 +6,7 @@ endif()
 add_library(otl_replay STATIC
   src/source.cpp
   src/evaluation.cpp
+  src/teacher.cpp
   src/options.cpp
   src/replay.cpp
   src/outputs.cpp)

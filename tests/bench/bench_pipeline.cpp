@@ -47,21 +47,26 @@ struct LoadedFrame {
   const RigidTransform* pose = nullptr;
 };
 
-std::vector<LoadedFrame> load(const replay::Source& source, std::size_t frames) {
-  std::vector<LoadedFrame> out(std::min(frames, source.sequence.frames.size()));
-  for (std::size_t i = 0; i < out.size(); ++i) {
+/// frames consecutive frames from the first one numbered first_index or later.
+std::vector<LoadedFrame> load(const replay::Source& source, int first_index, std::size_t frames) {
+  std::size_t first = 0;
+  while (first < source.sequence.frames.size() && source.sequence.frames[first].index < first_index) ++first;
+  std::vector<LoadedFrame> out(std::min(frames, source.sequence.frames.size() - first));
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const std::size_t i = first + k;
+    LoadedFrame& o = out[k];
     const kitti::Frame& f = source.sequence.frames[i];
     auto cloud = kitti::read_velodyne(f.cloud_path);
     if (!cloud) {
       std::fprintf(stderr, "%s\n", cloud.error().message.c_str());
       std::exit(1);
     }
-    out[i].points = cloud.take().points;
-    out[i].detections = kitti::to_label_detections(f.detections);
-    out[i].camera = replay::camera_of(f);
-    out[i].timestamp_s = f.timestamp_s;
-    out[i].index = static_cast<std::uint32_t>(f.index);
-    out[i].pose = source.poses.empty() ? nullptr : &source.poses[i];
+    o.points = cloud.take().points;
+    o.detections = kitti::to_label_detections(f.detections);
+    o.camera = replay::camera_of(f);
+    o.timestamp_s = f.timestamp_s;
+    o.index = static_cast<std::uint32_t>(f.index);
+    o.pose = source.poses.empty() ? nullptr : &source.poses[i];
   }
   return out;
 }
@@ -257,12 +262,17 @@ void preprocess_breakdown(const std::vector<LoadedFrame>& frames, int repeat, co
 
 }  // namespace
 
+constexpr int kFirstFrame = 100;
+
 int main(int argc, char** argv) {
   posix::install();
   bench::Options options = bench::parse_options(argc, argv);
   const char* env = std::getenv("OTL_DATA_DIR");
   const std::string root = env != nullptr ? env : OTL_DEFAULT_DATA_DIR;
-  auto source = replay::open_source(root, replay::SourceOptions{});
+  // The YOLOv8 detections and frames 100..129 the recorded numbers were measured on.
+  replay::SourceOptions source_options;
+  source_options.detector = "yolov8s_coco_filtered";
+  auto source = replay::open_source(root, source_options);
   if (!source) {
     std::printf("SKIP: no KITTI tracking 0000 under %s (%s)\n", root.c_str(), source.error().message.c_str());
     return 0;
@@ -271,7 +281,7 @@ int main(int argc, char** argv) {
     std::printf("SKIP: %s has no yolov8s_coco_filtered detections or no oxts poses\n", root.c_str());
     return 0;
   }
-  const std::vector<LoadedFrame> frames = load(source.value(), options.smoke ? 3 : 30);
+  const std::vector<LoadedFrame> frames = load(source.value(), kFirstFrame, options.smoke ? 3 : 30);
   std::size_t max_points = 0;
   std::size_t total_points = 0;
   for (const LoadedFrame& f : frames) {

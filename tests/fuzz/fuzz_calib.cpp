@@ -28,8 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)otl::kitti::parse_oxts(text, "fuzz.txt");
   (void)otl::kitti::parse_timestamps(text, "fuzz.txt");
   for (auto format : {otl::kitti::DetectionFormat::kitti, otl::kitti::DetectionFormat::pointrcnn,
-                      otl::kitti::DetectionFormat::yolov8}) {
-    (void)otl::kitti::parse_detections(text, "fuzz.txt", format, 0);
+                      otl::kitti::DetectionFormat::yolov8, otl::kitti::DetectionFormat::one_class_2d}) {
+    (void)otl::kitti::parse_detections(text, "fuzz.txt", format, 0, otl::kitti::DetectionClass::car);
   }
   return 0;
 }

@@ -29,6 +29,7 @@ void find_detector_files(const std::string& detections_dir, const std::string& s
     if (!text) continue;
     // An unrecognised first line keeps kitti: its parser then names the bad line.
     guess_detection_format(text.value(), file.format);
+    class_of_detector_name(detector, file.cls);
     layout.detector_files.push_back(file);
   }
 }

@@ -8,6 +8,18 @@ namespace {
 
 constexpr std::size_t kPointRcnnFields = 15;
 constexpr std::size_t kYoloFields = 8;
+constexpr std::size_t kOneClass2dFields = 6;
+constexpr const char* kCommaFormats =
+    "the comma formats have 6 fields (2d: frame,x1,y1,x2,y2,score), 8 (yolov8: frame,-1,x1,y1,x2,y2,score,class) "
+    "or 15 (pointrcnn: frame,class,x1,y1,x2,y2,score,h,w,l,x,y,z,ry,alpha)";
+
+std::size_t comma_fields_of(DetectionFormat format) {
+  switch (format) {
+    case DetectionFormat::pointrcnn: return kPointRcnnFields;
+    case DetectionFormat::yolov8: return kYoloFields;
+    default: return kOneClass2dFields;
+  }
+}
 constexpr std::size_t kKittiObjectColumns = 16;
 constexpr std::size_t kKittiTrackingColumns = 18;
 
@@ -38,22 +50,29 @@ bool class_of_coco(int id, DetectionClass& out) {
   return true;
 }
 
-/// One comma-separated line: frame, (class | -1), x1, y1, x2, y2, score, ... [class].
-Expected<Detection> parse_comma_line(const std::string& name, const detail::TextLine& line, DetectionFormat format) {
+/// One comma-separated line: frame, [(class | -1),] x1, y1, x2, y2, score, ... [class].
+Expected<Detection> parse_comma_line(const std::string& name, const detail::TextLine& line, DetectionFormat format,
+                                     DetectionClass file_class) {
   const bool pointrcnn = format == DetectionFormat::pointrcnn;
-  const std::size_t expected = pointrcnn ? kPointRcnnFields : kYoloFields;
+  const bool one_class = format == DetectionFormat::one_class_2d;
+  const std::size_t expected = comma_fields_of(format);
   detail::ColumnReader fields(name, line.number, detail::split_fields(line.text, ','));
   if (fields.size() != expected) {
-    return fields.error(std::to_string(fields.size()) + " fields, expected " + std::to_string(expected));
+    return fields.error(std::to_string(fields.size()) + " fields, expected " + std::to_string(expected) + " (" +
+                        to_string(format) + "); " + kCommaFormats);
   }
   Detection out;
   int second = 0;
   float box[4] = {};
-  if (!fields.next(out.frame, "frame") || !fields.next(second, "class") || !fields.next_n(box, 4, "bbox") ||
-      !fields.next(out.score, "score")) {
+  if (!fields.next(out.frame, "frame") || (!one_class && !fields.next(second, "class")) ||
+      !fields.next_n(box, 4, "bbox") || !fields.next(out.score, "score")) {
     return fields.last_error();
   }
   out.box = otl::Box2{box[0], box[1], box[2], box[3]};
+  if (one_class) {
+    out.cls = file_class;
+    return out;
+  }
   if (pointrcnn) {
     if (!class_of_pointrcnn(second, out.cls)) return fields.error("unknown PointRCNN class " + std::to_string(second));
     return out;
@@ -65,10 +84,10 @@ Expected<Detection> parse_comma_line(const std::string& name, const detail::Text
 }
 
 Expected<DetectionsByFrame> parse_comma_detections(std::string_view text, const std::string& name,
-                                                   DetectionFormat format) {
+                                                   DetectionFormat format, DetectionClass file_class) {
   DetectionsByFrame out;
   for (const detail::TextLine& line : detail::non_blank_lines(text)) {
-    auto detection = parse_comma_line(name, line, format);
+    auto detection = parse_comma_line(name, line, format, file_class);
     if (!detection) return detection.error();
     out[detection.value().frame].push_back(detection.value());
   }
@@ -107,17 +126,48 @@ const char* to_string(DetectionClass cls) noexcept {
   return "?";
 }
 
+bool parse_detection_class(std::string_view name, DetectionClass& out) noexcept {
+  const std::pair<const char*, DetectionClass> names[] = {
+      {"car", DetectionClass::car},         {"Car", DetectionClass::car},
+      {"pedestrian", DetectionClass::pedestrian}, {"Pedestrian", DetectionClass::pedestrian},
+      {"cyclist", DetectionClass::cyclist}, {"Cyclist", DetectionClass::cyclist}};
+  for (const auto& [text, cls] : names) {
+    if (name == text) {
+      out = cls;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool class_of_detector_name(std::string_view detector, DetectionClass& out) noexcept {
+  const std::size_t underscore = detector.rfind('_');
+  if (underscore == std::string_view::npos) return false;
+  std::string lower(detector.substr(underscore + 1));
+  for (char& c : lower) c = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+  return parse_detection_class(lower, out);
+}
+
+std::string detector_family(const std::string& detector) {
+  DetectionClass cls = DetectionClass::other;
+  if (!class_of_detector_name(detector, cls)) return detector;
+  return detector.substr(0, detector.rfind('_'));
+}
+
 const char* to_string(DetectionFormat format) noexcept {
   switch (format) {
     case DetectionFormat::kitti: return "kitti";
     case DetectionFormat::pointrcnn: return "pointrcnn";
     case DetectionFormat::yolov8: return "yolov8";
+    case DetectionFormat::one_class_2d: return "2d";
   }
   return "?";
 }
 
 bool parse_detection_format(std::string_view name, DetectionFormat& out) noexcept {
-  for (DetectionFormat format : {DetectionFormat::kitti, DetectionFormat::pointrcnn, DetectionFormat::yolov8}) {
+  if (name == "yolo") name = "yolov8";
+  for (DetectionFormat format : {DetectionFormat::kitti, DetectionFormat::pointrcnn, DetectionFormat::yolov8,
+                                 DetectionFormat::one_class_2d}) {
     if (name == to_string(format)) {
       out = format;
       return true;
@@ -136,20 +186,30 @@ bool guess_detection_format(std::string_view text, DetectionFormat& out) {
     return columns == kKittiObjectColumns || columns == kKittiTrackingColumns;
   }
   const std::size_t fields = detail::split_fields(first, ',').size();
-  if (fields == kPointRcnnFields) out = DetectionFormat::pointrcnn;
-  if (fields == kYoloFields) out = DetectionFormat::yolov8;
-  return fields == kPointRcnnFields || fields == kYoloFields;
+  for (DetectionFormat format : {DetectionFormat::pointrcnn, DetectionFormat::yolov8, DetectionFormat::one_class_2d}) {
+    if (fields == comma_fields_of(format)) {
+      out = format;
+      return true;
+    }
+  }
+  return false;
 }
 
 Expected<DetectionsByFrame> parse_detections(std::string_view text, const std::string& name, DetectionFormat format,
-                                             int frame) {
+                                             int frame, DetectionClass cls) {
+  if (format == DetectionFormat::one_class_2d && cls == DetectionClass::other) {
+    return error_at(name, 0,
+                    "a 2d detection file (frame,x1,y1,x2,y2,score) holds one class that the file does not name: "
+                    "give it as CLASS=FILE or keep the file in a folder named like rrc_Car");
+  }
   if (format == DetectionFormat::kitti) return parse_kitti_detections(text, name, frame);
-  return parse_comma_detections(text, name, format);
+  return parse_comma_detections(text, name, format, cls);
 }
 
-Expected<DetectionsByFrame> read_detections(const std::string& path, DetectionFormat format, int frame) {
-  return detail::read_and_parse(path, [format, frame](std::string_view text, const std::string& name) {
-    return parse_detections(text, name, format, frame);
+Expected<DetectionsByFrame> read_detections(const std::string& path, DetectionFormat format, int frame,
+                                            DetectionClass cls) {
+  return detail::read_and_parse(path, [format, frame, cls](std::string_view text, const std::string& name) {
+    return parse_detections(text, name, format, frame, cls);
   });
 }
 

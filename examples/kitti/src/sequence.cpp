@@ -72,7 +72,7 @@ void attach_oxts(std::vector<Frame>& frames, const std::vector<OxtsRecord>& reco
 /// Detections of a whole-sequence file, attached by frame number.
 Expected<bool> attach_detection_file(const std::optional<DetectionSource>& source, std::vector<Frame>& frames) {
   if (!source) return true;
-  auto detections = read_detections(source->path, source->format);
+  auto detections = read_detections(source->path, source->format, 0, source->cls);
   if (!detections) return detections.error();
   for (Frame& frame : frames) {
     const auto found = detections.value().find(frame.index);

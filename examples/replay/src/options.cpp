@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <string>
 
+#include "otl/kitti/detections.hpp"
 #include "otl/replay/replay.hpp"
 
 namespace otl::replay {
@@ -32,16 +33,31 @@ bool parse_wiring(const std::string& text, pipeline::Wiring& out) {
 
 /// A:B, frame numbers A <= n < B.  A:A is well formed but empty (run_replay: exit 1, no
 /// frames); B < A is a malformed range.
-bool parse_frames(const std::string& text, ReplayOptions& o) {
+bool parse_range(const std::string& text, int& first, int& end) {
   const std::size_t colon = text.find(':');
   long a = 0, b = 0;
   if (colon == std::string::npos || !parse_int(text.substr(0, colon), 0, 9999999, a) ||
       !parse_int(text.substr(colon + 1), 0, 10000000, b) || b < a) {
     return false;
   }
-  o.has_frames = true;
-  o.first_frame = static_cast<int>(a);
-  o.end_frame = static_cast<int>(b);
+  first = static_cast<int>(a);
+  end = static_cast<int>(b);
+  return true;
+}
+
+/// [CLASS=]FILE: a prefix before '=' without a path separator is a class name.
+bool parse_detection_argument(const std::string& text, ReplayOptions& o) {
+  DetectionArgument a;
+  const std::size_t eq = text.find('=');
+  if (eq != std::string::npos && eq > 0 && text.substr(0, eq).find('/') == std::string::npos) {
+    a.cls = text.substr(0, eq);
+    a.path = text.substr(eq + 1);
+    kitti::DetectionClass cls = kitti::DetectionClass::other;
+    if (a.path.empty() || !kitti::parse_detection_class(a.cls, cls)) return false;
+  } else {
+    a.path = text;
+  }
+  o.source.detections.push_back(a);
   return true;
 }
 
@@ -70,7 +86,8 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
   long n = 0;
   if (a == "--sequence") o.source.sequence = v;
   if (a == "--layout") o.source.layout = v;
-  if (a == "--detections") o.source.detections = v;
+  if (a == "--detections") return parse_detection_argument(v, o);
+  if (a == "--detector") o.source.detector = v;
   if (a == "--format") o.source.format = v;
   if (a == "--labels") o.source.labels = v == "auto";
   if (a == "--model-in") o.model_in = v;
@@ -80,14 +97,15 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
     o.out = v;
     o.resume = true;
   }
-  if (a == "--layout") return one_of(v, {"tracking", "raw", "auto"});
-  if (a == "--format") return one_of(v, {"yolo", "pointrcnn", "kitti"});
+  if (a == "--layout") return one_of(v, {"tracking", "raw", "object", "auto"});
+  if (a == "--format") return one_of(v, {"yolo", "yolov8", "pointrcnn", "kitti", "2d"});
   if (a == "--labels") return one_of(v, {"auto", "none"});
   if (a == "--wiring") return parse_wiring(v, o.wiring);
   if (a == "--checkpoint-every") return parse_count(v, 0, 100000000, o.checkpoint_every);
   if (a == "--pictures") return parse_count(v, 0, 1000, o.pictures);
   if (a == "--crash-after-frames") return parse_count(v, 1, 100000000, o.crash_after_frames);
-  if (a == "--frames") return parse_frames(v, o);
+  if (a == "--frames") return o.has_frames = parse_range(v, o.first_frame, o.end_frame);
+  if (a == "--eval-frames") return o.has_eval_frames = parse_range(v, o.eval_first_frame, o.eval_end_frame);
   if (a == "--eval-split") return parse_split(v, o.eval_split);
   if (a == "--seed") {
     if (!parse_int(v, 0, 0x7FFFFFFF, n)) return false;
@@ -99,15 +117,23 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
 }  // namespace
 
 bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o, std::string& error) {
-  static const char* const kValued[] = {"--sequence", "--layout", "--detections", "--format", "--labels",
-                                        "--wiring", "--model-in", "--checkpoint-every", "--out", "--seed",
-                                        "--frames", "--eval", "--eval-split", "--pictures", "--resume",
-                                        "--crash-after-frames"};
+  static const char* const kValued[] = {"--sequence", "--layout", "--detections", "--detector", "--format",
+                                        "--labels", "--wiring", "--model-in", "--checkpoint-every", "--out",
+                                        "--seed", "--frames", "--eval", "--eval-split", "--eval-frames",
+                                        "--pictures", "--resume", "--crash-after-frames"};
   o.args = args;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--ablation") {
       o.ablation = true;
+      continue;
+    }
+    if (a == "--strict") {
+      o.strict = true;
+      continue;
+    }
+    if (a == "--no-comparators") {
+      o.comparators = false;
       continue;
     }
     bool valued = false;
@@ -138,8 +164,13 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
     error = "expected DIR (a KITTI root, tracking training dir or raw drive)";
     return false;
   }
-  if (!o.eval_dir.empty() && o.eval_split != 0.2) {
-    error = "--eval and --eval-split exclude each other";
+  const int held_out_choices = (o.eval_dir.empty() ? 0 : 1) + (o.eval_split != 0.2 ? 1 : 0) + (o.has_eval_frames ? 1 : 0);
+  if (held_out_choices > 1) {
+    error = "--eval, --eval-split and --eval-frames exclude each other";
+    return false;
+  }
+  if (!o.source.detections.empty() && !o.source.detector.empty()) {
+    error = "--detections and --detector exclude each other";
     return false;
   }
   return true;

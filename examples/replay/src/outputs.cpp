@@ -38,7 +38,7 @@ report::LineChart learning_chart(const RunSummary& s) {
   chart.fixed_y_range = true;
   chart.width_px = 960;  // room for the legend
   report::ChartSeries f1{"learned: macro-F1", {}, {}}, acc{"learned: accuracy", {}, {}},
-      tf1{"ground-truth teacher: macro-F1", {}, {}}, tacc{"ground-truth teacher: accuracy", {}, {}};
+      tf1{"gt_balanced_teacher: macro-F1", {}, {}}, tacc{"gt_balanced_teacher: accuracy", {}, {}};
   for (const CurvePoint& c : s.curve) {
     f1.x.push_back(static_cast<double>(c.samples));
     f1.y.push_back(c.macro_f1);
@@ -53,21 +53,71 @@ report::LineChart learning_chart(const RunSummary& s) {
   return chart;
 }
 
+std::string counts_text(const std::array<std::uint64_t, label::kClassCount>& n) {
+  return std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " + std::to_string(n[2]);
+}
+
+std::string held_out_text(const RunSummary& s) {
+  std::string out = std::to_string(s.eval_rows) + " ground-truth clusters of " + std::to_string(s.eval_frames) +
+                    " frames (";
+  for (std::uint32_t k = 0; k < label::kClassCount; ++k) {
+    out += (k > 0 ? ", " : "") + class_names()[k] + " " + std::to_string(s.learned.truth_count(k));
+  }
+  const std::string absent = report::absent_classes(s.learned);
+  return out + ")" + (absent.empty() ? "" : "; absent, left out of macro-F1: " + absent);
+}
+
+/// The comparators side by side: what each scores on the same held-out clusters.
+void add_comparators(report::HtmlReport& html, const RunSummary& s, const PerfectCamera& pc) {
+  struct Row {
+    std::string name;
+    const report::ConfusionMatrix* m;
+    std::string samples;
+  };
+  std::vector<Row> rows{{"learned (camera-taught)", &s.learned, counts_text(s.samples_learned)},
+                        {"gt_balanced_teacher", &s.teacher, counts_text(s.teacher_samples_learned)}};
+  if (pc.ran) rows.push_back({"perfect_camera", &pc.run.learned, counts_text(pc.run.samples_learned)});
+  rows.push_back({std::string("majority (always ") +
+                      (s.majority_class >= 0 ? class_names()[static_cast<std::size_t>(s.majority_class)] : "-") + ")",
+                  &s.majority, "-"});
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> cells;
+  for (const Row& r : rows) {
+    names.push_back(r.name);
+    std::vector<std::string> line{r.samples, fixed(report::accuracy(*r.m)), fixed(report::macro_f1_present(*r.m))};
+    for (std::uint32_t k = 0; k < label::kClassCount; ++k) {
+      line.push_back(r.m->truth_count(k) == 0 ? "absent" : fixed(report::class_scores(*r.m, k).f1));
+    }
+    cells.push_back(line);
+  }
+  html.add_matrix("Comparators on the held-out clusters: " + held_out_text(s), "comparator",
+                  {"samples learned (car, ped., cyc.)", "accuracy", "macro-F1 (present classes)", "car F1",
+                   "pedestrian F1", "cyclist F1"},
+                  names, cells);
+  const double bound = report::macro_f1_present(s.teacher);
+  if (bound > 0.0) {
+    html.add_paragraph("learned / gt_balanced_teacher macro-F1 = " + fixed(report::macro_f1_present(s.learned) / bound) +
+                       ". gt_balanced_teacher: the same candidate clusters, sample selection, class balance and forest, "
+                       "taught by ground truth instead of the camera (the fair upper bound of what the camera could "
+                       "teach). perfect_camera: the whole pipeline with the ground-truth 2D boxes as the camera's "
+                       "detections. majority: the most frequent class of the training ground truth for every cluster.");
+  }
+}
+
 void add_scores(report::HtmlReport& html, const RunSummary& s) {
   std::vector<std::pair<std::string, std::string>> rows;
   rows.emplace_back("frames learned from", std::to_string(s.frames));
   rows.emplace_back("frames skipped (unreadable)", std::to_string(s.frames_skipped));
-  rows.emplace_back("held-out frames / ground-truth clusters", std::to_string(s.eval_frames) + " / " +
-                                                                 std::to_string(s.eval_rows));
-  rows.emplace_back("samples learned (car, pedestrian, cyclist)",
-                    std::to_string(s.samples_learned[0]) + ", " + std::to_string(s.samples_learned[1]) + ", " +
-                        std::to_string(s.samples_learned[2]));
+  rows.emplace_back("held out", held_out_text(s));
+  rows.emplace_back("samples learned (car, pedestrian, cyclist)", counts_text(s.samples_learned));
   rows.emplace_back("learned classifier: accuracy / macro-F1",
-                    fixed(report::accuracy(s.learned)) + " / " + fixed(report::macro_f1(s.learned)));
-  rows.emplace_back("ground-truth teacher: accuracy / macro-F1",
-                    fixed(report::accuracy(s.teacher)) + " / " + fixed(report::macro_f1(s.teacher)));
+                    fixed(report::accuracy(s.learned)) + " / " + fixed(report::macro_f1_present(s.learned)));
+  rows.emplace_back("gt_balanced_teacher: accuracy / macro-F1",
+                    fixed(report::accuracy(s.teacher)) + " / " + fixed(report::macro_f1_present(s.teacher)));
+  rows.emplace_back("majority baseline: accuracy / macro-F1",
+                    fixed(report::accuracy(s.majority)) + " / " + fixed(report::macro_f1_present(s.majority)));
   rows.emplace_back("prequential (predicted before learned): accuracy / macro-F1",
-                    fixed(report::accuracy(s.prequential)) + " / " + fixed(report::macro_f1(s.prequential)));
+                    fixed(report::accuracy(s.prequential)) + " / " + fixed(report::macro_f1_present(s.prequential)));
   html.add_key_values("Scores (held-out: ground-truth-matched clusters of frames never learned from)", rows);
   std::vector<std::vector<std::string>> quality;
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) {
@@ -79,7 +129,55 @@ void add_scores(report::HtmlReport& html, const RunSummary& s) {
                   {"labelled", "truth", "precision", "recall"}, class_names(), quality);
 }
 
+report::Json class_counts_json(const std::array<std::uint64_t, label::kClassCount>& n) {
+  report::Json j = report::Json::object();
+  for (std::uint32_t k = 0; k < label::kClassCount; ++k) j.set(class_names()[k], n[k]);
+  return j;
+}
+
+report::Json teacher_json(const RunSummary& s) {
+  report::Json teacher = report::comparator_json(s.teacher);
+  teacher.set("samples_learned", s.teacher_samples);
+  teacher.set("samples_learned_per_class", class_counts_json(s.teacher_samples_learned));
+  teacher.set("samples_offered_per_class", class_counts_json(s.teacher_offered));
+  return teacher;
+}
+
+report::Json majority_json(const RunSummary& s) {
+  report::Json j = report::comparator_json(s.majority);
+  j.set("class", s.majority_class >= 0 ? report::Json(class_names()[static_cast<std::size_t>(s.majority_class)])
+                                       : report::Json(nullptr));
+  j.set("training_truth_per_class", class_counts_json(s.train_truth));
+  return j;
+}
+
+report::Json at_or_empty(const report::Json& j, const char* key) {
+  const report::Json* v = j.find(key);
+  return v != nullptr ? *v : report::Json::array();
+}
+
 }  // namespace
+
+report::Json comparators_json(const RunSummary& main, const PerfectCamera& perfect_camera) {
+  report::Json j = report::Json::object();
+  report::Json learned = report::comparator_json(main.learned);
+  learned.set("samples_learned_per_class", class_counts_json(main.samples_learned));
+  j.set("learned", learned);
+  j.set("gt_balanced_teacher", teacher_json(main));
+  if (perfect_camera.ran) {
+    report::Json pc = report::comparator_json(perfect_camera.run.learned);
+    pc.set("samples_learned_per_class", class_counts_json(perfect_camera.run.samples_learned));
+    pc.set("pseudo_labels", report::pseudo_label_json(perfect_camera.run.pseudo_labels));
+    j.set("perfect_camera", pc);
+  } else {
+    j.set("perfect_camera", nullptr);
+  }
+  j.set("majority", majority_json(main));
+  const double bound = report::macro_f1_present(main.teacher);
+  j.set("learned_over_gt_balanced_teacher",
+        bound > 0.0 ? report::Json(report::macro_f1_present(main.learned) / bound) : report::Json(nullptr));
+  return j;
+}
 
 report::Json summary_json(const RunSummary& s) {
   report::Json j = report::Json::object();
@@ -89,12 +187,17 @@ report::Json summary_json(const RunSummary& s) {
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) learned_counts.set(class_names()[k], s.samples_learned[k]);
   j.set("samples_learned", learned_counts);
   j.set("pseudo_labels", report::pseudo_label_json(s.pseudo_labels));
-  j.set("learned", report::evaluation_json(s.learned));
-  report::Json teacher = report::evaluation_json(s.teacher);
-  teacher.set("samples_learned", s.teacher_samples);
-  j.set("ground_truth_teacher", teacher);
-  j.set("prequential", report::evaluation_json(s.prequential));
-  j.set("held_out", report::Json::object().set("frames", s.eval_frames).set("clusters", s.eval_rows));
+  j.set("learned", report::comparator_json(s.learned));
+  j.set("gt_balanced_teacher", teacher_json(s));
+  j.set("majority", majority_json(s));
+  j.set("prequential", report::comparator_json(s.prequential));
+  report::Json per_class = report::Json::object();
+  for (std::uint32_t k = 0; k < label::kClassCount; ++k) per_class.set(class_names()[k], s.learned.truth_count(k));
+  j.set("held_out", report::Json::object()
+                        .set("frames", s.eval_frames)
+                        .set("clusters", s.eval_rows)
+                        .set("per_class", per_class)
+                        .set("classes_absent", at_or_empty(report::comparator_json(s.learned), "classes_absent")));
   report::Json curve = report::Json::array();
   for (const CurvePoint& c : s.curve) {
     report::Json p = report::Json::object();
@@ -112,9 +215,11 @@ report::Json summary_json(const RunSummary& s) {
 }
 
 bool write_report(const std::string& out, const std::string& title, const report::Json& source,
-                  const RunSummary& main, const std::vector<RunSummary>& ablation, long peak_rss_kb,
-                  std::string& error) {
+                  const RunSummary& main, const ReportInputs& extra, long peak_rss_kb, std::string& error) {
+  const std::vector<RunSummary>& ablation = extra.ablation;
   report::Json metrics = summary_json(main);
+  metrics.set("comparators", comparators_json(main, extra.perfect_camera));
+  metrics.set("warnings", report::Json::array_of(extra.warnings));
   metrics.set("source", source);
   metrics.set("peak_rss_kb", static_cast<std::int64_t>(peak_rss_kb));
   if (!ablation.empty()) {
@@ -125,7 +230,7 @@ bool write_report(const std::string& out, const std::string& title, const report
   const std::string curve_svg = report::line_chart_svg(learning_chart(main));
   const std::string learned_svg = report::confusion_svg(main.learned, class_names(), "Learned classifier (held-out)");
   const std::string teacher_svg =
-      report::confusion_svg(main.teacher, class_names(), "Ground-truth teacher (held-out)");
+      report::confusion_svg(main.teacher, class_names(), "gt_balanced_teacher (held-out)");
   if (!write_text(join(out, "metrics.json"), report::to_json(metrics), error) ||
       !write_text(join(out, "learning_curve.svg"), curve_svg, error) ||
       !write_text(join(out, "confusion_learned.svg"), learned_svg, error) ||
@@ -140,10 +245,13 @@ bool write_report(const std::string& out, const std::string& title, const report
   }
   src.emplace_back("peak RSS", std::to_string(peak_rss_kb) + " kB");
   html.add_key_values("Run", src);
+  for (const std::string& w : extra.warnings) html.add_paragraph("Warning: " + w);
+  if (!extra.detections.empty()) html.add_paragraph(extra.detections);
+  add_comparators(html, main, extra.perfect_camera);
   add_scores(html, main);
   html.add_image("Learning curve (held-out), paper Fig. 4 style", "learning_curve.svg");
   html.add_image("Confusion matrix of the learned classifier", "confusion_learned.svg");
-  html.add_image("Confusion matrix of the ground-truth teacher (ORF alone)", "confusion_teacher.svg");
+  html.add_image("Confusion matrix of the gt_balanced_teacher", "confusion_teacher.svg");
   if (!ablation.empty()) {
     std::vector<std::string> names;
     std::vector<std::vector<std::string>> rows;
@@ -151,16 +259,17 @@ bool write_report(const std::string& out, const std::string& title, const report
       names.push_back(pipeline::to_string(s.wiring));
       rows.push_back({std::to_string(s.samples_learned[0] + s.samples_learned[1] + s.samples_learned[2]),
                       fixed(s.pseudo_labels.scores(0).precision), fixed(s.pseudo_labels.scores(0).recall),
-                      fixed(report::accuracy(s.learned)), fixed(report::macro_f1(s.learned))});
+                      fixed(report::accuracy(s.learned)), fixed(report::macro_f1_present(s.learned)),
+                      fixed(report::macro_f1_present(s.teacher))});
     }
     html.add_matrix("Wirings side by side (paper Fig. 5)", "wiring",
                     {"samples learned", "car pseudo-label precision", "car pseudo-label recall", "accuracy",
-                     "macro-F1"},
+                     "macro-F1", "gt_balanced_teacher macro-F1"},
                     names, rows);
   }
   report::add_confusion_table(html, "Learned classifier on the held-out clusters (rows truth, columns predicted)",
                               main.learned);
-  report::add_confusion_table(html, "Ground-truth teacher on the held-out clusters", main.teacher);
+  report::add_confusion_table(html, "gt_balanced_teacher on the held-out clusters", main.teacher);
   std::vector<std::vector<std::string>> timing;
   std::vector<std::string> stages;
   for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {

@@ -20,9 +20,11 @@
 #include "otl/posix/file.hpp"
 #include "otl/posix/port.hpp"
 #include "otl/replay/evaluation.hpp"
+#include "otl/replay/teacher.hpp"
 #include "otl/report/bev.hpp"
 #include "otl/report/json.hpp"
 #include "otl/report/progress.hpp"
+#include "otl/report/summary.hpp"
 #include "run_state.hpp"
 
 namespace otl::replay {
@@ -30,6 +32,7 @@ namespace {
 
 using detail::CurvePoint;
 using detail::RunSummary;
+using detail::PerfectCamera;
 
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_interrupt(int) { g_interrupted = 1; }
@@ -77,11 +80,6 @@ struct OwnedPipeline : posix::ArenaOwned<pipeline::Pipeline> {
   explicit OwnedPipeline(const pipeline::PipelineConfig& config)
       : ArenaOwned(config, &posix::monotonic_time_us), p(object) {}
   pipeline::Pipeline& p;
-};
-
-struct OwnedForest : posix::ArenaOwned<orf::Forest> {
-  explicit OwnedForest(const orf::ForestConfig& config) : ArenaOwned(config), forest(object) {}
-  orf::Forest& forest;
 };
 
 /// One frame's inputs, owning what the pipeline::Frame views.
@@ -182,7 +180,7 @@ class Run {
   bool main_;
   pipeline::PipelineConfig config_;
   std::unique_ptr<OwnedPipeline> pipeline_;
-  std::unique_ptr<OwnedForest> teacher_;
+  std::unique_ptr<GroundTruthTeacher> teacher_;
   std::vector<LabelledRow> eval_rows_;
   PseudoLabelScorer scorer_;
   std::map<std::uint32_t, std::deque<Vec2f>> trails_;  // track id -> tracking-frame positions
@@ -196,8 +194,8 @@ class Run {
 
 bool Run::prepare(std::string& error) {
   pipeline_ = std::make_unique<OwnedPipeline>(config_);
-  teacher_ = std::make_unique<OwnedForest>(config_.forest);
-  if (pipeline_->status != Status::ok || teacher_->status != Status::ok) {
+  teacher_ = std::make_unique<GroundTruthTeacher>(config_);
+  if (pipeline_->status != Status::ok || teacher_->status() != Status::ok) {
     error = "pipeline initialisation failed";
     return false;
   }
@@ -242,7 +240,7 @@ bool Run::restore(std::string& error) {
     return false;
   }
   Status st = pipeline_->p.restore_checkpoint(ConstByteSpan(parts[1].data(), parts[1].size()));
-  if (st == Status::ok) st = teacher_->forest.restore_checkpoint(ConstByteSpan(parts[2].data(), parts[2].size()));
+  if (st == Status::ok) st = teacher_->forest().restore_checkpoint(ConstByteSpan(parts[2].data(), parts[2].size()));
   const report::Json* done = state.find("frames_done");
   const report::Json* preq = state.find("prequential");
   const report::Json* curve = state.find("curve");
@@ -281,6 +279,9 @@ void Run::collect_eval_rows() {
       std::fprintf(stderr, "warning: %s (held-out frame skipped)\n", error.c_str());
       continue;
     }
+    // Held-out frames are only described: consecutive times keep single frames (an object
+    // benchmark directory) from looking like time gaps to the tracker.
+    lf.frame.timestamp_s = static_cast<double>(s_.eval_frames + 1) * kitti::kFramePeriodS;
     eval.p.step(lf.frame);
     if ((eval.p.flags() & pipeline::kFrameRefused) != 0U) continue;
     collect_labelled_rows(eval.p, truth_of_step(eval.p, eval_.sequence.frames[i]), eval_rows_);
@@ -306,13 +307,13 @@ void Run::score_prequential(const std::vector<kitti::ClusterTruth>& truths) {
   }
 }
 
+/// The gt_balanced_teacher sees the frame (replayed frames rebuild its balance and pending
+/// state without learning, as the pipeline's do); the training truths count for the majority.
 void Run::teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying) {
+  teacher_->observe(pipeline_->p, truths, !replaying);
   std::vector<LabelledRow> rows;
   collect_labelled_rows(pipeline_->p, truths, rows);
-  if (replaying) return;
-  for (const LabelledRow& r : rows) {
-    teacher_->forest.update(Span<const float>(r.features.data(), r.features.size()), r.class_id);
-  }
+  for (const LabelledRow& r : rows) ++s_.train_truth[r.class_id];
 }
 
 void Run::append_samples() {
@@ -405,13 +406,13 @@ CurvePoint Run::curve_point() const {
   CurvePoint c;
   c.frames = frames_done_;
   c.samples = pipeline_->p.forest().stats().samples_learned;
-  c.teacher_samples = teacher_->forest.stats().samples_learned;
+  c.teacher_samples = teacher_->forest().stats().samples_learned;
   const report::ConfusionMatrix learned = score_forest(pipeline_->p.forest(), eval_rows_);
-  const report::ConfusionMatrix teacher = score_forest(teacher_->forest, eval_rows_);
+  const report::ConfusionMatrix teacher = score_forest(teacher_->forest(), eval_rows_);
   c.accuracy = report::accuracy(learned);
-  c.macro_f1 = report::macro_f1(learned);
+  c.macro_f1 = report::macro_f1_present(learned);
   c.teacher_accuracy = report::accuracy(teacher);
-  c.teacher_macro_f1 = report::macro_f1(teacher);
+  c.teacher_macro_f1 = report::macro_f1_present(teacher);
   return c;
 }
 
@@ -421,7 +422,7 @@ bool Run::save(std::string& error) {
                                [&](ByteSpan out, std::size_t& n) { return p.write_compact_model(out, n); });
   const auto checkpoint =
       serialize(p.checkpoint_bytes(), [&](ByteSpan out, std::size_t& n) { return p.write_checkpoint(out, n); });
-  const orf::Forest& t = teacher_->forest;
+  const orf::Forest& t = teacher_->forest();
   const auto teacher =
       serialize(t.checkpoint_bytes(), [&](ByteSpan out, std::size_t& n) { return t.write_checkpoint(out, n); });
   if (model.empty() || checkpoint.empty() || teacher.empty()) {
@@ -511,7 +512,11 @@ void Run::finish() {
   for (std::size_t k = 0; k < label::kClassCount; ++k) {
     s_.samples_learned[k] = p.selector().learned(static_cast<std::int32_t>(k));
   }
-  s_.teacher_samples = teacher_->forest.stats().samples_learned;
+  s_.teacher_samples = teacher_->forest().stats().samples_learned;
+  for (std::size_t k = 0; k < label::kClassCount; ++k) {
+    s_.teacher_offered[k] = teacher_->offered()[k];
+    s_.teacher_samples_learned[k] = teacher_->kept(k);
+  }
   const label::DiscriminatorStats& d = p.discriminator_stats();
   s_.status_counts["tracks_accepted"] = d.tracks_accepted;
   s_.status_counts["track_label_changes"] = d.label_changes;
@@ -520,7 +525,12 @@ void Run::finish() {
   s_.status_counts["discriminator_table_full"] = d.track_table_full;
   s_.pseudo_labels = scorer_.quality();
   s_.learned = score_forest(p.forest(), eval_rows_);
-  s_.teacher = score_forest(teacher_->forest, eval_rows_);
+  s_.teacher = score_forest(teacher_->forest(), eval_rows_);
+  const auto most = std::max_element(s_.train_truth.begin(), s_.train_truth.end());
+  if (*most > 0) {
+    s_.majority_class = static_cast<std::int32_t>(most - s_.train_truth.begin());
+    for (const LabelledRow& row : eval_rows_) s_.majority.add(row.class_id, static_cast<std::uint32_t>(s_.majority_class));
+  }
 }
 
 int Run::execute(RunSummary& summary) {
@@ -588,11 +598,26 @@ int Run::execute(RunSummary& summary) {
 report::Json source_json(const ReplayOptions& o, const Source& train, const Split& split) {
   report::Json j = report::Json::object();
   j.set("dir", o.dir).set("kind", kitti::to_string(train.sequence.kind)).set("sequence", train.sequence.name);
-  j.set("detector", train.detector).set("detections", train.detections_path);
+  j.set("detector", train.detector);
+  report::Json files = report::Json::array();
+  for (const DetectionFileUse& f : train.detection_files) {
+    report::Json file = report::Json::object();
+    file.set("path", f.path).set("format", kitti::to_string(f.format));
+    file.set("class", f.has_class ? kitti::to_string(f.cls) : "from the file");
+    file.set("used", static_cast<std::uint64_t>(f.used)).set("other_class", static_cast<std::uint64_t>(f.other_class));
+    file.set("no_frame", static_cast<std::uint64_t>(f.no_frame));
+    files.push(file);
+  }
+  j.set("detections", files);
   j.set("train_frames", static_cast<std::uint64_t>(split.train.size()));
   j.set("eval_frames", static_cast<std::uint64_t>(split.eval.size()));
-  char held_out[64];
-  std::snprintf(held_out, sizeof(held_out), "the last %g %% of the frames", o.eval_split * 100.0);
+  char held_out[96];
+  if (o.has_eval_frames) {
+    std::snprintf(held_out, sizeof(held_out), "frames %d <= n < %d of the sequence", o.eval_first_frame,
+                  o.eval_end_frame);
+  } else {
+    std::snprintf(held_out, sizeof(held_out), "the last %g %% of the frames", o.eval_split * 100.0);
+  }
   j.set("eval", o.eval_dir.empty() ? std::string(held_out) : o.eval_dir);
   j.set("ground_truth", train.has_labels).set("ego_poses", !train.poses.empty());
   j.set("seed", o.seed).set("wiring", pipeline::to_string(o.wiring));
@@ -639,6 +664,105 @@ pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::ui
   return c;
 }
 
+namespace {
+
+/// Which frames teach and which are held out: another drive (--eval), a time block of this
+/// one (--eval-frames A:B: the frames A <= n < B, whatever --frames says), or the last
+/// eval_split of the training frames.
+bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source, const Source*& eval, Split& split,
+                std::string& error) {
+  eval = &train;
+  split.train = frames_in_range(train, o);
+  if (!o.eval_dir.empty()) {
+    SourceOptions held_out = o.source;
+    held_out.layout = "auto";
+    auto opened = open_source(o.eval_dir, held_out);
+    if (!opened) {
+      error = opened.error().message;
+      return false;
+    }
+    eval_source = opened.take();
+    eval = &eval_source;
+    for (std::size_t i = 0; i < eval_source.sequence.frames.size(); ++i) split.eval.push_back(i);
+  } else if (o.has_eval_frames) {
+    const auto held = [&](std::size_t i) {
+      const int index = train.sequence.frames[i].index;
+      return index >= o.eval_first_frame && index < o.eval_end_frame;
+    };
+    for (std::size_t i = 0; i < train.sequence.frames.size(); ++i) {
+      if (held(i)) split.eval.push_back(i);
+    }
+    split.train.erase(std::remove_if(split.train.begin(), split.train.end(), held), split.train.end());
+  } else if (train.has_labels) {
+    const auto held = static_cast<std::size_t>(std::floor(static_cast<double>(split.train.size()) * o.eval_split + 0.5));
+    split.eval.assign(split.train.end() - static_cast<std::ptrdiff_t>(held), split.train.end());
+    split.train.resize(split.train.size() - held);
+  }
+  if (split.train.empty()) {
+    error = o.dir + ": no frames to learn from (--frames " + std::to_string(o.first_frame) + ":" +
+            std::to_string(o.end_frame) + ")" +
+            (split.eval.empty() ? std::string() : "; " + std::to_string(split.eval.size()) + " frames are held out");
+    return false;
+  }
+  return true;
+}
+
+/// The perfect_camera comparator: the same replay with the ground-truth 2D boxes as the
+/// camera's detections, into OUT/comparators/perfect_camera.
+int run_perfect_camera(const ReplayOptions& o, const Source& eval, const Split& split, PerfectCamera& out) {
+  SourceOptions gt = o.source;
+  gt.ground_truth_detections = true;
+  auto source = open_source(o.dir, gt);
+  if (!source) {
+    std::fprintf(stderr, "%s\n", source.error().message.c_str());
+    return kExitFailure;
+  }
+  ReplayOptions variant = o;
+  variant.resume = false;
+  variant.crash_after_frames = 0;
+  variant.checkpoint_every = 0;
+  const Source* held_out = o.eval_dir.empty() ? &source.value() : &eval;
+  const int code = Run(variant, source.value(), *held_out, split, join(join(o.out, "comparators"), "perfect_camera"),
+                       false)
+                       .execute(out.run);
+  out.ran = code == kExitOk;
+  return code;
+}
+
+std::uint64_t total(const std::array<std::uint64_t, label::kClassCount>& counts) {
+  std::uint64_t n = 0;
+  for (const std::uint64_t c : counts) n += c;
+  return n;
+}
+
+/// What a user must be told about a run that taught or learned nothing.
+std::vector<std::string> run_warnings(const Source& train, const RunSummary& main) {
+  std::vector<std::string> out;
+  const auto used = main.status_counts.find("detections_used");
+  if (train.detection_files.empty() && train.detector != "ground_truth") {
+    out.push_back("no detections file was found or given: the camera taught nothing (see --detections, --detector)");
+  } else if (used == main.status_counts.end() || used->second == 0) {
+    out.push_back("no camera detection was used (all below the score threshold, of other classes, or for other "
+                  "frames): the camera taught nothing");
+  }
+  if (total(main.samples_learned) == 0) {
+    const auto accepted = main.status_counts.find("tracks_accepted");
+    out.push_back("nothing was learned (" + std::to_string(used == main.status_counts.end() ? 0 : used->second) +
+                  " detections used, " +
+                  std::to_string(accepted == main.status_counts.end() ? 0 : accepted->second) +
+                  " tracks accepted): the forest is untrained");
+  }
+  return out;
+}
+
+std::string f3(double v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.3f", v);
+  return b;
+}
+
+}  // namespace
+
 int run_replay(const ReplayOptions& given) {
   ReplayOptions o = given;
   std::string error;
@@ -651,27 +775,14 @@ int run_replay(const ReplayOptions& given) {
     std::fprintf(stderr, "%s\n", train.error().message.c_str());
     return kExitFailure;
   }
+  detail::ReportInputs extra;
+  extra.detections = describe_detection_files(train.value());
+  std::fputs(extra.detections.c_str(), stderr);
   Split split;
   Source eval_source;
-  const Source* eval = &train.value();
-  split.train = frames_in_range(train.value(), o);
-  if (!o.eval_dir.empty()) {
-    auto opened = open_source(o.eval_dir, o.source);
-    if (!opened) {
-      std::fprintf(stderr, "%s\n", opened.error().message.c_str());
-      return kExitFailure;
-    }
-    eval_source = opened.take();
-    eval = &eval_source;
-    for (std::size_t i = 0; i < eval_source.sequence.frames.size(); ++i) split.eval.push_back(i);
-  } else if (train.value().has_labels) {
-    const auto held = static_cast<std::size_t>(std::floor(static_cast<double>(split.train.size()) * o.eval_split + 0.5));
-    split.eval.assign(split.train.end() - static_cast<std::ptrdiff_t>(held), split.train.end());
-    split.train.resize(split.train.size() - held);
-  }
-  if (split.train.empty()) {
-    std::fprintf(stderr, "otl replay: %s: no frames to learn from (--frames %d:%d)\n", o.dir.c_str(), o.first_frame,
-                 o.end_frame);
+  const Source* eval = nullptr;
+  if (!make_split(o, train.value(), eval_source, eval, split, error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
   }
   g_interrupted = 0;
@@ -679,12 +790,15 @@ int run_replay(const ReplayOptions& given) {
   RunSummary main;
   int code = Run(o, train.value(), *eval, split, o.out, true).execute(main);
   if (code != kExitOk && code != kExitInterrupted) return code;
-  std::vector<RunSummary> ablation;
+  if (o.comparators && code == kExitOk && train.value().has_labels) {
+    const int c = run_perfect_camera(o, *eval, split, extra.perfect_camera);
+    if (c != kExitOk) return c;
+  }
   if (o.ablation && code == kExitOk) {
     for (const pipeline::Wiring w :
          {pipeline::Wiring::full, pipeline::Wiring::no_tracker, pipeline::Wiring::volumetric_only}) {
       if (w == o.wiring) {
-        ablation.push_back(main);
+        extra.ablation.push_back(main);
         continue;
       }
       ReplayOptions variant = o;
@@ -697,11 +811,13 @@ int run_replay(const ReplayOptions& given) {
                         false)
                         .execute(s);
       if (c != kExitOk) return c;
-      ablation.push_back(std::move(s));
+      extra.ablation.push_back(std::move(s));
     }
   }
+  extra.warnings = run_warnings(train.value(), main);
+  for (const std::string& w : extra.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const std::string title = "otl replay: " + train.value().sequence.name + " (" + pipeline::to_string(o.wiring) + ")";
-  if (!detail::write_report(o.out, title, source_json(o, train.value(), split), main, ablation, posix::peak_rss_kb(),
+  if (!detail::write_report(o.out, title, source_json(o, train.value(), split), main, extra, posix::peak_rss_kb(),
                             error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
@@ -710,11 +826,21 @@ int run_replay(const ReplayOptions& given) {
     std::printf("otl replay: interrupted after %llu frames, everything saved; continue with: otl replay --resume %s\n",
                 static_cast<unsigned long long>(main.frames), o.out.c_str());
   }
-  std::printf("otl replay: %llu frames, %llu samples learned; report %s\n",
-              static_cast<unsigned long long>(main.frames),
-              static_cast<unsigned long long>(main.samples_learned[0] + main.samples_learned[1] +
-                                              main.samples_learned[2]),
-              join(o.out, "index.html").c_str());
+  std::string scores;
+  if (main.eval_rows > 0) {
+    const std::string absent = report::absent_classes(main.learned);
+    scores = "; held-out macro-F1 (" + std::to_string(main.eval_rows) + " clusters" +
+             (absent.empty() ? std::string() : ", no " + absent) + "): learned " +
+             f3(report::macro_f1_present(main.learned)) + ", gt_balanced_teacher " +
+             f3(report::macro_f1_present(main.teacher)) + ", majority " + f3(report::macro_f1_present(main.majority));
+  }
+  std::printf("otl replay: %llu frames, %llu samples learned%s; report %s\n",
+              static_cast<unsigned long long>(main.frames), static_cast<unsigned long long>(total(main.samples_learned)),
+              scores.c_str(), join(o.out, "index.html").c_str());
+  if (o.strict && !extra.warnings.empty() && code == kExitOk) {
+    std::fprintf(stderr, "otl replay: --strict: %zu warning(s), exiting with 1\n", extra.warnings.size());
+    return kExitFailure;
+  }
   return code;
 }
 

@@ -30,7 +30,7 @@ inline bool write_text(const std::string& path, const std::string& text, std::st
 struct CurvePoint {
   std::uint64_t frames = 0;
   std::uint64_t samples = 0;          ///< learned by the pipeline's forest
-  std::uint64_t teacher_samples = 0;  ///< learned by the ground-truth-taught forest
+  std::uint64_t teacher_samples = 0;  ///< learned by the gt_balanced_teacher forest
   double accuracy = 0.0;
   double macro_f1 = 0.0;
   double teacher_accuracy = 0.0;
@@ -46,9 +46,15 @@ struct RunSummary {
   std::uint64_t eval_rows = 0;       ///< held-out ground-truth-matched clusters
   std::array<std::uint64_t, label::kClassCount> samples_learned{};
   std::uint64_t teacher_samples = 0;
+  std::array<std::uint64_t, label::kClassCount> teacher_samples_learned{};  ///< gt_balanced_teacher, per class
+  std::array<std::uint64_t, label::kClassCount> teacher_offered{};          ///< before its class balance
+  /// Ground-truth-matched training clusters per class (the majority baseline's class).
+  std::array<std::uint64_t, label::kClassCount> train_truth{};
   report::PseudoLabelQuality pseudo_labels;
   report::ConfusionMatrix learned{label::kClassCount};
-  report::ConfusionMatrix teacher{label::kClassCount};
+  report::ConfusionMatrix teacher{label::kClassCount};   ///< gt_balanced_teacher on the held-out clusters
+  report::ConfusionMatrix majority{label::kClassCount};  ///< the training majority class for every held-out cluster
+  std::int32_t majority_class = -1;                      ///< -1: no training ground truth
   report::ConfusionMatrix prequential{label::kClassCount};
   std::vector<CurvePoint> curve;
   std::map<std::string, std::uint64_t> status_counts;
@@ -58,12 +64,28 @@ struct RunSummary {
   bool has_truth = false;
 };
 
+/// The perfect_camera comparator: the whole pipeline taught by the ground-truth 2D boxes.
+struct PerfectCamera {
+  bool ran = false;
+  RunSummary run;
+};
+
+/// Everything the report of one `otl replay` shows beside the main run.
+struct ReportInputs {
+  std::vector<RunSummary> ablation;
+  PerfectCamera perfect_camera;
+  std::vector<std::string> warnings;  ///< said on stderr too ("no detections were used" ...)
+  std::string detections;             ///< describe_detection_files() of the main run
+};
+
 /// The summary as metrics.json's per-run part.
 report::Json summary_json(const RunSummary& s);
 
 /// metrics.json, the SVG charts and index.html of the main run (+ the ablation runs).
 bool write_report(const std::string& out_dir, const std::string& title, const report::Json& source,
-                  const RunSummary& main, const std::vector<RunSummary>& ablation, long peak_rss_kb,
-                  std::string& error);
+                  const RunSummary& main, const ReportInputs& extra, long peak_rss_kb, std::string& error);
+
+/// The comparators of a run on its held-out clusters (metrics.json "comparators").
+report::Json comparators_json(const RunSummary& main, const PerfectCamera& perfect_camera);
 
 }  // namespace otl::replay::detail

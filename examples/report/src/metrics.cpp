@@ -97,6 +97,18 @@ double macro_f1(const ConfusionMatrix& m) noexcept {
   return sum / static_cast<double>(m.classes());
 }
 
+double macro_f1_present(const ConfusionMatrix& m) noexcept {
+  double sum = 0.0;
+  std::uint32_t present = 0;
+  for (std::uint32_t k = 0; k < m.classes(); ++k) {
+    const ClassScores s = class_scores(m, k);
+    if (s.support == 0) continue;
+    sum += s.f1;
+    ++present;
+  }
+  return present == 0 ? 0.0 : sum / static_cast<double>(present);
+}
+
 PseudoLabelQuality::PseudoLabelQuality(std::size_t classes) : classes_(classes), matrix_(classes + 1) {}
 
 std::uint32_t PseudoLabelQuality::index(std::uint32_t class_id) const noexcept {

@@ -43,6 +43,23 @@ Json evaluation_json(const ConfusionMatrix& m) {
       .set("confusion", confusion_rows(m));
 }
 
+Json comparator_json(const ConfusionMatrix& m) {
+  Json present = Json::array();
+  Json absent = Json::array();
+  for (std::uint32_t k = 0; k < m.classes(); ++k) (m.truth_count(k) > 0 ? present : absent).push(Json(key_of(k)));
+  Json j = evaluation_json(m);
+  j.set("macro_f1", macro_f1_present(m)).set("macro_f1_all_classes", macro_f1(m));
+  return j.set("classes_present", present).set("classes_absent", absent);
+}
+
+std::string absent_classes(const ConfusionMatrix& m) {
+  std::string out;
+  for (std::uint32_t k = 0; k < m.classes(); ++k) {
+    if (m.truth_count(k) == 0) out += (out.empty() ? "" : ", ") + key_of(k);
+  }
+  return out;
+}
+
 Json pseudo_label_json(const PseudoLabelQuality& q) {
   Json precision = Json::object();
   Json recall = Json::object();

@@ -26,6 +26,7 @@ struct DetectorFile {
   std::string path;
   std::string sequence;
   DetectionFormat format = DetectionFormat::kitti;  ///< guessed from the first line
+  DetectionClass cls = DetectionClass::other;       ///< from a class suffix of the name (rrc_Car -> car)
 };
 
 struct DatasetLayout {

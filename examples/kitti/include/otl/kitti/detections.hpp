@@ -10,8 +10,12 @@
 //              2 car, 3 cyclist.  Scores are raw logits (may be negative): kept as they are.
 //   yolov8     "frame,-1,x1,y1,x2,y2,score,class" with COCO ids: 0 person -> pedestrian,
 //              1 bicycle -> cyclist, 2 car -> car, any other id -> other.
+//   2d         "frame,x1,y1,x2,y2,score", one file per class (the 2D format of DeepFusionMOT /
+//              AB3DMOT-style trackers, e.g. the RRC and YOLOX files): the class is not in the
+//              file, the caller gives it (a folder named like rrc_Car, or CLASS=FILE).
 //
-// Errors: "path:3: 14 fields, expected 15", "path:3: unknown PointRCNN class 7",
+// Errors: "path:3: 14 fields, expected 15 (pointrcnn); ..." (a wrong field count also lists
+// the field counts of every comma format), "path:3: unknown PointRCNN class 7",
 // "path:3: column 3 (x1): 'abc' is not a finite number".
 
 #include <array>
@@ -30,13 +34,27 @@ enum class DetectionClass { car, pedestrian, cyclist, other };
 constexpr std::size_t kDetectionClassCount = 4;
 const char* to_string(DetectionClass cls) noexcept;
 
-enum class DetectionFormat { kitti, pointrcnn, yolov8 };
+/// "car", "pedestrian", "cyclist" (also KITTI's "Car", "Pedestrian", "Cyclist"); false otherwise.
+bool parse_detection_class(std::string_view name, DetectionClass& out) noexcept;
+
+enum class DetectionFormat { kitti, pointrcnn, yolov8, one_class_2d };
+/// "kitti", "pointrcnn", "yolov8", "2d".
 const char* to_string(DetectionFormat format) noexcept;
-/// "kitti", "pointrcnn", "yolov8"; false otherwise.
+/// "kitti", "pointrcnn", "yolov8" (also "yolo"), "2d"; false otherwise.
 bool parse_detection_format(std::string_view name, DetectionFormat& out) noexcept;
-/// The format of the first non-blank line (comma fields: 15 -> pointrcnn, 8 -> yolov8;
-/// blank-separated -> kitti); false when it matches none (or the text is blank).
+/// The format of the first non-blank line (comma fields: 15 -> pointrcnn, 8 -> yolov8,
+/// 6 -> 2d; blank-separated -> kitti); false when it matches none (or the text is blank).
 bool guess_detection_format(std::string_view text, DetectionFormat& out);
+/// Whether a file of this format names each detection's class (2d files do not).
+constexpr bool format_has_classes(DetectionFormat format) noexcept { return format != DetectionFormat::one_class_2d; }
+
+/// The class a detector folder's name ends with: "rrc_Car" -> car, "yolox_Pedestrian" ->
+/// pedestrian, "pointrcnn_Cyclist" -> cyclist (the suffix after the last '_', any case);
+/// false when the name has no such suffix.
+bool class_of_detector_name(std::string_view detector, DetectionClass& out) noexcept;
+/// The detector family of a folder name: the part before a class suffix ("rrc_Car" -> "rrc"),
+/// the whole name otherwise ("yolov8s_coco_filtered").
+std::string detector_family(const std::string& detector);
 
 struct Detection {
   int frame = 0;
@@ -47,10 +65,12 @@ struct Detection {
 
 using DetectionsByFrame = std::map<int, std::vector<Detection>>;
 
-/// frame is the frame of a per-frame KITTI object results file (ignored otherwise).
+/// frame is the frame of a per-frame KITTI object results file (ignored otherwise); cls is
+/// the class of every detection of a 2d file (ignored by the formats that name classes).
 Expected<DetectionsByFrame> parse_detections(std::string_view text, const std::string& name, DetectionFormat format,
-                                             int frame = 0);
-Expected<DetectionsByFrame> read_detections(const std::string& path, DetectionFormat format, int frame = 0);
+                                             int frame = 0, DetectionClass cls = DetectionClass::other);
+Expected<DetectionsByFrame> read_detections(const std::string& path, DetectionFormat format, int frame = 0,
+                                            DetectionClass cls = DetectionClass::other);
 
 /// Detections per class over all frames.
 std::array<std::size_t, kDetectionClassCount> count_by_class(const DetectionsByFrame& detections);

@@ -32,6 +32,7 @@ const char* to_string(SequenceKind kind) noexcept;
 struct DetectionSource {
   std::string path;
   DetectionFormat format = DetectionFormat::kitti;
+  DetectionClass cls = DetectionClass::other;  ///< the class of a 2d (one-class) file
 };
 
 struct Frame {

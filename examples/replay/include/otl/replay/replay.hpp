@@ -23,8 +23,13 @@ struct ReplayOptions {
   bool has_frames = false;             ///< --frames A:B given: frame numbers A <= n < B
   int first_frame = 0;
   int end_frame = 0;
-  std::string eval_dir;                ///< held-out drive; empty: the last eval_split of the frames
-  double eval_split = 0.2;
+  std::string eval_dir;                ///< held-out drive or object frames; empty: a part of this drive
+  double eval_split = 0.2;             ///< without eval_dir / eval frames: the last fraction held out
+  bool has_eval_frames = false;        ///< --eval-frames A:B: the frames A <= n < B held out (a time block)
+  int eval_first_frame = 0;
+  int eval_end_frame = 0;
+  bool strict = false;                 ///< warnings that nothing was taught or learned exit non-zero
+  bool comparators = true;             ///< also run the perfect_camera comparator (a second replay)
   bool ablation = false;               ///< also run the other two wirings, side by side
   std::uint32_t pictures = 6;          ///< bird's-eye views of evenly spaced frames
   bool resume = false;                 ///< continue `out` from its last checkpoint

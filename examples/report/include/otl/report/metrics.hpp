@@ -60,6 +60,10 @@ double accuracy(const ConfusionMatrix& m) noexcept;
 ClassScores class_scores(const ConfusionMatrix& m, std::uint32_t k) noexcept;
 /// Mean of F1 over all K classes (a class never seen nor predicted contributes 0).
 double macro_f1(const ConfusionMatrix& m) noexcept;
+/// Mean of F1 over the classes present in the truth (support > 0): a class absent from the
+/// evaluation set neither adds a 0 nor hides errors (predictions of it still lower the
+/// present classes' recall).  0 for an empty matrix.
+double macro_f1_present(const ConfusionMatrix& m) noexcept;
 
 /// Quality of the Label Generator's pseudo-labels against ground truth.  Internally a
 /// (K+1) x (K+1) confusion matrix whose last row / column is kUnlabelled:

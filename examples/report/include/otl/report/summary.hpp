@@ -15,6 +15,13 @@ namespace otl::report {
 /// "support"}}, "confusion": [[...]]} (names from class_name(), "class K" for K >= 3).
 Json evaluation_json(const ConfusionMatrix& m);
 
+/// A comparator's scores on a held-out set: evaluation_json(m) whose "macro_f1" is
+/// macro_f1_present(m), plus "macro_f1_all_classes" (macro_f1(m)), "classes_present" and
+/// "classes_absent" (names of the classes without support).
+Json comparator_json(const ConfusionMatrix& m);
+/// The names of the classes without support in m, ", "-joined ("" when all are present).
+std::string absent_classes(const ConfusionMatrix& m);
+
 /// {"precision": {name: p}, "recall": {name: r}, "labelled": {name: n},
 /// "unlabelled_truth": {name: n}, "confusion": (K+1) x (K+1), last index = none}.
 Json pseudo_label_json(const PseudoLabelQuality& q);
