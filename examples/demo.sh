@@ -3,8 +3,8 @@
 # through the whole system with `otl replay` (learning on-line from the camera, evaluating,
 # writing a report):
 #   1. a synthetic KITTI-format drive written by `otl synth`, evaluated on a second one;
-#   2. the real KITTI tracking sequence 0000 with its YOLOv8 detections, when
-#      ../shared/data/kitti (or $OTL_DATA_DIR) exists.
+#   2. the real KITTI tracking sequence 0000 (frames 20..129) taught by its KITTI-trained RRC
+#      camera detections (auto-discovered), when ../shared/data/kitti (or $OTL_DATA_DIR) exists.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -27,9 +27,15 @@ REPORTS=("$OUT/replay-synth/index.html")
 
 DATA="${OTL_DATA_DIR:-$ROOT/../shared/data/kitti}"
 if [[ -d "$DATA" ]]; then
-  echo "== otl replay $DATA (KITTI tracking 0000, YOLOv8 detections, last 20 % of the frames held out)"
+  echo "== otl replay $DATA (KITTI tracking 0000, RRC camera detections, last 20 % of the frames held out)"
   "$OTL" replay "$DATA" --sequence 0000 --out "$OUT/replay-kitti-0000" --ablation
   REPORTS+=("$OUT/replay-kitti-0000/index.html")
+  DETS="$DATA/detections/tracking/training"
+  echo "== otl replay $DATA (RRC cars and pedestrians + PointRCNN cyclists teaching together)"
+  "$OTL" replay "$DATA" --sequence 0000 --out "$OUT/replay-kitti-0000-rrc-pointrcnn" \
+    --detections car="$DETS/rrc_Car/0000.txt" --detections pedestrian="$DETS/rrc_Pedestrian/0000.txt" \
+    --detections cyclist="$DETS/pointrcnn_Cyclist/0000.txt"
+  REPORTS+=("$OUT/replay-kitti-0000-rrc-pointrcnn/index.html")
 else
   echo "== no KITTI data at $DATA: only the synthetic drive was replayed"
 fi

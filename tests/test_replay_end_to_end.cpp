@@ -29,7 +29,6 @@ std::vector<std::uint8_t> read_bytes(const std::string& path) {
   return std::vector<std::uint8_t>(text.begin(), text.end());
 }
 
-double num(const Json& j, const std::string& path) { return at(j, path).as_double(); }
 
 void check_unit(double v, const std::string& what) {
   INFO(what << " = " << v);

@@ -168,4 +168,7 @@ inline const otl::report::Json& at(const otl::report::Json& j, const std::string
   return *node;
 }
 
+/// A number of metrics.json at a dotted path.
+inline double num(const otl::report::Json& j, const std::string& path) { return at(j, path).as_double(); }
+
 }  // namespace otl::test::replay

@@ -137,18 +137,33 @@ const std::vector<Command>& commands() {
        "<= 2 m (previous pairs kept first, then greedy), misses, false positives, ID switches, MOTA.\n",
        run_track, false},
       {"replay", "replay a KITTI drive through the pipeline: learn on-line from the camera, evaluate, report",
-       "usage: otl replay DIR [--sequence 0000] [--layout tracking|raw|auto] [--detections FILE --format yolo|pointrcnn|kitti]\n"
+       "usage: otl replay DIR [--sequence 0000] [--layout tracking|raw|auto]\n"
+       "                  [--detections [CLASS=]FILE ... [--format yolov8|pointrcnn|kitti|2d] | --detector FAMILY]\n"
        "                  [--labels auto|none] [--wiring full|no-tracker|volumetric-only] [--model-in CHECKPOINT]\n"
-       "                  [--checkpoint-every N] [--out OUTDIR] [--seed S] [--frames A:B] [--eval DIR | --eval-split 0.2]\n"
-       "                  [--ablation] [--pictures 6] [--resume OUTDIR]\n"
+       "                  [--checkpoint-every N] [--out OUTDIR] [--seed S] [--frames A:B]\n"
+       "                  [--eval DIR | --eval-split 0.2 | --eval-frames A:B] [--ablation] [--no-comparators]\n"
+       "                  [--strict] [--pictures 6] [--resume OUTDIR]\n"
        "\n"
        "DIR is a KITTI root, a tracking training dir or a raw drive (real, or written by otl synth).  Each\n"
        "frame goes through otl::pipeline as on the ECU; the forest learns from the camera's pseudo-labels.\n"
-       "Unless --eval DIR is given the last 20 % of the frames are held out (never learned from) and the\n"
-       "final models are scored on their ground-truth-matched clusters, next to a forest taught by ground\n"
-       "truth on the same clusters.  OUTDIR gets model.otl, checkpoint.otl (atomic, every N frames and at\n"
-       "the end), samples.libsvm, tracks.txt, metrics.json, pictures and index.html (docs/replay.md).\n"
-       "Ctrl-C stops after the current frame and saves (exit 130); --resume continues a stopped run.\n",
+       "Detections: --detections CLASS=FILE (repeatable; CLASS car, pedestrian or cyclist; the format is\n"
+       "guessed per file: 2d frame,x1,y1,x2,y2,score / yolov8 / pointrcnn / kitti) or FILE (a file that\n"
+       "names its classes).  Without them the files next to the sequence are discovered\n"
+       "(detections/tracking/training/<detector>/<seq>.txt; folders <family>_<Class> such as rrc_Car +\n"
+       "rrc_Pedestrian form one family): rrc, then yolox, yolov8s_coco_filtered, another YOLO, kitti_2d;\n"
+       "--detector FAMILY picks one (pointrcnn only when named).  The files used are printed.\n"
+       "Held out (never learned from): --eval DIR (another drive or a KITTI object directory),\n"
+       "--eval-frames A:B (a time block of this drive, frames A <= n < B), else the last 20 % of the frames.\n"
+       "Scores on the held-out ground-truth clusters, macro-F1 over the classes present: learned (the\n"
+       "camera-taught forest), gt_balanced_teacher (ground truth through the same selection, balance and\n"
+       "forest), perfect_camera (the whole pipeline with the ground-truth 2D boxes as detections;\n"
+       "--no-comparators skips it), majority (the training ground truth's most frequent class).\n"
+       "A run that used no detection or learned nothing warns; --strict then exits 1.\n"
+       "OUTDIR gets model.otl, checkpoint.otl (atomic, every N frames and at the end), samples.libsvm,\n"
+       "tracks.txt, metrics.json, pictures and index.html (docs/replay.md).\n"
+       "Ctrl-C stops after the current frame and saves (exit 130); --resume continues a stopped run.\n"
+       "examples: otl replay ../shared/data/kitti --eval-frames 100:130\n"
+       "          otl replay ../shared/data/kitti --detections car=D/rrc_Car/0000.txt --detections cyclist=D/pointrcnn_Cyclist/0000.txt\n",
        run_replay, false},
       {"cluster", "cluster one velodyne frame (otl::cluster) and report counts and timings", kClusterUsage, run_cluster,
        false},

@@ -674,8 +674,10 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
   eval = &train;
   split.train = frames_in_range(train, o);
   if (!o.eval_dir.empty()) {
-    SourceOptions held_out = o.source;
+    SourceOptions held_out = o.source;  // its clusters are only described: no detections needed
     held_out.layout = "auto";
+    held_out.detections.clear();
+    held_out.detector.clear();
     auto opened = open_source(o.eval_dir, held_out);
     if (!opened) {
       error = opened.error().message;

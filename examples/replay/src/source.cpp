@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -128,7 +129,10 @@ kitti::Expected<bool> attach(std::vector<DetectionFileUse> files, Source& out) {
 std::string detector_name(const std::vector<DetectionFileUse>& files) {
   std::string families;
   for (const DetectionFileUse& f : files) {
-    const std::string name = f.detector.empty() ? f.path : kitti::detector_family(f.detector);
+    const std::filesystem::path path(f.path);
+    const std::string name = !f.detector.empty()
+                                 ? kitti::detector_family(f.detector)
+                                 : (path.parent_path().filename() / path.filename()).string();  // rrc_Car/0000.txt
     const std::string entry = (f.has_class && f.detector.empty() ? std::string(kitti::to_string(f.cls)) + "=" : "") + name;
     if (families.find(entry) == std::string::npos) families += (families.empty() ? "" : "+") + entry;
   }
