@@ -154,6 +154,10 @@ TEST_CASE("replay teachers: time blocks of the real sequence and the object fram
     REQUIRE(at_frame != std::string::npos);
     CHECK(std::stoi(line.substr(at_frame + 8)) < 100);  // nothing learned from the held-out block
   }
+  // RRC names no cyclist: the held-out cyclist's F1 is 0 by construction, and the run says so.
+  REQUIRE(at(metrics, "notes").size() == 1);
+  CHECK(at(metrics, "notes").at(0).as_string().find("no cyclist sample was learned (teacher: rrc)") == 0);
+  CHECK(at(metrics, "warnings").size() == 0);
 
   const std::string object = tmp / "object";
   REQUIRE(replay({data, "--out", object, "--pictures", "0", "--no-comparators", "--frames", "100:130", "--eval",

@@ -55,6 +55,22 @@ TEST_CASE("percentiles by nearest rank and the timing summary", "[report][summar
   CHECK(t.find("max")->as_double() == 4.0);
 }
 
+TEST_CASE("comparator_json: macro-F1 over the classes present, the absent ones named", "[report][summary]") {
+  ConfusionMatrix m(3);
+  m.add(kCar, kCar, 8);
+  m.add(kCar, kPedestrian, 2);  // a prediction of an absent class lowers the present class's recall
+  m.add(kCyclist, kCyclist, 5);
+  const Json j = comparator_json(m);
+  const double car_f1 = 2.0 * 1.0 * 0.8 / 1.8;
+  CHECK(j.find("macro_f1")->as_double() == Approx((car_f1 + 1.0) / 2.0));
+  CHECK(j.find("macro_f1_all_classes")->as_double() == Approx((car_f1 + 1.0) / 3.0));
+  CHECK(j.find("classes_absent")->size() == 1);
+  CHECK(j.find("classes_absent")->at(0).as_string() == "pedestrian");
+  CHECK(j.find("classes_present")->size() == 2);
+  CHECK(absent_classes(m) == "pedestrian");
+  CHECK(macro_f1_present(ConfusionMatrix(3)) == 0.0);
+}
+
 TEST_CASE("add_confusion_table writes the counts with class names", "[report][summary]") {
   ConfusionMatrix m(3);
   m.add(kCar, kCar, 9);
@@ -62,6 +78,8 @@ TEST_CASE("add_confusion_table writes the counts with class names", "[report][su
   HtmlReport report("r");
   add_confusion_table(report, "held-out", m);
   const std::string html = report.html();
-  CHECK(html.find("held-out (accuracy 0.8182, macro-F1 0.3333)") != std::string::npos);
+  // car F1 1, cyclist F1 0, pedestrian absent: (1 + 0) / 2.
+  CHECK(html.find("held-out (accuracy 0.8182, macro-F1 over the classes present 0.5000; absent: pedestrian)") !=
+        std::string::npos);
   CHECK(html.find("<th>cyclist</th><td>0</td><td>2</td><td>0</td>") != std::string::npos);
 }

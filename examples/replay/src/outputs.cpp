@@ -220,6 +220,7 @@ bool write_report(const std::string& out, const std::string& title, const report
   report::Json metrics = summary_json(main);
   metrics.set("comparators", comparators_json(main, extra.perfect_camera));
   metrics.set("warnings", report::Json::array_of(extra.warnings));
+  metrics.set("notes", report::Json::array_of(extra.notes));
   metrics.set("source", source);
   metrics.set("peak_rss_kb", static_cast<std::int64_t>(peak_rss_kb));
   if (!ablation.empty()) {
@@ -241,12 +242,14 @@ bool write_report(const std::string& out, const std::string& title, const report
   std::vector<std::pair<std::string, std::string>> src;
   for (std::size_t i = 0; i < source.size(); ++i) {
     const report::Json& v = source.value_at(i);
-    src.emplace_back(source.key_at(i), v.is_string() ? v.as_string() : report::to_json(v));
+    // The detector files as the lines the run printed, not as JSON.
+    const bool files = source.key_at(i) == "detections" && !extra.detections.empty();
+    src.emplace_back(source.key_at(i), files ? extra.detections : v.is_string() ? v.as_string() : report::to_json(v));
   }
   src.emplace_back("peak RSS", std::to_string(peak_rss_kb) + " kB");
   html.add_key_values("Run", src);
   for (const std::string& w : extra.warnings) html.add_paragraph("Warning: " + w);
-  if (!extra.detections.empty()) html.add_paragraph(extra.detections);
+  for (const std::string& n : extra.notes) html.add_paragraph("Note: " + n);
   add_comparators(html, main, extra.perfect_camera);
   add_scores(html, main);
   html.add_image("Learning curve (held-out), paper Fig. 4 style", "learning_curve.svg");

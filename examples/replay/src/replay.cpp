@@ -757,6 +757,21 @@ std::vector<std::string> run_warnings(const Source& train, const RunSummary& mai
   return out;
 }
 
+/// A class the held-out set holds but the camera never taught scores F1 0 whatever the rest
+/// of the method does: say so, with the teacher's name.
+std::vector<std::string> run_notes(const Source& train, const RunSummary& main) {
+  std::vector<std::string> out;
+  if (total(main.samples_learned) == 0) return out;  // the warnings say it already
+  for (std::uint32_t k = 0; k < label::kClassCount; ++k) {
+    const std::uint64_t held = main.learned.truth_count(k);
+    if (held == 0 || main.samples_learned[k] > 0) continue;
+    out.push_back(std::string("no ") + label::class_name(static_cast<std::int32_t>(k)) + " sample was learned (teacher: " +
+                  train.detector + "), yet " + std::to_string(held) + " held-out clusters are " +
+                  label::class_name(static_cast<std::int32_t>(k)) + ": its F1 is 0 by construction");
+  }
+  return out;
+}
+
 std::string f3(double v) {
   char b[32];
   std::snprintf(b, sizeof(b), "%.3f", v);
@@ -818,6 +833,8 @@ int run_replay(const ReplayOptions& given) {
   }
   extra.warnings = run_warnings(train.value(), main);
   for (const std::string& w : extra.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  extra.notes = run_notes(train.value(), main);
+  for (const std::string& n : extra.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   const std::string title = "otl replay: " + train.value().sequence.name + " (" + pipeline::to_string(o.wiring) + ")";
   if (!detail::write_report(o.out, title, source_json(o, train.value(), split), main, extra, posix::peak_rss_kb(),
                             error)) {

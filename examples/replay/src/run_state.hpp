@@ -75,6 +75,8 @@ struct ReportInputs {
   std::vector<RunSummary> ablation;
   PerfectCamera perfect_camera;
   std::vector<std::string> warnings;  ///< said on stderr too ("no detections were used" ...)
+  /// Facts that explain a score without failing --strict (a held-out class never taught ...).
+  std::vector<std::string> notes;
   std::string detections;             ///< describe_detection_files() of the main run
 };
 

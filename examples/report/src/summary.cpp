@@ -107,7 +107,9 @@ void add_confusion_table(HtmlReport& report, const std::string& caption, const C
     for (std::uint32_t j = 0; j < m.classes(); ++j) row.push_back(std::to_string(m.count(k, j)));
     cells.push_back(row);
   }
-  report.add_matrix(caption + " (accuracy " + fixed4(accuracy(m)) + ", macro-F1 " + fixed4(macro_f1(m)) + ")",
+  const std::string absent = absent_classes(m);
+  report.add_matrix(caption + " (accuracy " + fixed4(accuracy(m)) + ", macro-F1 over the classes present " +
+                        fixed4(macro_f1_present(m)) + (absent.empty() ? "" : "; absent: " + absent) + ")",
                     "true \\ predicted", names, names, cells);
 }
 
