@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -360,4 +361,35 @@ TEST_CASE("observe and retire allocate nothing after init", "[label][discriminat
   const std::size_t allocations = region.allocations();
   CHECK(allocations == 0);
   CHECK(emitted > 0);
+}
+
+TEST_CASE("discriminator: a track confirmed late gives all its samples up to the default bound of 64",
+          "[label][discriminator]") {
+  DiscriminatorConfig config;  // the defaults, but for the feature count
+  config.feature_count = 3;
+  CHECK(config.max_pending_per_track >= 64);
+  for (const std::uint32_t unconfirmed : {60U, 64U, 70U}) {
+    INFO(unconfirmed << " frames before the camera confirms the track");
+    DiscriminatorFixture fx(config);
+    REQUIRE(fx.status == Status::ok);
+    REQUIRE(fx.batch_status == Status::ok);
+    for (std::uint32_t frame = 0; frame < unconfirmed; ++frame) {
+      fx.batch.clear();
+      // Beyond the bound the oldest is dropped: capacity_exceeded (what fits is kept, counted).
+      const Status expected = frame < config.max_pending_per_track ? Status::ok : Status::capacity_exceeded;
+      REQUIRE(observe(fx, 7, frame, kUnknown) == expected);
+      CHECK(fx.batch.size() == 0);
+    }
+    fx.batch.clear();
+    REQUIRE(observe(fx, 7, unconfirmed, annotation(kCyclistClass, 0.9F)) == Status::ok);
+    // The pending window (oldest dropped beyond the bound, counted) and then the current one.
+    const std::uint32_t kept = std::min<std::uint32_t>(unconfirmed, config.max_pending_per_track);
+    const auto emitted = rows(fx.batch);
+    REQUIRE(emitted.size() == kept + 1);
+    CHECK(emitted.front().first == unconfirmed - kept);
+    CHECK(emitted.front().second);  // delayed
+    CHECK(emitted.back().first == unconfirmed);
+    for (std::size_t i = 0; i < fx.batch.size(); ++i) CHECK(fx.batch.info(i).label == kCyclistClass);
+    CHECK(fx.discriminator.stats().pending_dropped == unconfirmed - kept);
+  }
 }

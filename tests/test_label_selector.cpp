@@ -96,9 +96,10 @@ TEST_CASE("adaptive balance keeps learned counts balanced on a 16:2:1 stream", "
   const double car = static_cast<double>(selector.learned(kCarClass));
   INFO("learned car " << car << " pedestrian " << ped << " cyclist " << cyc);
   CHECK(cyc >= 950.0);  // the rarest class is (nearly) always kept
-  // Balanced: within warm-up + 10 % of the rarest class, and not starved below 90 % of it.
+  // Balanced: within warm-up + 15 % of the rarest class (the floors 1/16 and 1/2 alone keep
+  // ~1000 of each on this stream, the feedback's draws come on top), not starved below 90 %.
   for (double n : {car, ped}) {
-    CHECK(n <= 1.1 * cyc + 20.0);
+    CHECK(n <= 1.15 * cyc + 20.0);
     CHECK(n >= 0.9 * cyc);
   }
   // Without balancing the stream would have learned 16x as many cars.
@@ -111,10 +112,34 @@ TEST_CASE("adaptive balance does not hold classes back for a class that has not 
   run(selector, stream(500, 0, 0, 5));
   CHECK(selector.learned(kCarClass) == 500);  // only cars so far: all kept
   run(selector, stream(500, 50, 0, 6));
-  // Pedestrians appeared: every one is kept; cars are throttled to the pedestrians' pace.
+  // Pedestrians appeared: every one is kept; cars are throttled to the pedestrians' pace,
+  // but not below the floor of 1/16 (~31 of the 500).
   CHECK(selector.learned(kPedestrianClass) == 50);
-  CHECK(selector.learned(kCarClass) < 520);
+  CHECK(selector.learned(kCarClass) < 500 + 60);
   CHECK(selector.keep_probability(kCyclistClass) == 1.0F);
+}
+
+TEST_CASE("selector: 500 cars then a first cyclist: car learning goes on at the fixed rate", "[label][selector]") {
+  SampleSelector selector;
+  REQUIRE(selector.init(SampleSelectorConfig{}) == Status::ok);
+  run(selector, stream(500, 0, 0, 21));
+  REQUIRE(selector.learned(kCarClass) == 500);
+  run(selector, {kCyclistClass});
+  CHECK(selector.learned(kCyclistClass) == 1);
+  // Without the floor q_car = 20 / 501 * 1/500 ~ 8e-5 here, and ~0 of the next cars would be
+  // learned; with it, at least the reference's 1/16.
+  CHECK(selector.keep_probability(kCarClass) >= 1.0F / 16.0F);
+  const std::uint64_t before = selector.learned(kCarClass);
+  run(selector, stream(1600, 0, 0, 22));
+  const std::uint64_t learned = selector.learned(kCarClass) - before;
+  INFO("cars learned of the next 1600: " << learned);
+  CHECK(learned >= 70);  // 1600 / 16 = 100 expected, binomial sd ~ 9.7
+  // The floor is a config field in [0, 1].
+  SampleSelectorConfig bad;
+  bad.adaptive_floor[0] = -0.1F;
+  CHECK(bad.validate() == Status::invalid_config);
+  bad.adaptive_floor[0] = std::numeric_limits<float>::infinity();
+  CHECK(bad.validate() == Status::invalid_config);
 }
 
 TEST_CASE("selector decisions are deterministic for a seed and resume from a saved state", "[label][selector]") {

@@ -16,6 +16,9 @@ Status SampleSelectorConfig::validate() const noexcept {
   for (float p : keep_probability) {
     if (!std::isfinite(p) || p < 0.0F || p > 1.0F) return Status::invalid_config;
   }
+  for (float p : adaptive_floor) {
+    if (!std::isfinite(p) || p < 0.0F || p > 1.0F) return Status::invalid_config;
+  }
   if (!std::isfinite(adaptive_warmup) || adaptive_warmup < 1.0F) return Status::invalid_config;
   if (!std::isfinite(adaptive_ratio) || adaptive_ratio < 1.0F) return Status::invalid_config;
   return Status::ok;
@@ -63,7 +66,9 @@ float SampleSelector::keep_probability(std::int32_t class_id) const noexcept {
   if (o_min == 0) return 1.0F;  // nothing offered yet (keep_probability() asked before any keep())
   const float allowed = config_.adaptive_warmup + config_.adaptive_ratio * static_cast<float>(n_min);
   const float rate_match = static_cast<float>(o_min) / static_cast<float>(state_.offered[asking]);
-  const float q = allowed / (static_cast<float>(state_.learned[asking]) + 1.0F) * rate_match;
+  const float balanced = allowed / (static_cast<float>(state_.learned[asking]) + 1.0F) * rate_match;
+  const float floor = config_.adaptive_floor[asking];
+  const float q = balanced > floor ? balanced : floor;  // never slower than the fixed balance: no stall
   return q < 1.0F ? q : 1.0F;
 }
 

@@ -57,8 +57,10 @@ struct DiscriminatorConfig {
   float max_log_odds = 50.0F;
   /// Tracks followed at once; a new track beyond this is dropped (counted).  1 .. kMaxDiscriminatorTracks.
   std::uint32_t max_tracks = 128;
-  /// Samples a not-yet-accepted track keeps; the oldest is dropped beyond this.  1 .. kMaxPendingPerTrack.
-  std::uint32_t max_pending_per_track = 16;
+  /// Samples a not-yet-accepted track keeps; the oldest is dropped beyond this (counted in
+  /// pending_dropped).  1 .. kMaxPendingPerTrack.  64 = 6.4 s at 10 Hz: a track confirmed late
+  /// (a cyclist followed before it enters the camera's view) still gives all its samples.
+  std::uint32_t max_pending_per_track = 64;
   /// Floats per sample (features::kFeatureCount = 61).  1 .. kMaxFeatureCount.
   std::uint32_t feature_count = 61;
   /// Capacity of the SampleBatch this discriminator is meant to fill per frame (see

@@ -21,8 +21,12 @@
 //                      that have actually appeared enter the minima, so a class not seen yet
 //                      holds nobody back (with one class only, q = 1 for all its samples); the
 //                      rarest class is always kept (q >= 1).
-//                      Known limit: the counts are totals since init(), so a class that appears
-//                      late throttles the others until it has caught up with their history.
+//                      The counts are totals since init(), so a class that appears late would
+//                      throttle the others until it caught up with their history (after 500
+//                      cars the first cyclist made q_car ~ 1e-4): q_c is therefore never below
+//                      adaptive_floor[c], by default the reference's fixed rates {1/16, 1/2,
+//                      1}, so the adaptive scheme only ever learns a class faster than the
+//                      paper's fixed balance, and no class can stall.
 // kUnknownClass (or any id outside 0..kClassCount-1) is never kept and counted apart.
 // Deterministic: same seed and same call sequence -> same decisions on every platform
 // (integer PCG32 + float arithmetic only).  state()/restore() let a checkpoint resume the
@@ -47,6 +51,9 @@ struct SampleSelectorConfig {
   float adaptive_warmup = 20.0F;
   /// Balance::adaptive: allowed ratio of a class's count to the rarest seen class's, >= 1 (1 = equal).
   float adaptive_ratio = 1.0F;
+  /// Balance::adaptive: the keep probability of each class never falls below this, [0, 1]
+  /// (the reference's fixed rates: car 1/16, pedestrian 1/2, cyclist 1).
+  float adaptive_floor[kClassCount] = {1.0F / 16.0F, 0.5F, 1.0F};
   std::uint64_t seed = 2021;
 
   /// invalid_config for a field outside its range.
