@@ -21,7 +21,7 @@ endif()
 set(OTL_FEATURES_TEST_SOURCES
   test_features_layout.cpp test_features_eigen.cpp test_features_hand.cpp
   test_features_shapes.cpp test_features_edges.cpp test_features_golden.cpp
-  test_features_real.cpp)
+  test_features_real.cpp test_features_reflectance.cpp)
 set(OTL_FEATURES_TEST_LIBS otl::features)
 if(TARGET otl::cluster)  # the real chain: otl's preprocessing and segmentor, then features
   list(APPEND OTL_FEATURES_TEST_SOURCES test_features_segmentor.cpp)

@@ -72,9 +72,13 @@ class IntensityAccumulator {
     if (!(bin_width_ > 0.0F)) return;  // constant intensity: binned in write()
     // bin(I) = min(24, floor((I − I_min) / ((I_max − I_min) / 25))), the width first as in
     // the reference, so values on bin edges land where the reference puts them.
-    const float k = (p.intensity - minimum_) / bin_width_;  // >= 0
-    // (0 <= k < 24 converts through int32: one instruction, unlike a float -> size_t cast.)
-    ++counts_[k >= kTopBin ? kHistogramBins - 1 : static_cast<std::size_t>(static_cast<std::int32_t>(k))];
+    const float k = (p.intensity - minimum_) / bin_width_;  // >= 0, or NaN when the width overflowed
+    // Clamped before the conversion, written so that NaN fails the test: a range wider than
+    // float (reflectances of +-3e38) makes the width +Inf and the top point's k Inf / Inf.
+    // Such a cluster's deviation overflows too, so it is refused (numerical_failure); the
+    // clamp only keeps the count in the histogram.  (0 <= k < 24 converts through int32:
+    // one instruction, unlike a float -> size_t cast.)
+    ++counts_[k < kTopBin ? static_cast<std::size_t>(static_cast<std::int32_t>(k)) : kHistogramBins - 1];
   }
   /// 27 values.
   void write(Convention convention, float* out) const noexcept;
