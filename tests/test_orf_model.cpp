@@ -17,25 +17,10 @@ using otl::orf::ForestConfig;
 
 namespace {
 
-ForestConfig tiny_config() {
-  ForestConfig c = orf_test::small_config(2, 3);
-  c.num_trees = 3;
-  c.num_random_tests = 4;
-  c.counter_threshold = 5;
-  c.max_nodes_per_tree = 15;
-  return c;
-}
-
-/// A tiny trained forest: its compact model is a few hundred bytes.
-struct TinyForest {
-  TinyForest() : owned(tiny_config()) {
-    const orf_test::Samples s = orf_test::mixed_scale(300, 3, 17);
-    for (std::size_t i = 0; i < s.size(); ++i) (void)owned.forest.update(s.row(i), s.labels[i] % 2U);
-  }
-  orf_test::OwnedForest owned;
-};
-
-ConstByteSpan view(const std::vector<std::uint8_t>& bytes) { return ConstByteSpan(bytes.data(), bytes.size()); }
+using orf_test::reseal;
+using orf_test::tiny_config;
+using orf_test::TinyForest;
+using orf_test::view;
 
 /// How many single-bit flips of bytes `accepts` takes (bytes are restored after each).
 template <class Accepts>
@@ -55,11 +40,6 @@ std::size_t accepted_truncations(const std::vector<std::uint8_t>& bytes, Accepts
   std::size_t accepted = 0;
   for (std::size_t size = 0; size < bytes.size(); ++size) accepted += accepts(ConstByteSpan(bytes.data(), size)) ? 1U : 0U;
   return accepted;
-}
-
-void reseal(std::vector<std::uint8_t>& bytes) {
-  const std::uint32_t crc = otl::crc32(ConstByteSpan(bytes.data(), bytes.size() - 4));
-  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(crc >> (8 * i));
 }
 
 /// Exercises every read path of an opened (possibly hostile) model.

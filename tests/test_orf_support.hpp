@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "otl/core/crc32.hpp"
 #include "otl/core/random.hpp"
 #include "otl/orf/forest.hpp"
 
@@ -117,6 +118,36 @@ inline std::vector<std::uint8_t> checkpoint_bytes(const otl::orf::Forest& forest
 
 inline void learn_all(otl::orf::Forest& forest, const Samples& s, std::size_t begin = 0, std::size_t end = SIZE_MAX) {
   for (std::size_t i = begin; i < end && i < s.size(); ++i) (void)forest.update(s.row(i), s.labels[i]);
+}
+
+/// A forest of 3 trees of at most 15 nodes over 3 features, 2 classes, 4 tests per leaf:
+/// its compact model and checkpoint are a few hundred bytes.
+inline otl::orf::ForestConfig tiny_config() {
+  otl::orf::ForestConfig c = small_config(2, 3);
+  c.num_trees = 3;
+  c.num_random_tests = 4;
+  c.counter_threshold = 5;
+  c.max_nodes_per_tree = 15;
+  return c;
+}
+
+/// tiny_config() trained on 300 samples.
+struct TinyForest {
+  TinyForest() : owned(tiny_config()) {
+    const Samples s = mixed_scale(300, 3, 17);
+    for (std::size_t i = 0; i < s.size(); ++i) (void)owned.forest.update(s.row(i), s.labels[i] % 2U);
+  }
+  OwnedForest owned;
+};
+
+inline otl::ConstByteSpan view(const std::vector<std::uint8_t>& bytes) {
+  return otl::ConstByteSpan(bytes.data(), bytes.size());
+}
+
+/// Rewrites the trailing CRC-32 of a model or checkpoint after a patch.
+inline void reseal(std::vector<std::uint8_t>& bytes) {
+  const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(bytes.data(), bytes.size() - 4));
+  for (std::size_t i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
 }
 
 template <class Model>

@@ -20,6 +20,13 @@ constexpr std::size_t kFramingBytes = 16;  // magic, version, reserved, total si
 constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8;
 constexpr std::uint8_t kNodeReferenced = 1U;
 constexpr std::uint8_t kSlotUsed = 2U;
+/// Largest value a restored 64-bit counter may hold: 2^53.  Every count stays exact as a
+/// double in the host tools' reports, and no increment can wrap (at 10^6 samples a second
+/// 2^53 takes 285 years), so a count beyond it is not a state a forest can have reached.
+constexpr std::uint64_t kMaxPlausibleCount = std::uint64_t{1} << 53;
+/// A leaf's counter + parent counter is its vote's divisor, a u32 (add_leaf_vote, the
+/// compact model's quantizer): a leaf whose statistics do not fit is refused.
+constexpr std::uint64_t kMaxLeafTotal = 0xFFFFFFFFU;
 
 std::size_t node_record_bytes(const ForestConfig& c) noexcept { return 10U + 3U * c.num_projection_features; }
 std::size_t test_record_bytes(const ForestConfig& c) noexcept { return 3U * c.num_projection_features + 2U; }
@@ -93,6 +100,53 @@ bool test_valid(const detail::RandomTest& test, const ForestConfig& c) noexcept 
   }
   return true;
 }
+
+/// A leaf node's test: the writer stores it all zero (init_leaf), so anything else is damage.
+bool test_zero(const detail::RandomTest& test, const ForestConfig& c) noexcept {
+  for (std::uint32_t j = 0; j < c.num_projection_features; ++j) {
+    if (test.feature[j] != 0U || test.weight[j] != 0) return false;
+  }
+  return test.threshold == 0;
+}
+
+/// True when first and first + 1 are both below count, without computing first + 1 (which
+/// wraps for first = 0xFFFFFFFF).
+bool pair_below(std::uint32_t first, std::uint32_t count) noexcept { return count >= 2U && first <= count - 2U; }
+
+/// True when count records of record_bytes each fit in remaining bytes (no multiplication).
+bool records_fit(std::size_t count, std::size_t record_bytes, std::size_t remaining) noexcept {
+  return count <= remaining / record_bytes;
+}
+
+/// What a tree record's leaf slots may hold besides their own consistency.
+struct LeafRules {
+  bool learned_any;  // samples_learned > 0: without it no leaf was ever visited
+  bool split_tree;   // node count > 1: else slot 0 is the root's, which inherited nothing
+};
+
+/// Test i's counts (left[K], right[K]) against the slot's class counts: both sides together
+/// are the slot's own visits of each class, the same for every test (`own`, set by test 0)
+/// and within the class count; they sum to the visit counter.
+bool test_counts_consistent(const std::uint32_t* counts, const std::uint32_t* labels, std::uint32_t k,
+                            std::uint32_t i, std::uint64_t counter, std::uint64_t* own) noexcept {
+  std::uint64_t visits = 0;
+  bool ok = true;
+  for (std::uint32_t j = 0; j < k; ++j) {
+    const std::uint64_t sides = static_cast<std::uint64_t>(counts[j]) + counts[k + j];
+    if (i == 0) own[j] = sides;
+    ok = ok && sides == own[j] && sides <= labels[j];
+    visits += sides;
+  }
+  return ok && visits == counter;  // every visit since creation went to one side
+}
+
+/// What the forest-wide counters must agree with, summed over the trees as they are read.
+struct TreeTotals {
+  std::uint64_t splits = 0;                    // Σ (node count - 1) / 2: every split adds two nodes
+  std::uint64_t splits_refused_pool_full = 0;  // Σ of the trees' own counters
+  std::uint64_t oob_samples = 0;               // Σ of the trees' OOB counts
+  std::uint64_t max_oob_samples = 0;           // the largest of them
+};
 
 }  // namespace
 
@@ -196,7 +250,7 @@ struct CheckpointCodec {
   static bool check_split(const Node& n, std::uint32_t i, const std::uint8_t* nodes_at, std::size_t record,
                           std::uint32_t node_count, std::uint8_t* visit, const ForestConfig& c) noexcept {
     const std::uint32_t child = n.child;
-    if (child <= i || (child & 1U) == 0U || child + 1U >= node_count || n.depth >= c.max_depth) return false;
+    if (child <= i || (child & 1U) == 0U || !pair_below(child, node_count) || n.depth >= c.max_depth) return false;
     if ((visit[child] & kNodeReferenced) != 0U || (visit[child + 1U] & kNodeReferenced) != 0U) return false;
     visit[child] |= kNodeReferenced;
     visit[child + 1U] |= kNodeReferenced;
@@ -208,7 +262,7 @@ struct CheckpointCodec {
   static bool read_nodes(ByteReader& r, ConstByteSpan bytes, Tree& tree, std::uint32_t node_count,
                          std::uint32_t leaf_count, std::uint8_t* visit, const ForestConfig& c, bool apply) noexcept {
     const std::size_t record = node_record_bytes(c);
-    if (r.remaining() < record * node_count) return false;
+    if (!records_fit(node_count, record, r.remaining())) return false;
     const std::uint8_t* nodes_at = bytes.data() + r.position();
     for (std::uint32_t i = 0; i < node_count; ++i) visit[i] = 0;
     bool ok = true;
@@ -222,7 +276,7 @@ struct CheckpointCodec {
       read_test(r, n.test, c.num_projection_features);
       ok = ok && reserved == 0 && n.is_leaf <= 1U && (i != 0 || n.depth == 0);
       if (ok && n.is_leaf != 0U) {
-        ok = n.child < leaf_count && (visit[n.child] & kSlotUsed) == 0U;
+        ok = n.child < leaf_count && (visit[n.child] & kSlotUsed) == 0U && test_zero(n.test, c);
         if (ok) visit[n.child] |= kSlotUsed;
       } else if (ok) {
         ok = check_split(n, i, nodes_at, record, node_count, visit, c);
@@ -235,53 +289,68 @@ struct CheckpointCodec {
     return ok;
   }
 
-  static bool read_leaf(ByteReader& r, Tree& tree, std::uint32_t s, const ForestConfig& c, bool apply) noexcept {
+  /// One leaf slot.  Its statistics must be a state update_tree() can produce: class counts
+  /// = inherited + own visits, so they sum to counter + parent counter (which must fit the
+  /// u32 the vote divides by), every test splits the same own visits of each class, no
+  /// visit before any sample, nothing inherited by a root.
+  static bool read_leaf(ByteReader& r, Tree& tree, std::uint32_t s, const ForestConfig& c, LeafRules rules,
+                        bool apply) noexcept {
     const std::uint32_t k = c.num_classes;
     const std::uint32_t tests = c.num_random_tests;
     LeafHead head{};
     r.read_u32(head.counter);
     r.read_u32(head.parent_counter);
+    std::uint32_t labels[kMaxClasses] = {};
     std::uint64_t label_total = 0;
     for (std::uint32_t i = 0; i < k; ++i) {
-      std::uint32_t v = 0;
-      r.read_u32(v);
-      label_total += v;
-      if (apply) tree.label_counts[static_cast<std::size_t>(s) * k + i] = v;
+      r.read_u32(labels[i]);
+      label_total += labels[i];
+      if (apply) tree.label_counts[static_cast<std::size_t>(s) * k + i] = labels[i];
     }
-    bool ok = label_total == static_cast<std::uint64_t>(head.counter) + head.parent_counter;
+    const std::uint64_t total = static_cast<std::uint64_t>(head.counter) + head.parent_counter;
+    bool ok = label_total == total && total <= kMaxLeafTotal && (rules.learned_any || head.counter == 0U) &&
+              (rules.split_tree || head.parent_counter == 0U);
+    std::uint64_t own[kMaxClasses] = {};
     for (std::uint32_t i = 0; i < tests; ++i) {
       RandomTest test{};
       read_test(r, test, c.num_projection_features);
-      ok = ok && test_valid(test, c);
-      std::uint64_t visits = 0;
-      std::uint32_t* counts = tree.test_counts + (static_cast<std::size_t>(s) * tests + i) * 2U * k;
-      for (std::uint32_t j = 0; j < 2U * k; ++j) {
-        std::uint32_t v = 0;
-        r.read_u32(v);
-        visits += v;
-        if (apply) counts[j] = v;
+      std::uint32_t counts[2U * kMaxClasses] = {};
+      for (std::uint32_t j = 0; j < 2U * k; ++j) r.read_u32(counts[j]);
+      ok = ok && test_valid(test, c) && test_counts_consistent(counts, labels, k, i, head.counter, own);
+      if (apply) {
+        std::uint32_t* stored = tree.test_counts + (static_cast<std::size_t>(s) * tests + i) * 2U * k;
+        for (std::uint32_t j = 0; j < 2U * k; ++j) stored[j] = counts[j];
+        store_leaf_test(tree, c, s, i, test);
       }
-      ok = ok && visits == head.counter;  // every visit since creation went to one side
-      if (apply) store_leaf_test(tree, c, s, i, test);
     }
     if (apply) tree.leaves[s] = head;
     return ok;
   }
 
-  static bool read_tree(ByteReader& r, ConstByteSpan bytes, Forest& f, Tree& tree, bool apply) noexcept {
+  /// One tree record; `stats` are the forest's counters (already read), `totals` gathers
+  /// what they must agree with.
+  static bool read_tree(ByteReader& r, ConstByteSpan bytes, Forest& f, Tree& tree, const ForestStats& stats,
+                        TreeTotals& totals, bool apply) noexcept {
     const ForestConfig& c = f.config_;
     bool ok = read_rng(r, tree.rng, apply);
-    std::uint64_t counters[3] = {};
+    std::uint64_t counters[3] = {};  // oob_samples, oob_errors, splits_refused_pool_full
     for (std::uint64_t& v : counters) r.read_u64(v);
     std::uint32_t node_count = 0;
     std::uint32_t leaf_count = 0;
     r.read_u32(node_count);
     r.read_u32(leaf_count);
+    // A tree is out of bag at most once per sample; node_count is bounded before it is used.
     ok = ok && r.status() == Status::ok && node_count >= 1 && node_count <= c.max_nodes_per_tree &&
-         (node_count & 1U) == 1U && leaf_count == (node_count + 1U) / 2U && counters[1] <= counters[0];
+         (node_count & 1U) == 1U && leaf_count == node_count / 2U + 1U && counters[1] <= counters[0] &&
+         counters[0] <= stats.samples_learned && counters[2] <= kMaxPlausibleCount;
     if (!ok || !read_nodes(r, bytes, tree, node_count, leaf_count, f.visit_scratch_, c, apply)) return false;
-    if (r.remaining() < leaf_count * leaf_record_bytes(c)) return false;
-    for (std::uint32_t s = 0; ok && s < leaf_count; ++s) ok = read_leaf(r, tree, s, c, apply);
+    if (!records_fit(leaf_count, leaf_record_bytes(c), r.remaining())) return false;
+    const LeafRules rules{stats.samples_learned > 0, node_count > 1};
+    for (std::uint32_t s = 0; ok && s < leaf_count; ++s) ok = read_leaf(r, tree, s, c, rules, apply);
+    totals.splits += node_count / 2U;
+    totals.splits_refused_pool_full += counters[2];
+    totals.oob_samples += counters[0];
+    if (counters[0] > totals.max_oob_samples) totals.max_oob_samples = counters[0];
     if (apply) {
       tree.oob_samples = counters[0];
       tree.oob_errors = counters[1];
@@ -292,12 +361,14 @@ struct CheckpointCodec {
     return ok;
   }
 
-  static bool read_forest_state(ByteReader& r, Forest& f, bool apply) noexcept {
+  /// The forest's generator, counters (into `s`) and feature ranges.
+  static bool read_forest_state(ByteReader& r, Forest& f, ForestStats& s, bool apply) noexcept {
     bool ok = read_rng(r, f.rng_, apply);
-    ForestStats s{};
+    s = ForestStats{};
     for (std::uint64_t* v : {&s.samples_learned, &s.rejected_non_finite, &s.rejected_bad_label, &s.rejected_bad_size,
                              &s.splits, &s.splits_refused_pool_full, &s.oob_samples, &s.oob_errors}) {
       r.read_u64(*v);
+      ok = ok && *v <= kMaxPlausibleCount;
     }
     ok = ok && s.oob_errors <= s.oob_samples && s.oob_samples <= s.samples_learned;
     const std::size_t features = f.config_.num_features;
@@ -323,9 +394,17 @@ struct CheckpointCodec {
     read_config(r, stored);
     if (stored.validate() != Status::ok) return Status::corrupt_data;
     if (stored != f.config_) return Status::invalid_argument;
-    bool ok = read_forest_state(r, f, apply);
-    for (std::size_t t = 0; ok && t < f.config_.num_trees; ++t) ok = read_tree(r, bytes, f, f.trees_[t], apply);
+    ForestStats stats{};
+    bool ok = read_forest_state(r, f, stats, apply);
+    TreeTotals totals{};
+    for (std::size_t t = 0; ok && t < f.config_.num_trees; ++t) {
+      ok = read_tree(r, bytes, f, f.trees_[t], stats, totals, apply);
+    }
     if (r.status() != Status::ok || r.remaining() != 0U) return Status::corrupt_data;
+    // The forest's counters are the trees' (every split and refusal is counted in both; a
+    // sample is out of bag for the forest when it is for at least one tree).
+    ok = ok && stats.splits == totals.splits && stats.splits_refused_pool_full == totals.splits_refused_pool_full &&
+         totals.max_oob_samples <= stats.oob_samples && stats.oob_samples <= totals.oob_samples;
     return ok ? Status::ok : Status::corrupt_data;
   }
 

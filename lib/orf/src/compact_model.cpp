@@ -144,6 +144,20 @@ bool feature_table_valid(const std::uint8_t* table, std::uint32_t num_features) 
   return true;
 }
 
+/// Each leaf's K frequencies sum to one within the writer's rounding: q_k is
+/// floor(count_k * 65535 / total + h) with h in [1/2 - 1/(2 total), 1/2] (an empty leaf:
+/// total = K, count_k = 1), so each is within 1/2 + 1/(2 total) <= 1 of its exact share and
+/// 65535 - K < Σ q_k <= 65535 + K / 2.  Anything else is no distribution the forest wrote.
+bool leaf_payloads_valid(const std::uint8_t* leaves, std::uint64_t count, std::uint32_t num_classes) noexcept {
+  for (std::uint64_t leaf = 0; leaf < count; ++leaf) {
+    const std::uint8_t* payload = leaves + 2U * num_classes * leaf;
+    std::uint32_t sum = 0;
+    for (std::uint32_t k = 0; k < num_classes; ++k) sum += detail::load_u16(payload + 2U * k);
+    if (sum + num_classes <= kQuantOne || sum > kQuantOne + num_classes / 2U) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 namespace detail {
@@ -183,6 +197,9 @@ Status open_compact_model(ConstByteSpan bytes, bool verify_checksum, CompactMode
     first_leaf += leaves;
   }
   if (first_node != candidate.total_nodes_ || first_leaf != candidate.total_leaves_) return Status::corrupt_data;
+  if (!leaf_payloads_valid(p + layout.leaves_at, candidate.total_leaves_, candidate.num_classes_)) {
+    return Status::corrupt_data;
+  }
   candidate.bytes_ = bytes;
   candidate.open_ = true;
   model = candidate;
