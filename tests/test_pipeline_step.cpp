@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "otl/core/crc32.hpp"
@@ -225,12 +226,196 @@ TEST_CASE("pipeline refuses bad timestamps and poses without changing state", "[
   CHECK(p.counters().frames == 1);
   CHECK(p.counters().frames_refused == 3);
   CHECK(p.step(drive[1]->frame) == Status::ok);
-  // A gap beyond the tracker's max_dt_s restarts tracking instead of stopping the pipeline.
+  // A gap beyond the tracker's max_dt_s is processed and flagged, not refused.
   Frame late = drive[2]->frame;
   late.timestamp_s = 100.0;
   CHECK(p.step(late) == Status::ok);
-  CHECK((p.flags() & otl::pipeline::kFrameTrackerRefused) != 0U);
+  CHECK(p.flags() == otl::pipeline::kFrameTrackerGap);
+  CHECK((p.track_report().faults & otl::track::kFaultTimeGap) != 0U);
   CHECK(p.counters().frames == 3);
+}
+
+namespace {
+
+/// drive40's frames, in order, at the given timestamps (frame i at times[i]); index -1 skips.
+std::vector<Frame> retimed(const std::vector<double>& times) {
+  std::vector<Frame> out;
+  for (std::size_t i = 0; i < times.size() && i < drive40().size(); ++i) {
+    if (times[i] < 0.0) continue;
+    Frame f = drive40()[i]->frame;
+    f.timestamp_s = times[i];
+    out.push_back(f);
+  }
+  return out;
+}
+
+std::vector<double> times_of_drive() {
+  std::vector<double> t;
+  for (const auto& f : drive40()) t.push_back(f->frame.timestamp_s);
+  return t;
+}
+
+/// Ids of the confirmed output tracks of the last step.
+std::set<std::uint32_t> confirmed_ids(const Pipeline& p) {
+  std::set<std::uint32_t> ids;
+  for (const auto& t : p.tracks()) {
+    if (t.track.phase == otl::track::TrackPhase::confirmed) ids.insert(t.track.id);
+  }
+  return ids;
+}
+
+}  // namespace
+
+TEST_CASE("pipeline faults: a gap the tracks coast across = those frames empty, survivors keep pending samples",
+          "[pipeline][faults]") {
+  PipelineConfig c = unbalanced_config();
+  c.tracker.max_dt_s = 0.25F;  // 2 missing frames (0.3 s) are a gap the confirmed tracks coast across
+  std::vector<double> gap_times = times_of_drive();
+  gap_times[20] = gap_times[21] = -1.0;
+  Harness gap(c);
+  Harness empty(c);
+  REQUIRE(gap.status == Status::ok);
+  REQUIRE(empty.status == Status::ok);
+  std::set<std::uint32_t> before;
+  std::uint64_t discarded_before = 0;
+  for (const Frame& f : retimed(gap_times)) {
+    const Status s = gap.pipeline.step(f);
+    CHECK(s == Status::ok);
+    if (f.index == 19) {
+      before = confirmed_ids(gap.pipeline);
+      discarded_before = gap.pipeline.discriminator_stats().pending_discarded;
+    }
+    if (f.index != 22) {
+      CHECK(gap.pipeline.flags() == 0U);
+      continue;
+    }
+    CHECK(gap.pipeline.flags() == otl::pipeline::kFrameTrackerGap);
+    const otl::track::FrameReport& r = gap.pipeline.track_report();
+    CHECK(r.faults == otl::track::kFaultTimeGap);
+    CHECK(r.frames_missed == 2U);
+    CHECK(r.tracks_bridged >= before.size());
+    CHECK(r.tracks_bridged >= 3U);
+    for (const std::uint32_t id : before) CHECK(confirmed_ids(gap.pipeline).count(id) == 1U);
+    CHECK(gap.pipeline.discriminator_stats().pending_discarded == discarded_before);
+  }
+  for (const auto& f : drive40()) {
+    Frame e = f->frame;
+    if (e.index == 20 || e.index == 21) e.points = {};
+    const Status s = empty.pipeline.step(e);
+    CHECK(s == Status::ok);
+  }
+  CHECK(gap.pipeline.counters().samples_learned[0] > 0U);
+  CHECK(model_bytes(gap.pipeline) == model_bytes(empty.pipeline));
+  CHECK(gap.pipeline.discriminator_stats().pending_discarded == empty.pipeline.discriminator_stats().pending_discarded);
+  CHECK(gap.pipeline.discriminator_stats().emitted == empty.pipeline.discriminator_stats().emitted);
+}
+
+TEST_CASE("pipeline faults: an 11-frame gap closes every track, the next frames start new ones", "[pipeline][faults]") {
+  Harness h(unbalanced_config());
+  REQUIRE(h.status == Status::ok);
+  std::vector<double> times = times_of_drive();
+  for (std::size_t i = 15; i < 26; ++i) times[i] = -1.0;
+  std::set<std::uint32_t> before;
+  for (const Frame& f : retimed(times)) {
+    CHECK(h.pipeline.step(f) == Status::ok);
+    if (f.index == 14) before = confirmed_ids(h.pipeline);
+    if (f.index == 26) {
+      CHECK(h.pipeline.flags() == otl::pipeline::kFrameTrackerGap);
+      CHECK(h.pipeline.track_report().frames_missed == 11U);
+      CHECK(h.pipeline.track_report().tracks_gap_closed >= before.size());
+      CHECK(h.pipeline.track_report().tracks_bridged == 0U);
+      CHECK(h.pipeline.track_report().tracks_spawned >= 4U);
+    }
+    if (f.index == 30) {
+      CHECK(h.pipeline.flags() == 0U);
+      CHECK(confirmed_ids(h.pipeline).size() >= 4U);
+      for (const std::uint32_t id : confirmed_ids(h.pipeline)) CHECK(id > *before.rbegin());
+    }
+  }
+  CHECK(before.size() >= 4U);
+  CHECK(h.pipeline.counters().flag_counts[9] == 1U);
+  CHECK(h.pipeline.discriminator_stats().pending_discarded > 0U);
+}
+
+TEST_CASE("pipeline faults: repeated and backward timestamps refuse that frame only, like the tracker",
+          "[pipeline][faults]") {
+  SECTION("every frame twice: the copies are refused and change nothing") {
+    Harness twice(unbalanced_config());
+    Harness once(unbalanced_config());
+    REQUIRE(twice.status == Status::ok);
+    REQUIRE(once.status == Status::ok);
+    for (const auto& f : drive40()) {
+      REQUIRE(once.pipeline.step(f->frame) == Status::ok);
+      REQUIRE(twice.pipeline.step(f->frame) == Status::ok);
+      CHECK(twice.pipeline.step(f->frame) == Status::time_not_increasing);
+      CHECK(twice.pipeline.flags() == otl::pipeline::kFrameRefused);
+      CHECK(twice.pipeline.track_report().faults == otl::track::kFaultTimeNotIncreasing);
+    }
+    CHECK(twice.pipeline.counters().frames_refused == 40U);
+    CHECK(model_bytes(twice.pipeline) == model_bytes(once.pipeline));
+  }
+  SECTION("the clock restarts at frame 20: one frame refused, the tracks go on") {
+    std::vector<double> times;
+    for (std::size_t i = 0; i < 40; ++i) times.push_back(i < 20 ? 100.0 + 0.1 * static_cast<double>(i) : 0.1 * static_cast<double>(i - 20));
+    Harness h(unbalanced_config());
+    REQUIRE(h.status == Status::ok);
+    // The bare tracker, given the same timestamps, refuses and re-anchors the same frames.
+    otl::posix::ArenaOwned<otl::track::Tracker> tracker(unbalanced_config().tracker);
+    std::set<std::uint32_t> before;
+    for (const Frame& f : retimed(times)) {
+      const Status s = h.pipeline.step(f);
+      otl::track::FrameReport report;
+      const otl::track::FrameInput in{f.timestamp_s, f.index, {}, nullptr};
+      const Status t = tracker.object.step(in, report);
+      CHECK((s == Status::ok) == (t == Status::ok));
+      CHECK(h.pipeline.track_report().faults == report.faults);
+      if (f.index == 19) before = confirmed_ids(h.pipeline);
+      if (f.index == 20) {
+        CHECK(s == Status::time_not_increasing);
+        CHECK(h.pipeline.flags() == otl::pipeline::kFrameRefused);
+      } else if (f.index == 21) {
+        CHECK(s == Status::ok);
+        CHECK(h.pipeline.flags() == otl::pipeline::kFrameTrackerGap);
+        CHECK(h.pipeline.track_report().faults == otl::track::kFaultClockBack);
+        CHECK(h.pipeline.track_report().dt_s == Approx(0.2));
+      } else {
+        CHECK(s == Status::ok);
+        CHECK(h.pipeline.flags() == 0U);
+      }
+      if (f.index == 25) {
+        for (const std::uint32_t id : before) CHECK(confirmed_ids(h.pipeline).count(id) == 1U);
+      }
+    }
+    CHECK(before.size() >= 4U);
+    CHECK(h.pipeline.counters().frames_refused == 1U);
+  }
+}
+
+TEST_CASE("pipeline reset(): forgets tracks, pending samples and the clock, keeps the forest", "[pipeline][faults]") {
+  Harness h(unbalanced_config());
+  REQUIRE(h.status == Status::ok);
+  Pipeline& p = h.pipeline;
+  for (std::size_t i = 0; i < 20; ++i) REQUIRE(p.step(drive40()[i]->frame) == Status::ok);
+  const std::uint64_t learned = p.forest().stats().samples_learned;
+  const std::uint64_t retired = p.discriminator_stats().tracks_retired;
+  const std::size_t followed = confirmed_ids(p).size();
+  const std::uint32_t highest = *confirmed_ids(p).rbegin();
+  const std::vector<std::uint8_t> model = model_bytes(p);
+  p.reset();
+  CHECK(p.tracks().empty());
+  CHECK(p.forest().stats().samples_learned == learned);
+  CHECK(model_bytes(p) == model);
+  CHECK(p.discriminator_stats().tracks_retired >= retired + followed);  // with their pending samples
+  CHECK(p.counters().frames == 20U);
+  // The next frame is a first frame, even one from the past.
+  CHECK(p.step(drive40()[0]->frame) == Status::ok);
+  CHECK(p.flags() == 0U);
+  CHECK(p.track_report().dt_s == 0.0);
+  CHECK(p.track_report().tracks_spawned >= 4U);
+  for (const auto& t : p.tracks()) CHECK(t.track.id > highest);
+  Pipeline uninitialised;
+  uninitialised.reset();  // a no-op
+  CHECK_FALSE(uninitialised.initialized());
 }
 
 TEST_CASE("pipeline bad frames: NaN points, an empty frame, more points than the capacity", "[pipeline]") {

@@ -331,7 +331,7 @@ TEST_CASE("bad input: non-finite measurements are skipped and counted", "[track]
   }
 }
 
-TEST_CASE("bad input: dt <= 0, dt > max, non-finite time or pose refuse the frame", "[track][input]") {
+TEST_CASE("bad input: dt <= 0, non-finite time or pose refuse the frame", "[track][input]") {
   TrackerHarness h;
   h.step(1.0, 0, {measurement(5.0F, 5.0F, 0)});
   h.step(1.1, 1, {measurement(5.5F, 5.0F, 0)});
@@ -346,9 +346,6 @@ TEST_CASE("bad input: dt <= 0, dt > max, non-finite time or pose refuse the fram
   CHECK((h.report.faults & kFaultTimeNotIncreasing) != 0U);
   CHECK(unchanged());
   CHECK(h.step(1.0, 2, {measurement(6.0F, 5.0F, 0)}) == Status::time_not_increasing);
-  CHECK(unchanged());
-  CHECK(h.step(2.5, 2, {measurement(6.0F, 5.0F, 0)}) == Status::invalid_argument);
-  CHECK((h.report.faults & kFaultTimeGap) != 0U);
   CHECK(unchanged());
   CHECK(h.step(std::nan(""), 2, {measurement(6.0F, 5.0F, 0)}) == Status::non_finite_input);
   CHECK(unchanged());

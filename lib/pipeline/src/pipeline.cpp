@@ -3,8 +3,6 @@
 
 #include "otl/pipeline/pipeline.hpp"
 
-#include <cmath>
-
 #include "otl/cluster/volumetric.hpp"
 #include "otl/features/extractor.hpp"
 #include "otl/label/size_template.hpp"
@@ -26,8 +24,6 @@ int severity(Status s) noexcept {
     default: return 5;
   }
 }
-
-bool finite_pose(const RigidTransform& t) noexcept { return t.rotation.allFinite() && t.translation.allFinite(); }
 
 std::size_t argmax(const float* v, std::size_t n) noexcept {
   std::size_t best = 0;
@@ -101,7 +97,6 @@ Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock)
   slot_ids_.resize(tracks);
   slot_votes_.resize(tracks * kK);
   for (std::uint32_t& id : slot_ids_) id = 0;
-  has_time_ = false;
   kept_learned_ = true;
   learning_enabled_ = true;
   counters_ = RunCounters{};
@@ -125,11 +120,19 @@ void Pipeline::raise(std::uint32_t flag, Status status) noexcept {
   if (severity(status) > severity(status_)) status_ = status;
 }
 
-Status Pipeline::check_frame(const Frame& frame) const noexcept {
-  if (!std::isfinite(frame.timestamp_s)) return Status::non_finite_input;
-  if (frame.sensor_to_world != nullptr && !finite_pose(*frame.sensor_to_world)) return Status::non_finite_input;
-  if (has_time_ && !(frame.timestamp_s > last_time_s_)) return Status::time_not_increasing;
-  return Status::ok;
+Status Pipeline::check_frame(const Frame& frame) noexcept {
+  // The tracker owns the clock: it refuses exactly the frames its step() would refuse (and
+  // remembers a backward timestamp), before any other stage has run.
+  return tracker_.screen_time(frame.timestamp_s, frame.sensor_to_world, track_report_);
+}
+
+void Pipeline::reset() noexcept {
+  if (!initialized_) return;
+  tracker_.reset();
+  live_ids_.clear();
+  discriminator_.retire_absent(live_ids_.span());  // ids are never reused: slot votes restart by themselves
+  track_outputs_.clear();
+  tracks_.clear();
 }
 
 Status Pipeline::step(const Frame& frame) noexcept {
@@ -149,8 +152,6 @@ Status Pipeline::step(const Frame& frame) noexcept {
     counters_.samples_lost += kept_.size();
     raise(kFrameUnlearnedDropped, Status::ok);
   }
-  has_time_ = true;
-  last_time_s_ = frame.timestamp_s;
   frame_index_ = frame.index;
   ++counters_.frames;
   emitted_.clear();
@@ -291,15 +292,11 @@ void Pipeline::run_tracker(const Frame& frame) noexcept {
   // caller's frame indices repeat, so "associated this frame" is exact.
   const auto step_number = static_cast<std::uint32_t>(counters_.frames);
   const track::FrameInput input{frame.timestamp_s, step_number, measurements_.span(), frame.sensor_to_world};
-  Status s = tracker_.step(input, track_report_);
-  if (s == Status::invalid_argument) {  // a gap beyond max_dt_s: start tracking afresh
-    tracker_.reset();
-    live_ids_.clear();
-    discriminator_.retire_absent(live_ids_.span());
-    raise(kFrameTrackerRefused, Status::ok);
-    s = tracker_.step(input, track_report_);
-  }
-  if (track_report_.faults != 0) raise(kFrameTrackerFault, s);
+  // Gaps and clock jumps are the tracker's (its fault rules); tracks it closes lose their
+  // pending samples in discriminate() (retire_absent), survivors keep theirs.
+  const Status s = tracker_.step(input, track_report_);
+  if ((track_report_.faults & track::kFaultClockReanchored) != 0U) raise(kFrameTrackerGap, Status::ok);
+  if ((track_report_.faults & ~track::kFaultClockReanchored) != 0U) raise(kFrameTrackerFault, s);
   live_ids_.clear();
   cluster_slots_.clear();
   cluster_slots_.resize(clusters_.size());

@@ -33,6 +33,13 @@ bool finite_pose(const RigidTransform& pose) noexcept {
   return all_finite(pose.rotation) && all_finite(pose.translation);
 }
 
+bool finite_box(const Box3& box) noexcept {
+  return all_finite(box.center) && all_finite(box.size) && std::isfinite(box.yaw_rad);
+}
+
+/// Largest frames_missed reported (the gap rule closes every track long before).
+constexpr double kMaxMissedFrames = 4294967295.0;
+
 detail::PdaParams pda_params(const TrackerConfig& c) noexcept {
   detail::PdaParams params;
   params.gate_threshold = c.gate_threshold;
@@ -98,24 +105,47 @@ void Tracker::reset() noexcept {
   for (Track& t : tracks_) kill(t);
   slots_.reset();
   has_time_ = false;
+  has_refused_time_ = false;
   last_time_s_ = 0.0;
+  refused_time_s_ = 0.0;
+  interval_s_ = 0.0;
 }
 
-Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
-  report = FrameReport{};
+Status Tracker::screen_time(double timestamp_s, const RigidTransform* sensor_to_world, FrameReport& report) noexcept {
   if (!initialized_) {
+    report = FrameReport{};
     report.status = Status::not_initialized;
     return report.status;
   }
-  const Status time_status = check_time(input, report);
-  if (time_status != Status::ok) {
-    report.status = time_status;
-    report.live_tracks = slots_.used();
-    return time_status;
+  return refuse(clock_step(timestamp_s, sensor_to_world), timestamp_s, report);
+}
+
+Status Tracker::refuse(const ClockStep& clock, double timestamp_s, FrameReport& report) noexcept {
+  if (clock.status == Status::ok) return Status::ok;
+  report = FrameReport{};
+  report.status = clock.status;
+  report.faults = clock.faults;
+  report.live_tracks = slots_.used();
+  if (clock.status == Status::time_not_increasing) {
+    refused_time_s_ = timestamp_s;
+    has_refused_time_ = true;
   }
+  return clock.status;
+}
+
+Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
+  if (!initialized_) return screen_time(input.timestamp_s, input.sensor_to_world, report);
+  const ClockStep clock = clock_step(input.timestamp_s, input.sensor_to_world);
+  if (refuse(clock, input.timestamp_s, report) != Status::ok) return report.status;
+  report = FrameReport{};
+  report.faults = clock.faults;
+  report.dt_s = clock.dt_s;
+  // Across a gap every track moves in frames_missed + 1 equal steps: the missed frames
+  // coast (bridge_gap), this frame is the last step.
+  const float dt = static_cast<float>(clock.dt_s / (static_cast<double>(clock.missed) + 1.0));
+  if (clock.missed > 0) bridge_gap(clock, dt, input, report);
   accept_measurements(input, report);
   if (has_time_) {
-    const float dt = static_cast<float>(input.timestamp_s - last_time_s_);
     for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
       if (slot_alive(slot)) update_track(tracks_[slot], dt, input, report);
     }
@@ -123,30 +153,78 @@ Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
   spawn_tracks(input, report);
   if (config_.redundancy_removal) remove_redundant(report);
   release_dead();
+  if (has_time_ && clock.faults == 0U) interval_s_ = clock.dt_s;
   last_time_s_ = input.timestamp_s;
   has_time_ = true;
+  has_refused_time_ = false;
   report.live_tracks = slots_.used();
   for (const Track& t : tracks_) report.output_tracks += (t.stage != kStageDead && t.is_output) ? 1U : 0U;
   report.status = severity(report);
   return report.status;
 }
 
-Status Tracker::check_time(const FrameInput& input, FrameReport& report) const noexcept {
-  if (!std::isfinite(input.timestamp_s) || (input.sensor_to_world != nullptr && !finite_pose(*input.sensor_to_world))) {
-    report.faults |= kFaultNonFiniteTime;
-    return Status::non_finite_input;
+Tracker::ClockStep Tracker::clock_step(double timestamp_s, const RigidTransform* pose) const noexcept {
+  ClockStep clock;
+  if (!std::isfinite(timestamp_s) || (pose != nullptr && !finite_pose(*pose))) {
+    clock.status = Status::non_finite_input;
+    clock.faults = kFaultNonFiniteTime;
+    return clock;
   }
-  if (!has_time_) return Status::ok;
-  const double dt = input.timestamp_s - last_time_s_;
+  if (!has_time_) return clock;
+  double dt = timestamp_s - last_time_s_;
   if (!(dt > 0.0)) {
-    report.faults |= kFaultTimeNotIncreasing;
-    return Status::time_not_increasing;
+    // Not after the last processed frame.  Refused, unless it is after a frame refused so
+    // since: then the clock went back there, and that frame is taken to have been one
+    // frame interval after the last processed one.
+    if (!has_refused_time_ || !(timestamp_s > refused_time_s_)) {
+      clock.status = Status::time_not_increasing;
+      clock.faults = kFaultTimeNotIncreasing;
+      return clock;
+    }
+    dt = interval_s_ + (timestamp_s - refused_time_s_);
+    clock.faults |= kFaultClockBack;
   }
+  clock.dt_s = dt;
   if (dt > static_cast<double>(config_.max_dt_s)) {
-    report.faults |= kFaultTimeGap;
-    return Status::invalid_argument;
+    clock.faults |= kFaultTimeGap;
+    clock.missed = gap_missed_frames(dt);
   }
-  return Status::ok;
+  return clock;
+}
+
+std::uint32_t Tracker::gap_missed_frames(double dt_s) const noexcept {
+  // round(dt / interval) - 1 frames fell into the gap; at least one (a gap is longer than
+  // max_dt_s >= any interval), one when no interval is known yet.
+  if (!(interval_s_ > 0.0)) return 1U;
+  const double missed = std::floor(dt_s / interval_s_ + 0.5) - 1.0;
+  if (!(missed >= 1.0)) return 1U;
+  return missed >= kMaxMissedFrames ? 0xFFFFFFFFU : static_cast<std::uint32_t>(missed);
+}
+
+void Tracker::bridge_gap(const ClockStep& clock, float step_dt, const FrameInput& input, FrameReport& report) noexcept {
+  report.frames_missed = clock.missed;
+  positions_.clear();  // the missed frames are empty: nothing gates, nothing spawns
+  source_.clear();
+  used_.clear();
+  for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
+    if (!slot_alive(slot)) continue;
+    Track& track = tracks_[slot];
+    // Coasting budget (the lifecycle of advance_stage()): an Init or tentative track dies on
+    // its first miss; a confirmed one coasts, but one that would come out of the gap Lost
+    // dies on this frame whatever it brings, so it closes now and its measurement can
+    // start a new track.  Survivors: stage + missed < lost_stage.
+    const bool confirmed = track.stage >= config_.stable_stage;
+    if (!confirmed || clock.missed >= static_cast<std::uint32_t>(config_.lost_stage - track.stage)) {
+      kill(track);
+      ++report.tracks_gap_closed;
+      continue;
+    }
+    for (std::uint32_t k = 0; k < clock.missed && track.stage != kStageDead; ++k) {
+      update_track(track, step_dt, input, report);
+    }
+    if (track.stage != kStageDead) ++report.tracks_bridged;
+  }
+  release_dead();  // closed tracks free their slots for this frame's spawns
 }
 
 void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) noexcept {
@@ -160,7 +238,7 @@ void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) 
     if (pose != nullptr) position = pose->apply(Vec3f(m.x_m, m.y_m, m.z_m)).head<2>();
     // Checked after the transform too: a finite point far out can overflow in it.
     if (!std::isfinite(m.x_m) || !std::isfinite(m.y_m) || !std::isfinite(m.annotator_score) ||
-        (pose != nullptr && !std::isfinite(m.z_m)) || !all_finite(position)) {
+        (pose != nullptr && !std::isfinite(m.z_m)) || !all_finite(position) || !finite_box(m.box)) {
       ++report.measurements_non_finite;
       report.faults |= kFaultNonFiniteMeasurement;
       continue;

@@ -40,7 +40,7 @@ using ClockUs = std::uint64_t (*)();
 /// One LiDAR frame and what arrived with it.  Views only: nothing is kept after step().
 struct Frame {
   PointView points;            ///< the sweep, sensor (velodyne) frame
-  double timestamp_s = 0.0;    ///< must increase from frame to frame
+  double timestamp_s = 0.0;    ///< should increase (the tracker's fault rules apply: docs/design/track.md)
   std::uint32_t index = 0;     ///< caller's frame number, echoed in outputs and samples
   const RigidTransform* sensor_to_world = nullptr;  ///< ego pose; nullptr tracks in the sensor frame
   Span<const label::Detection2D> detections;        ///< the camera detector's boxes of this frame
@@ -57,7 +57,7 @@ const char* stage_name(std::size_t stage) noexcept;
 
 /// Condition bits of one step (stable positions; status() is the most severe).
 enum FrameFlag : std::uint32_t {
-  kFrameRefused = 1U << 0,            ///< bad timestamp or pose: nothing done (status says why)
+  kFrameRefused = 1U << 0,            ///< NaN time or pose, repeated or backward timestamp: nothing done (status says why)
   kFrameEmpty = 1U << 1,              ///< no points (tracks coast)
   kFramePointsCapped = 1U << 2,       ///< more points than max_input_points: the rest ignored
   kFrameNonFinitePoints = 1U << 3,    ///< NaN/Inf points dropped (counted by the preprocessor / clusterer)
@@ -66,8 +66,13 @@ enum FrameFlag : std::uint32_t {
   kFrameAnnotatorCap = 1U << 6,       ///< detections or candidate pairs beyond the annotator's caps
   kFrameBadDetections = 1U << 7,      ///< malformed detections skipped (counted by the annotator)
   kFrameBadCamera = 1U << 8,          ///< the camera model failed validate(): nothing annotated
-  kFrameTrackerRefused = 1U << 9,     ///< a time gap beyond the tracker's max_dt_s: tracks (and pending samples) reset
-  kFrameTrackerFault = 1U << 10,      ///< a tracker cap or numerical fault (track::FrameReport::faults)
+  /// The tracker re-anchored its clock on this (processed) frame: a gap beyond its max_dt_s
+  /// (tracks past their coasting budget closed with their pending samples, the rest coasted
+  /// across and kept) or the first frame after a backward clock jump.  track_report() says
+  /// which (track::kFaultTimeGap, kFaultClockBack) and counts.  Named kFrameTrackerRefused
+  /// while the tracker refused gaps and the pipeline reset it.
+  kFrameTrackerGap = 1U << 9,
+  kFrameTrackerFault = 1U << 10,      ///< a tracker cap, dropped measurement or numerical fault (track_report().faults)
   kFrameSampleCap = 1U << 11,         ///< the discriminator's track table or the per-frame batch was full
   kFrameUnlearnedDropped = 1U << 12,  ///< deferred mode: learn() was not called, last frame's samples lost
   kFrameLearnRejected = 1U << 13,     ///< the forest refused a sample (counted in its stats)
@@ -124,12 +129,20 @@ class Pipeline {
   bool initialized() const noexcept { return initialized_; }
   const PipelineConfig& config() const noexcept { return config_; }
 
-  /// Runs one frame.  Refused (nothing changes, kFrameRefused): not_initialized,
-  /// time_not_increasing, non_finite_input (timestamp or pose), invalid_argument (a time gap
-  /// beyond the tracker's max_dt_s).  Otherwise the frame is processed and the status is the
-  /// most severe condition met (capacity_exceeded, non_finite_input, numerical_failure ...),
-  /// with the details in result().flags; ok when none.
+  /// Runs one frame.  Refused (nothing changes but the tracker's memory of the refused
+  /// timestamp, kFrameRefused): not_initialized, non_finite_input (timestamp or pose),
+  /// time_not_increasing (repeated or backward timestamp: that frame only, as the tracker).
+  /// Otherwise the frame is processed — also after a time gap or a backward clock jump,
+  /// flagged kFrameTrackerGap, not an error — and the status is the most severe condition
+  /// met (capacity_exceeded, non_finite_input, numerical_failure ...), with the details in
+  /// flags(); ok when none.
   Status step(const Frame& frame) noexcept;
+
+  /// Forgets the stream: every track, the tracker's clock (the next frame is a first frame),
+  /// the discriminator's tracks and pending samples (counted as discarded), the per-track
+  /// votes and the last step's track outputs.  Keeps what was learned (forest, class
+  /// balance), the run counters and, in deferred mode, the last step's samples for learn().
+  void reset() noexcept;
 
   /// Deferred mode: learns the samples of the last step (no-op in in_step mode or when
   /// already learned).  Returns ok, or the first refusal of the forest (counted).
@@ -186,7 +199,7 @@ class Pipeline {
  private:
   std::uint32_t now_us() const noexcept;
   void lap(StageTimes::Stage stage, std::uint32_t& since) noexcept;
-  Status check_frame(const Frame& frame) const noexcept;
+  Status check_frame(const Frame& frame) noexcept;
   void raise(std::uint32_t flag, Status status) noexcept;
   void segment(const Frame& frame, std::uint32_t& since) noexcept;
   void describe_and_predict(std::uint32_t& since) noexcept;
@@ -206,8 +219,6 @@ class Pipeline {
   bool initialized_ = false;
   bool learning_enabled_ = true;
   bool kept_learned_ = true;
-  bool has_time_ = false;
-  double last_time_s_ = 0.0;
 
   cluster::Preprocessor preprocessor_;
   cluster::Clusterer clusterer_;

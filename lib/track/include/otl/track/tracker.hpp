@@ -29,7 +29,8 @@ constexpr std::int32_t kUnknownClass = -1;
 
 /// One detection of the frame, as the pipeline hands a cluster over: its centroid (the
 /// measurement), its box and what the annotator said, plus an opaque index for the caller.
-/// Sensor frame.  Only x_m, y_m (and z_m when an ego pose is given) must be finite.
+/// Sensor frame.  x_m, y_m, annotator_score and the box (and z_m when an ego pose is given)
+/// must be finite; a measurement that is not is dropped alone and counted.
 struct Measurement {
   float x_m = 0.0F;
   float y_m = 0.0F;
@@ -40,7 +41,8 @@ struct Measurement {
   std::uint32_t index = 0;                      ///< caller's id (cluster index); echoed in the history
 };
 
-/// One frame of input.  timestamp_s must increase by at most config.max_dt_s.
+/// One frame of input.  timestamp_s should increase by at most config.max_dt_s; longer gaps,
+/// repeated and backward timestamps are handled by the fault rules of docs/design/track.md.
 struct FrameInput {
   double timestamp_s = 0.0;
   std::uint32_t frame = 0;                          ///< caller's frame number, echoed in the history
@@ -102,8 +104,10 @@ struct Track {
 
 /// Health bits of one step (stable positions).
 enum TrackFault : std::uint32_t {
-  kFaultTimeNotIncreasing = 1U << 0,  ///< dt <= 0: frame refused
-  kFaultTimeGap = 1U << 1,            ///< dt > max_dt_s: frame refused
+  kFaultTimeNotIncreasing = 1U << 0,  ///< timestamp repeated or backward: this frame refused (remembered)
+  /// dt > max_dt_s, frame processed: the clock re-anchored, tracks beyond their coasting
+  /// budget closed, the rest coasted across (FrameReport::frames_missed, tracks_gap_closed)
+  kFaultTimeGap = 1U << 1,
   kFaultNonFiniteTime = 1U << 2,      ///< timestamp or pose not finite: frame refused
   kFaultNonFiniteMeasurement = 1U << 3,  ///< some measurements skipped
   kFaultMeasurementCap = 1U << 4,     ///< more than max_measurements: the rest dropped
@@ -111,12 +115,22 @@ enum TrackFault : std::uint32_t {
   kFaultGatedCap = 1U << 6,           ///< some gate held more than max_gated_per_track
   kFaultNumerical = 1U << 7,          ///< a track dropped: Cholesky failure or non-finite state
   kFaultExplosion = 1U << 8,          ///< a track dropped: covariance above explosion_threshold
+  /// Frame processed: the first frame after a refused backward timestamp that continues the
+  /// new time line; the clock re-anchored on it (dt = frame_interval_s() + time since the
+  /// refused frame)
+  kFaultClockBack = 1U << 9,
 };
+/// The bits that say the clock was re-anchored on a processed frame (no error: status ok).
+constexpr std::uint32_t kFaultClockReanchored = kFaultTimeGap | kFaultClockBack;
 
 /// What one step did.  Counters are for this frame only.
 struct FrameReport {
   Status status = Status::ok;
   std::uint32_t faults = 0;           ///< TrackFault bits
+  double dt_s = 0.0;                  ///< time the tracks were predicted over (0: first or refused frame)
+  std::uint32_t frames_missed = 0;    ///< a gap: frames it is taken to have skipped (saturates at 2^32 - 1)
+  std::size_t tracks_gap_closed = 0;  ///< a gap: tracks beyond their coasting budget, closed
+  std::size_t tracks_bridged = 0;     ///< a gap: tracks coasted across it (frames_missed empty frames)
   std::size_t measurements_used = 0;  ///< accepted into this frame
   std::size_t measurements_dropped = 0;     ///< beyond max_measurements
   std::size_t measurements_non_finite = 0;  ///< skipped
@@ -159,16 +173,29 @@ class Tracker {
   /// capacity_exceeded (arena too small), the tracker then stays uninitialised.
   Status init(const TrackerConfig& config, Arena& arena) noexcept;
 
-  /// Forgets every track and the last timestamp; ids keep counting (never reused).
+  /// Forgets every track, the clock (last and refused timestamps, frame interval); ids keep
+  /// counting (never reused).  The next frame is a first frame.
   void reset() noexcept;
 
-  /// Runs one frame.  Refused frames (nothing updated): not_initialized,
-  /// time_not_increasing (dt <= 0), invalid_argument (dt > max_dt_s), non_finite_input
-  /// (timestamp or pose).  Otherwise the frame is processed and the status is the most
-  /// severe condition met: numerical_failure (a track was dropped), non_finite_input (a
-  /// measurement was skipped), capacity_exceeded (a cap was hit, what fitted was kept), ok.
-  /// Details and counters in report.
+  /// Runs one frame.  Refused frames (no track changes): not_initialized, non_finite_input
+  /// (timestamp or pose), time_not_increasing (timestamp not after the last processed one;
+  /// remembered, so that a clock that went back re-anchors on the next frame).  Otherwise
+  /// the frame is processed — also after a gap (dt > max_dt_s) or a backward clock jump,
+  /// which report.faults flags (kFaultClockReanchored) without an error status — and the
+  /// status is the most severe condition met: numerical_failure (a track was dropped),
+  /// non_finite_input (a measurement was dropped), capacity_exceeded (a cap was hit, what
+  /// fitted was kept), ok.  Details and counters in report.
   Status step(const FrameInput& input, FrameReport& report) noexcept;
+
+  /// step()'s time check on its own.  ok: a frame at timestamp_s with this pose would be
+  /// processed, nothing changes.  Otherwise the frame is refused exactly as step() refuses
+  /// it (report filled, a not-increasing timestamp remembered) and the status returned.
+  /// A caller with work before step() (the pipeline) screens first, so both refuse alike.
+  Status screen_time(double timestamp_s, const RigidTransform* sensor_to_world, FrameReport& report) noexcept;
+
+  /// The frame period the gap rule counts missed frames with: dt of the last two
+  /// consecutively processed frames (0 before there were two).
+  double frame_interval_s() const noexcept { return interval_s_; }
 
   /// Copies the output set of the last step (tracks in slot order); capacity_exceeded when
   /// out is too small (what fits is kept).
@@ -193,7 +220,20 @@ class Tracker {
     int widest = 0;  ///< model whose S has the largest determinant (gating)
   };
 
-  Status check_time(const FrameInput& input, FrameReport& report) const noexcept;
+  /// How the clock advances to a frame: refused (status), or the dt to predict over.
+  struct ClockStep {
+    Status status = Status::ok;
+    std::uint32_t faults = 0;  ///< TrackFault clock bits
+    double dt_s = 0.0;         ///< 0 on a first frame
+    std::uint32_t missed = 0;  ///< a gap: frames missed
+  };
+
+  ClockStep clock_step(double timestamp_s, const RigidTransform* pose) const noexcept;
+  /// Refuses the frame when clock says so (report filled, a not-increasing timestamp
+  /// remembered); ok otherwise, nothing changed.
+  Status refuse(const ClockStep& clock, double timestamp_s, FrameReport& report) noexcept;
+  std::uint32_t gap_missed_frames(double dt_s) const noexcept;
+  void bridge_gap(const ClockStep& clock, float step_dt, const FrameInput& input, FrameReport& report) noexcept;
   void accept_measurements(const FrameInput& input, FrameReport& report) noexcept;
   void update_track(Track& track, float dt, const FrameInput& input, FrameReport& report) noexcept;
   bool predict_track(Track& track, float dt, FrameReport& report) noexcept;
@@ -223,8 +263,11 @@ class Tracker {
   BoundedVector<std::uint32_t> output_slots_;  ///< redundancy removal: slots of the output set
   BoundedVector<Vec2f> unique_positions_;      ///< redundancy removal: position pool
   BoundedVector<std::uint8_t> redundant_;      ///< redundancy removal: per output, loses a group
-  double last_time_s_ = 0.0;
+  double last_time_s_ = 0.0;      ///< timestamp of the last processed frame
+  double interval_s_ = 0.0;       ///< dt of the last normal step (no gap, no clock jump); 0 unknown
+  double refused_time_s_ = 0.0;   ///< timestamp of the last frame refused as not increasing
   bool has_time_ = false;
+  bool has_refused_time_ = false; ///< refused_time_s_ is set and no frame was processed since
   bool initialized_ = false;
   std::uint32_t next_id_ = 1;
 };
