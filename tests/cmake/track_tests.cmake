@@ -12,3 +12,9 @@ if(TARGET otl::kitti)
   otl_add_test(otl_track_kitti_tests SOURCES test_track_kitti.cpp LIBS otl::track otl::kitti)
   otl_report_skips(otl_track_kitti_tests)
 endif()
+
+# Real data with a real gap: `otl track` in-process (examples/otl) on the sequence minus 30 frames.
+if(TARGET otl_cli)
+  otl_add_test(otl_track_gap_kitti_tests SOURCES test_track_gap_kitti.cpp LIBS otl_cli)
+  otl_report_skips(otl_track_gap_kitti_tests)
+endif()
