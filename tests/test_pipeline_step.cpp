@@ -237,7 +237,7 @@ TEST_CASE("pipeline refuses bad timestamps and poses without changing state", "[
 
 namespace {
 
-/// drive40's frames, in order, at the given timestamps (frame i at times[i]); index -1 skips.
+/// drive40's frames, in order, at the given timestamps (frame i at times[i]; a negative time leaves it out).
 std::vector<Frame> retimed(const std::vector<double>& times) {
   std::vector<Frame> out;
   for (std::size_t i = 0; i < times.size() && i < drive40().size(); ++i) {

@@ -310,6 +310,11 @@ int run_track(const Args& args) {
     if (status != Status::ok) {
       std::fprintf(stderr, "frame %d: %s (faults 0x%x)\n", frame.index, otl::to_string(status), report.faults);
     }
+    if ((report.faults & track::kFaultClockReanchored) != 0U) {
+      std::fprintf(stderr, "frame %d: %s, %.3f s since the last frame, %u frames missed: %zu tracks closed, %zu coasted across\n",
+                   frame.index, (report.faults & track::kFaultTimeGap) != 0U ? "time gap" : "clock went back",
+                   report.dt_s, report.frames_missed, report.tracks_gap_closed, report.tracks_bridged);
+    }
     const std::vector<OutputObject> outputs = frame_outputs(tracker, pose);
     for (const OutputObject& obj : outputs) {
       ids.insert(obj.id);
