@@ -196,9 +196,10 @@ std::uint32_t Tracker::gap_missed_frames(double dt_s) const noexcept {
   // round(dt / interval) - 1 frames fell into the gap; at least one (a gap is longer than
   // max_dt_s >= any interval), one when no interval is known yet.
   if (!(interval_s_ > 0.0)) return 1U;
-  const double missed = std::floor(dt_s / interval_s_ + 0.5) - 1.0;
-  if (!(missed >= 1.0)) return 1U;
-  return missed >= kMaxMissedFrames ? 0xFFFFFFFFU : static_cast<std::uint32_t>(missed);
+  const double frames = dt_s / interval_s_ + 0.5;  // truncated: round(dt / interval)
+  if (!(frames >= 2.0)) return 1U;
+  if (!(frames < kMaxMissedFrames)) return 0xFFFFFFFFU;
+  return static_cast<std::uint32_t>(frames) - 1U;
 }
 
 void Tracker::bridge_gap(const ClockStep& clock, float step_dt, const FrameInput& input, FrameReport& report) noexcept {
