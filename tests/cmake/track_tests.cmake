@@ -2,6 +2,7 @@
 otl_add_test(otl_track_tests
   SOURCES
     test_track_models.cpp test_track_filter.cpp test_track_tracker.cpp test_track_scenarios.cpp
+    test_track_faults.cpp
   LIBS otl::track otl::alloc_counter)
 target_include_directories(otl_track_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/track/src)
 otl_report_skips(otl_track_tests)
@@ -10,4 +11,10 @@ otl_report_skips(otl_track_tests)
 if(TARGET otl::kitti)
   otl_add_test(otl_track_kitti_tests SOURCES test_track_kitti.cpp LIBS otl::track otl::kitti)
   otl_report_skips(otl_track_kitti_tests)
+endif()
+
+# Real data with a real gap: `otl track` in-process (examples/otl) on the sequence minus 30 frames.
+if(TARGET otl_cli)
+  otl_add_test(otl_track_gap_kitti_tests SOURCES test_track_gap_kitti.cpp LIBS otl_cli)
+  otl_report_skips(otl_track_gap_kitti_tests)
 endif()
