@@ -128,7 +128,7 @@ std::vector<std::uint8_t> serialize(std::size_t size, Writer&& write) {
 
 const char* kFlagNames[] = {"refused", "empty", "points_capped", "non_finite_points", "cluster_cap",
                             "descriptor_rejected", "annotator_cap", "bad_detections", "bad_camera",
-                            "tracker_reset", "tracker_fault", "sample_cap", "unlearned_dropped", "learn_rejected"};
+                            "tracker_gap", "tracker_fault", "sample_cap", "unlearned_dropped", "learn_rejected"};
 static_assert(sizeof(kFlagNames) / sizeof(kFlagNames[0]) == pipeline::kFrameFlagCount, "one name per FrameFlag bit");
 
 /// Training / held-out frames: positions into a source's frames.
