@@ -94,7 +94,7 @@ TEST_CASE("replay inputs: detections for frames that do not exist are ignored", 
   for (const char* detector : {"yolo_coco", "kitti_2d"}) {
     INFO(detector);
     const std::string file = std::string("/detections/") + detector + "/0000.txt";
-    const std::vector<std::string> options = {"--frames", "0:20", "--pictures", "0", "--detections"};
+    const std::vector<std::string> options = {"--frames", "0:20", "--pictures", "0", "--force", "--detections"};
     std::vector<std::string> args = {drive_dir(), "--out", clean};
     args.insert(args.end(), options.begin(), options.end());
     args.push_back(drive_dir() + file);

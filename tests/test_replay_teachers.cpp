@@ -75,7 +75,8 @@ TEST_CASE("replay teachers: a run the camera taught nothing warns, --strict make
   const Json metrics = read_json(out + "/metrics.json");
   CHECK(at(metrics, "warnings").size() == 2);
   CHECK(read_text(out + "/index.html").find("Warning: nothing was learned") != std::string::npos);
-  r = replay_captured({drive, "--out", out, "--frames", "0:12", "--pictures", "0", "--no-comparators", "--strict"});
+  r = replay_captured({drive, "--out", out, "--frames", "0:12", "--pictures", "0", "--no-comparators", "--strict",
+                       "--force"});
   CHECK(r.code == 1);
   CHECK(r.err.find("--strict: 2 warning(s)") != std::string::npos);
 
@@ -85,17 +86,17 @@ TEST_CASE("replay teachers: a run the camera taught nothing warns, --strict make
   for (int f = 0; f < 12; ++f) lines += std::to_string(f) + ",100,150,300,250,0.1\n";
   write_text(low, lines);
   r = replay_captured({drive, "--out", out, "--frames", "0:12", "--pictures", "0", "--no-comparators", "--strict",
-                       "--detections", "car=" + low});
+                       "--force", "--detections", "car=" + low});
   CHECK(r.code == 1);
   CHECK(r.err.find("detections: " + low + " (2d, car): 12 used") != std::string::npos);
   CHECK(r.err.find("warning: no camera detection was used") != std::string::npos);
 
   // A 2d file names no class: refused, saying how to give one.
-  r = replay_captured({drive, "--out", out, "--detections", low});
+  r = replay_captured({drive, "--out", out, "--force", "--detections", low});
   CHECK(r.code == 1);
   CHECK(r.err.find("--detections CLASS=" + low) != std::string::npos);
   // A detector family that is not there lists the ones that are.
-  r = replay_captured({drive_dir(), "--out", out, "--detector", "rrc"});
+  r = replay_captured({drive_dir(), "--out", out, "--force", "--detector", "rrc"});
   CHECK(r.code == 1);
   CHECK(r.err.find("--detector rrc: no such detector next to sequence 0000 (found: ") != std::string::npos);
   CHECK(r.err.find("yolo_coco") != std::string::npos);

@@ -7,6 +7,7 @@ add_library(otl_replay STATIC
   src/source.cpp
   src/evaluation.cpp
   src/teacher.cpp
+  src/resume_state.cpp
   src/options.cpp
   src/replay.cpp
   src/outputs.cpp)

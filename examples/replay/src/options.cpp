@@ -128,6 +128,10 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
       o.ablation = true;
       continue;
     }
+    if (a == "--force") {
+      o.force = true;
+      continue;
+    }
     if (a == "--strict") {
       o.strict = true;
       continue;

@@ -25,6 +25,7 @@
 #include "otl/report/json.hpp"
 #include "otl/report/progress.hpp"
 #include "otl/report/summary.hpp"
+#include "otl/replay/resume_state.hpp"
 #include "run_state.hpp"
 
 namespace otl::replay {
@@ -43,39 +44,6 @@ constexpr int kExitInterrupted = 130;
 constexpr int kExitKilled = 137;
 constexpr std::size_t kTrailLength = 30;
 constexpr const char* kResumeFile = "resume.state";
-constexpr char kResumeMagic[] = "OTLRESUME1\n";  // then per part: u64 LE size, bytes
-// The parts: progress JSON, pipeline checkpoint, teacher checkpoint, samples.libsvm and
-// tracks.txt as they were at the checkpoint (replayed frames see a later forest, so their
-// predicted classes, and hence tracks.txt, could not be rebuilt).
-constexpr std::size_t kResumeParts = 5;
-
-std::vector<std::uint8_t> pack(const std::vector<std::vector<std::uint8_t>>& parts) {
-  std::vector<std::uint8_t> out(kResumeMagic, kResumeMagic + sizeof(kResumeMagic) - 1);
-  for (const auto& part : parts) {
-    for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(static_cast<std::uint64_t>(part.size()) >> (8 * b)));
-    out.insert(out.end(), part.begin(), part.end());
-  }
-  return out;
-}
-
-bool unpack(const std::vector<std::uint8_t>& in, std::vector<std::vector<std::uint8_t>>& parts) {
-  const std::size_t magic = sizeof(kResumeMagic) - 1;
-  if (in.size() < magic || !std::equal(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(magic), kResumeMagic)) {
-    return false;
-  }
-  std::size_t at = magic;
-  while (at < in.size()) {
-    if (in.size() - at < 8) return false;
-    std::uint64_t size = 0;
-    for (int b = 0; b < 8; ++b) size |= static_cast<std::uint64_t>(in[at + static_cast<std::size_t>(b)]) << (8 * b);
-    at += 8;
-    if (size > in.size() - at) return false;
-    parts.emplace_back(in.begin() + static_cast<std::ptrdiff_t>(at), in.begin() + static_cast<std::ptrdiff_t>(at + size));
-    at += static_cast<std::size_t>(size);
-  }
-  return true;
-}
-
 struct OwnedPipeline : posix::ArenaOwned<pipeline::Pipeline> {
   explicit OwnedPipeline(const pipeline::PipelineConfig& config)
       : ArenaOwned(config, &posix::monotonic_time_us), p(object) {}
@@ -158,6 +126,7 @@ class Run {
  private:
   bool prepare(std::string& error);
   bool restore(std::string& error);
+  detail::ResumeIdentity identity() const;
   void collect_eval_rows();
   void process(std::size_t position, LoadedFrame& lf, bool replaying);
   void skip_missing_before(std::size_t position);
@@ -169,7 +138,7 @@ class Run {
   void update_trails();
   void draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error);
   CurvePoint curve_point() const;
-  bool save(std::string& error);
+  bool save(bool finished, std::string& error);
   void finish();
 
   const ReplayOptions& o_;
@@ -229,41 +198,47 @@ bool Run::restore(std::string& error) {
   std::vector<std::uint8_t> file;
   const std::string path = join(out_, kResumeFile);
   if (!posix::read_file(path, file, error)) return false;
-  std::vector<std::vector<std::uint8_t>> parts;
-  if (!unpack(file, parts) || parts.size() != kResumeParts) {
-    error = path + ": not an otl replay resume file (damaged or from another version)";
-    return false;
-  }
-  report::Json state;
-  if (!report::parse_json(std::string(parts[0].begin(), parts[0].end()), state, error)) {
+  detail::ResumeState state;
+  if (!detail::decode_resume_state(file, state, error) || !detail::check_progress(state.progress, identity(), error)) {
     error = path + ": " + error;
     return false;
   }
-  Status st = pipeline_->p.restore_checkpoint(ConstByteSpan(parts[1].data(), parts[1].size()));
-  if (st == Status::ok) st = teacher_->forest().restore_checkpoint(ConstByteSpan(parts[2].data(), parts[2].size()));
-  const report::Json* done = state.find("frames_done");
-  const report::Json* preq = state.find("prequential");
-  const report::Json* curve = state.find("curve");
-  if (st != Status::ok || done == nullptr || preq == nullptr || curve == nullptr) {
-    error = path + ": damaged resume state (" + to_string(st) + ")";
+  Status st = pipeline_->p.restore_checkpoint(ConstByteSpan(state.checkpoint.data(), state.checkpoint.size()));
+  if (st == Status::ok) st = teacher_->forest().restore_checkpoint(ConstByteSpan(state.teacher.data(), state.teacher.size()));
+  if (st != Status::ok) {
+    error = path + ": damaged checkpoint inside the resume state (" + std::string(to_string(st)) + ")";
     return false;
   }
-  resume_frames_ = static_cast<std::size_t>(done->as_uint());
-  samples_text_.assign(parts[3].begin(), parts[3].end());
-  tracks_text_.assign(parts[4].begin(), parts[4].end());
-  for (std::size_t t = 0; t < preq->size(); ++t) {
-    for (std::size_t p = 0; p < preq->at(t).size(); ++p) {
-      s_.prequential.add(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(p), preq->at(t).at(p).as_uint());
+  const report::Json& progress = state.progress;
+  resume_frames_ = static_cast<std::size_t>(detail::count_value(*progress.find("frames_done")));
+  samples_text_ = std::move(state.samples);
+  tracks_text_ = std::move(state.tracks);
+  const report::Json& preq = *progress.find("prequential");
+  for (std::size_t t = 0; t < preq.size(); ++t) {
+    for (std::size_t p = 0; p < preq.at(t).size(); ++p) {
+      s_.prequential.add(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(p), detail::count_value(preq.at(t).at(p)));
     }
   }
-  for (std::size_t i = 0; i < curve->size(); ++i) {
-    const report::Json& c = curve->at(i);
-    const auto num = [&](const char* key) { return c.find(key) != nullptr ? c.find(key)->as_double() : 0.0; };
+  const report::Json& curve = *progress.find("curve");
+  for (std::size_t i = 0; i < curve.size(); ++i) {  // check_progress: counts integral <= 2^53, scores in [0, 1]
+    const report::Json& c = curve.at(i);
+    const auto num = [&](const char* key) { return c.find(key)->as_double(); };
     s_.curve.push_back(CurvePoint{static_cast<std::uint64_t>(num("frames")), static_cast<std::uint64_t>(num("samples")),
                                   static_cast<std::uint64_t>(num("teacher_samples")), num("accuracy"),
                                   num("macro_f1"), num("teacher_accuracy"), num("teacher_macro_f1")});
   }
   return true;
+}
+
+detail::ResumeIdentity Run::identity() const {
+  detail::ResumeIdentity id;
+  id.dir = o_.dir;
+  id.sequence = train_.sequence.name;
+  id.train_frames = split_.train.size();
+  id.first_frame = split_.train.empty() ? 0 : train_.sequence.frames[split_.train.front()].index;
+  id.last_frame = split_.train.empty() ? 0 : train_.sequence.frames[split_.train.back()].index;
+  id.classes = label::kClassCount;
+  return id;
 }
 
 void Run::collect_eval_rows() {
@@ -416,7 +391,7 @@ CurvePoint Run::curve_point() const {
   return c;
 }
 
-bool Run::save(std::string& error) {
+bool Run::save(bool finished, std::string& error) {
   const pipeline::Pipeline& p = pipeline_->p;
   const auto model = serialize(p.compact_model_bytes(),
                                [&](ByteSpan out, std::size_t& n) { return p.write_compact_model(out, n); });
@@ -429,10 +404,15 @@ bool Run::save(std::string& error) {
     error = "serialising the forest failed";
     return false;
   }
-  report::Json progress = report::Json::object();
-  progress.set("version", 1);
+  detail::ResumeState state;
+  report::Json& progress = state.progress;
+  progress = report::Json::object();
+  progress.set("version", detail::kResumeFormat);
+  progress.set("dataset", detail::identity_json(identity()));
   progress.set("args", report::Json::array_of(o_.args));
   progress.set("frames_done", static_cast<std::uint64_t>(frames_done_));
+  progress.set("finished", finished);
+  progress.set("commit_to", o_.commit_to);
   progress.set("prequential", [&] {
     report::Json rows = report::Json::array();
     for (const auto& row : s_.prequential.rows()) rows.push(report::Json::array_of(row));
@@ -449,11 +429,11 @@ bool Run::save(std::string& error) {
   progress.set("curve", curve);
   // resume.state holds the progress and both checkpoints in one atomic file, so a kill at
   // any moment leaves a consistent state to resume from; the separate files are for users.
-  const std::string json = report::to_json(progress);
-  const std::vector<std::uint8_t> resume =
-      pack({std::vector<std::uint8_t>(json.begin(), json.end()), checkpoint, teacher,
-            std::vector<std::uint8_t>(samples_text_.begin(), samples_text_.end()),
-            std::vector<std::uint8_t>(tracks_text_.begin(), tracks_text_.end())});
+  state.checkpoint = checkpoint;
+  state.teacher = teacher;
+  state.samples = samples_text_;
+  state.tracks = tracks_text_;
+  const std::vector<std::uint8_t> resume = detail::encode_resume_state(state);
   return write_bytes(join(out_, "checkpoint.otl"), checkpoint, error) &&
          write_bytes(join(out_, "teacher.otl"), teacher, error) && write_bytes(join(out_, "model.otl"), model, error) &&
          write_text(join(out_, "samples.libsvm"), samples_text_, error) &&
@@ -567,7 +547,7 @@ int Run::execute(RunSummary& summary) {
         if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
       }
       if (!eval_rows_.empty() && (frames_done_ % curve_every == 0 || frames_done_ == n)) s_.curve.push_back(curve_point());
-      if (o_.checkpoint_every > 0 && frames_done_ % o_.checkpoint_every == 0 && !save(error)) {
+      if (o_.checkpoint_every > 0 && frames_done_ % o_.checkpoint_every == 0 && !save(false, error)) {
         std::fprintf(stderr, "otl replay: %s\n", error.c_str());
         return kExitFailure;
       }
@@ -587,7 +567,7 @@ int Run::execute(RunSummary& summary) {
     s_.curve.push_back(curve_point());
   }
   finish();
-  if (!save(error)) {
+  if (!save(!s_.interrupted, error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
   }
@@ -625,31 +605,96 @@ report::Json source_json(const ReplayOptions& o, const Source& train, const Spli
 }
 
 /// Re-reads the options a resumed run was started with.
-bool resume_options(const ReplayOptions& given, ReplayOptions& out, std::string& error) {
+/// Re-reads the options a resumed run was started with (the state is checked in full,
+/// against the reopened dataset, by Run::restore()).  finished: the state is of a run that
+/// completed (nothing to resume).
+bool resume_options(const ReplayOptions& given, ReplayOptions& out, bool& finished, std::string& error) {
+  // A --force run that died before it replaced OUT left its state in OUT.partial.
+  const std::string partial = given.out + ".partial";
+  std::error_code ec;
+  const std::string dir = std::filesystem::exists(join(partial, kResumeFile), ec) ? partial : given.out;
   std::vector<std::uint8_t> bytes;
-  const std::string path = join(given.out, kResumeFile);
+  const std::string path = join(dir, kResumeFile);
   if (!posix::read_file(path, bytes, error)) return false;
-  std::vector<std::vector<std::uint8_t>> parts;
-  report::Json state;
-  if (!unpack(bytes, parts) || parts.empty() ||
-      !report::parse_json(std::string(parts[0].begin(), parts[0].end()), state, error)) {
-    error = path + ": not an otl replay resume file (damaged or from another version)";
+  detail::ResumeState state;
+  if (!detail::decode_resume_state(bytes, state, error)) {
+    error = path + ": " + error;
     return false;
   }
-  const report::Json* args = state.find("args");
-  if (args == nullptr || !args->is_array()) {
-    error = path + ": no saved arguments";
+  const report::Json* args = state.progress.find("args");
+  const report::Json* commit_to = state.progress.find("commit_to");
+  const report::Json* done = state.progress.find("finished");
+  if (args == nullptr || !args->is_array() || commit_to == nullptr || !commit_to->is_string() || done == nullptr) {
+    error = path + ": damaged progress (no saved arguments)";
     return false;
   }
   std::vector<std::string> saved;
-  for (std::size_t i = 0; i < args->size(); ++i) saved.push_back(args->at(i).as_string());
+  for (std::size_t i = 0; i < args->size(); ++i) {
+    if (!args->at(i).is_string()) {
+      error = path + ": damaged progress (an argument is not a string)";
+      return false;
+    }
+    saved.push_back(args->at(i).as_string());
+  }
   if (!parse_replay_options(saved, out, error)) {
     error = path + ": saved arguments: " + error;
     return false;
   }
-  out.out = given.out;
+  out.out = dir;
+  out.commit_to = commit_to->as_string();
   out.resume = true;
   out.crash_after_frames = given.crash_after_frames;
+  finished = done->as_bool();
+  return true;
+}
+
+bool has_entries(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(dir, ec) && !std::filesystem::is_empty(dir, ec);
+}
+
+/// Where a new run writes: OUT itself when it is new or empty; over a previous run (only
+/// with --force) OUT.partial, moved over OUT once everything is written, so a run that
+/// fails half-way leaves the previous one whole.  Then a probe write, so a directory that
+/// cannot be written is an error before the first frame rather than after the last.
+int prepare_output(ReplayOptions& o, std::string& error) {
+  if (!o.resume && has_entries(o.out)) {
+    if (!o.force) {
+      std::fprintf(stderr,
+                   "otl replay: %s holds a previous run; give --force to replace it (it is replaced only once the "
+                   "new run has finished) or another --out\n",
+                   o.out.c_str());
+      return 2;
+    }
+    o.commit_to = o.out;
+    o.out += ".partial";
+    std::error_code ec;
+    std::filesystem::remove_all(o.out, ec);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  const std::string probe = join(o.out, ".otl-write-probe");
+  if (ec || !write_text(probe, "probe\n", error)) {
+    error = o.out + ": cannot write the run there (" + (ec ? ec.message() : error) + ")";
+    return kExitFailure;
+  }
+  std::filesystem::remove(probe, ec);
+  return kExitOk;
+}
+
+/// Moves a finished --force run from OUT.partial over the previous run in OUT.
+bool commit_output(const ReplayOptions& o, std::string& error) {
+  if (o.commit_to.empty()) return true;
+  const std::string old = o.commit_to + ".replaced";
+  std::error_code ec;
+  std::filesystem::remove_all(old, ec);
+  std::filesystem::rename(o.commit_to, old, ec);
+  if (!ec) std::filesystem::rename(o.out, o.commit_to, ec);
+  if (ec) {
+    error = o.out + ": cannot move the finished run over " + o.commit_to + " (" + ec.message() + ")";
+    return false;
+  }
+  std::filesystem::remove_all(old, ec);
   return true;
 }
 
@@ -783,9 +828,15 @@ std::string f3(double v) {
 int run_replay(const ReplayOptions& given) {
   ReplayOptions o = given;
   std::string error;
-  if (given.resume && !resume_options(given, o, error)) {
+  bool finished = false;
+  if (given.resume && !resume_options(given, o, finished, error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
+  }
+  if (finished) {
+    std::printf("otl replay: %s: the run has finished; nothing to resume (report %s)\n", o.out.c_str(),
+                join(o.out, "index.html").c_str());
+    return kExitOk;
   }
   auto train = open_source(o.dir, o.source);
   if (!train) {
@@ -801,6 +852,11 @@ int run_replay(const ReplayOptions& given) {
   if (!make_split(o, train.value(), eval_source, eval, split, error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
+  }
+  const int ready = prepare_output(o, error);
+  if (ready != kExitOk) {
+    if (!error.empty()) std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return ready;
   }
   g_interrupted = 0;
   std::signal(SIGINT, on_interrupt);
@@ -844,7 +900,11 @@ int run_replay(const ReplayOptions& given) {
   if (main.interrupted) {
     std::printf("otl replay: interrupted after %llu frames, everything saved; continue with: otl replay --resume %s\n",
                 static_cast<unsigned long long>(main.frames), o.out.c_str());
+  } else if (!commit_output(o, error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return kExitFailure;
   }
+  const std::string report_dir = main.interrupted || o.commit_to.empty() ? o.out : o.commit_to;
   std::string scores;
   if (main.eval_rows > 0) {
     const std::string absent = report::absent_classes(main.learned);
@@ -855,7 +915,7 @@ int run_replay(const ReplayOptions& given) {
   }
   std::printf("otl replay: %llu frames, %llu samples learned%s; report %s\n",
               static_cast<unsigned long long>(main.frames), static_cast<unsigned long long>(total(main.samples_learned)),
-              scores.c_str(), join(o.out, "index.html").c_str());
+              scores.c_str(), join(report_dir, "index.html").c_str());
   if (o.strict && !extra.warnings.empty() && code == kExitOk) {
     std::fprintf(stderr, "otl replay: --strict: %zu warning(s), exiting with 1\n", extra.warnings.size());
     return kExitFailure;

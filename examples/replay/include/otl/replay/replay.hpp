@@ -33,6 +33,10 @@ struct ReplayOptions {
   bool ablation = false;               ///< also run the other two wirings, side by side
   std::uint32_t pictures = 6;          ///< bird's-eye views of evenly spaced frames
   bool resume = false;                 ///< continue `out` from its last checkpoint
+  bool force = false;                  ///< --force: replace a previous run in `out` (once the new one has finished)
+  /// Set by run_replay: the directory a --force run is moved to when it has finished (out is
+  /// then OUT.partial); saved in resume.state so a resumed one still lands there.
+  std::string commit_to;
   /// Testing aid: after this many frames (and the checkpoint due then), exit at once with
   /// status 137 and no final save, as a SIGKILL would.  0: off.
   std::uint32_t crash_after_frames = 0;
