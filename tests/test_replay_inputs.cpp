@@ -190,3 +190,50 @@ TEST_CASE("replay inputs: unknown options exit 2, a directory that is not KITTI 
   CHECK(r.code == 1);
   CHECK(r.err.find(drive_dir()) != std::string::npos);
 }
+
+TEST_CASE("replay inputs: suspicious input is said (warnings), and --strict fails on it", "[replay]") {
+  TempDir tmp("suspicious");
+  const std::string drive = copy_drive(tmp);
+  // An empty cloud file (a hard link of the shared drive: replace, do not truncate it).
+  fs::remove(frame_file(drive, 3));
+  write_text(frame_file(drive, 3), "");
+  // Labels of a frame whose cloud is gone; a box with a negative size.
+  fs::remove(frame_file(drive, 8));
+  std::string labels = read_text(drive + "/label_02/0000.txt");
+  fs::remove(drive + "/label_02/0000.txt");
+  labels += "5 99 Car 0 0 0 100 150 300 250 -1.5 1.8 4.2 1 1.7 10 0\n";
+  write_text(drive + "/label_02/0000.txt", labels);
+  // Detections for a frame the drive does not hold.
+  const std::string yolo = drive + "/detections/yolo_coco/0000.txt";
+  const std::string detections = read_text(yolo);
+  fs::remove(yolo);
+  write_text(yolo, detections + "9999,-1,100,150,300,250,0.95,2\n");
+
+  const std::string out = tmp / "out";
+  Captured r = replay_captured({drive, "--out", out, "--frames", "0:12", "--pictures", "0", "--no-comparators"});
+  INFO(r.err);
+  CHECK(r.code == 0);
+  for (const char* what : {"1 cloud files are empty (0 points)", "ground-truth labels for frames that have no cloud file",
+                           "1 labelled boxes have a size <= 0 or > 30 m",
+                           "6 detections for frames the sequence does not hold"}) {  // frame 8 + 9999
+    INFO(what);
+    CHECK(r.err.find(std::string("warning: ") + drive) != std::string::npos);
+    CHECK(r.err.find(what) != std::string::npos);
+  }
+  CHECK(at(read_json(out + "/metrics.json"), "warnings").size() == 4);
+  r = replay_captured({drive, "--out", out, "--force", "--frames", "0:12", "--pictures", "0", "--no-comparators",
+                       "--strict"});
+  CHECK(r.code == 1);
+
+  // A calibration whose P2 is all zero: nothing can project into the camera.
+  const std::string calib_path = drive + "/calib/0000.txt";
+  std::string calib = read_text(calib_path);
+  const std::size_t p2 = calib.find("P2:");
+  REQUIRE(p2 != std::string::npos);
+  const std::size_t eol = calib.find('\n', p2);
+  calib.replace(p2, eol - p2, "P2: 0 0 0 0 0 0 0 0 0 0 0 0");
+  fs::remove(calib_path);
+  write_text(calib_path, calib);
+  r = replay_captured({drive, "--out", out, "--force", "--frames", "0:12", "--pictures", "0", "--no-comparators"});
+  CHECK(r.err.find("degenerate calibration (P2 determinant 0") != std::string::npos);
+}

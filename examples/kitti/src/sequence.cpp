@@ -49,16 +49,23 @@ Expected<std::vector<Frame>> frames_of(const std::string& cloud_dir, const Expec
   return frames;
 }
 
-void attach_labels(const std::vector<Label>& labels, std::vector<Frame>& frames) {
+/// Returns the number of labels for frames the sequence does not hold (no cloud file).
+std::size_t attach_labels(const std::vector<Label>& labels, std::vector<Frame>& frames) {
   std::map<int, Frame*> by_index;
   for (Frame& frame : frames) {
     frame.has_labels = true;
     by_index[frame.index] = &frame;
   }
+  std::size_t without_frame = 0;
   for (const Label& label : labels) {
     const auto found = by_index.find(label.frame);
-    if (found != by_index.end()) found->second->labels.push_back(label);
+    if (found != by_index.end()) {
+      found->second->labels.push_back(label);
+    } else {
+      ++without_frame;
+    }
   }
+  return without_frame;
 }
 
 void attach_oxts(std::vector<Frame>& frames, const std::vector<OxtsRecord>& records) {
@@ -184,7 +191,7 @@ Expected<Sequence> open_tracking_sequence(const std::string& training_dir, const
   if (detail::is_regular_file(label_path)) {
     auto labels = read_tracking_labels(label_path);
     if (!labels) return labels.error();
-    attach_labels(labels.value(), out.frames);
+    out.labels_without_frame = attach_labels(labels.value(), out.frames);
   }
   const std::string oxts_path = join(join(training_dir, "oxts"), file);
   return with_oxts_and_detections(std::move(out),

@@ -846,6 +846,7 @@ int run_replay(const ReplayOptions& given) {
   detail::ReportInputs extra;
   extra.detections = describe_detection_files(train.value());
   std::fputs(extra.detections.c_str(), stderr);
+  for (const std::string& w : train.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   Split split;
   Source eval_source;
   const Source* eval = nullptr;
@@ -887,8 +888,10 @@ int run_replay(const ReplayOptions& given) {
       extra.ablation.push_back(std::move(s));
     }
   }
-  extra.warnings = run_warnings(train.value(), main);
-  for (const std::string& w : extra.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  extra.warnings = train.value().warnings;
+  const std::vector<std::string> after = run_warnings(train.value(), main);
+  extra.warnings.insert(extra.warnings.end(), after.begin(), after.end());
+  for (const std::string& w : after) std::fprintf(stderr, "warning: %s\n", w.c_str());
   extra.notes = run_notes(train.value(), main);
   for (const std::string& n : extra.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   const std::string title = "otl replay: " + train.value().sequence.name + " (" + pipeline::to_string(o.wiring) + ")";

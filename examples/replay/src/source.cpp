@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <string_view>
 
@@ -204,6 +205,54 @@ std::vector<kitti::Detection> ground_truth_detections(const kitti::Frame& frame)
   return out;
 }
 
+std::vector<std::string> suspicious_input(const Source& source) {
+  std::vector<std::string> out;
+  const kitti::Sequence& seq = source.sequence;
+  for (const DetectionFileUse& f : source.detection_files) {
+    if (f.no_frame > 0) {
+      out.push_back(f.path + ": " + std::to_string(f.no_frame) +
+                    " detections for frames the sequence does not hold (frames renumbered, or another sequence's file?)");
+    }
+  }
+  if (seq.labels_without_frame > 0) {
+    out.push_back(seq.path + ": " + std::to_string(seq.labels_without_frame) +
+                  " ground-truth labels for frames that have no cloud file");
+  }
+  std::size_t empty = 0, bad_boxes = 0;
+  std::set<const kitti::Calibration*> calibrations;
+  for (const kitti::Frame& f : seq.frames) {
+    std::error_code ec;
+    if (std::filesystem::file_size(f.cloud_path, ec) == 0 && !ec) ++empty;
+    calibrations.insert(f.calibration.get());
+    for (const kitti::Label& l : f.labels) {
+      if (l.dont_care()) continue;
+      const Eigen::Vector3d d = l.dimensions;
+      if (!(d.minCoeff() > 0.0) || d.maxCoeff() > 30.0) ++bad_boxes;
+    }
+  }
+  if (empty > 0) out.push_back(seq.path + ": " + std::to_string(empty) + " cloud files are empty (0 points)");
+  if (bad_boxes > 0) {
+    out.push_back(seq.path + ": " + std::to_string(bad_boxes) +
+                  " labelled boxes have a size <= 0 or > 30 m (they match no cluster)");
+  }
+  for (const kitti::Calibration* c : calibrations) {
+    const double p2 = c->projection[2].leftCols<3>().determinant();
+    const double rotation = c->velo_to_cam.topLeftCorner<3, 3>().determinant();
+    if (!(std::fabs(p2) > 1e-9) || !(std::fabs(rotation - 1.0) < 0.01)) {
+      out.push_back(seq.path + ": degenerate calibration (P2 determinant " + std::to_string(p2) +
+                    ", Tr_velo_cam rotation determinant " + std::to_string(rotation) +
+                    "): nothing projects into the camera");
+      break;
+    }
+  }
+  if (!seq.oxts.empty() && !seq.frames.empty() && source.poses.empty()) {
+    out.push_back(seq.path + ": the oxts file has " + std::to_string(seq.oxts.size()) +
+                  " records but the frames go to " + std::to_string(seq.frames.back().index) +
+                  ": ego motion is off (tracking in the sensor frame)");
+  }
+  return out;
+}
+
 std::string describe_detection_files(const Source& source) {
   std::string out;
   for (const DetectionFileUse& f : source.detection_files) {
@@ -263,6 +312,7 @@ kitti::Expected<Source> open_source(const std::string& dir, const SourceOptions&
       }
     }
   }
+  out.warnings = suspicious_input(out);
   return out;
 }
 

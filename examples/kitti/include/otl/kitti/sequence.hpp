@@ -52,6 +52,7 @@ struct Sequence {
   std::string path;  ///< the directory that was opened
   std::vector<Frame> frames;
   std::vector<OxtsRecord> oxts;  ///< every record of the oxts file(s), also for frames without clouds
+  std::size_t labels_without_frame = 0;  ///< tracking labels of frames that have no cloud file (not attached)
 };
 
 Expected<Sequence> open_tracking_sequence(const std::string& training_dir, const std::string& sequence,

@@ -52,7 +52,16 @@ struct Source {
   /// the drive has no oxts.
   std::vector<RigidTransform> poses;
   bool has_labels = false;      ///< some frame has ground truth
+  /// What looks wrong in the input but does not stop the run (suspicious_input()): the
+  /// replay prints them as warnings, and --strict fails on them.
+  std::vector<std::string> warnings;
 };
+
+/// The warnings of a drive: detections or labels for frames the sequence does not hold,
+/// empty cloud files, a degenerate calibration (P2 or Tr_velo_cam without a rotation), label
+/// boxes with a non-positive or absurd (> 30 m) size, an oxts file shorter than the frames
+/// (ego motion off).
+std::vector<std::string> suspicious_input(const Source& source);
 
 /// Opens dir (a KITTI root, a tracking training dir, a raw drive...).  Errors name the file.
 kitti::Expected<Source> open_source(const std::string& dir, const SourceOptions& options);
