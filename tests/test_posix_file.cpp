@@ -53,3 +53,30 @@ TEST_CASE("monotonic clock does not go backwards", "[posix][clock]") {
   const auto b = otl::posix::monotonic_time_us();
   CHECK(b >= a);
 }
+
+TEST_CASE("write_files_atomic: a model and its checkpoint are replaced together or not at all", "[posix][file]") {
+  const std::string dir = temp_dir();
+  const std::string model = dir + "/model.otl";
+  const std::string checkpoint = dir + "/checkpoint.otl";
+  std::string error;
+  const std::string old_model = "old model", old_checkpoint = "old checkpoint";
+  REQUIRE(otl::posix::write_files_atomic({{model, old_model.data(), old_model.size()},
+                                          {checkpoint, old_checkpoint.data(), old_checkpoint.size()}},
+                                         error));
+  // The second file cannot be written (its directory does not exist): neither is replaced.
+  const std::string new_model = "new model";
+  CHECK_FALSE(otl::posix::write_files_atomic(
+      {{model, new_model.data(), new_model.size()}, {dir + "/missing/checkpoint.otl", "c", 1}}, error));
+  CHECK(error.find(dir + "/missing/checkpoint.otl") == 0);
+  std::vector<std::uint8_t> back;
+  REQUIRE(otl::posix::read_file(model, back, error));
+  CHECK(std::string(back.begin(), back.end()) == old_model);
+  REQUIRE(otl::posix::read_file(checkpoint, back, error));
+  CHECK(std::string(back.begin(), back.end()) == old_checkpoint);
+  // check_writable probes without leaving anything.
+  CHECK(otl::posix::check_writable(model, error));
+  CHECK_FALSE(otl::posix::check_writable(dir + "/missing/x", error));
+  CHECK(std::remove(model.c_str()) == 0);
+  CHECK(std::remove(checkpoint.c_str()) == 0);
+  CHECK(rmdir(dir.c_str()) == 0);  // no temporary left behind
+}

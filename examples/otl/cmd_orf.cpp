@@ -468,15 +468,6 @@ bool read_bytes(const std::string& path, std::vector<std::uint8_t>& bytes) {
   return true;
 }
 
-bool write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::string error;
-  if (!posix::write_file_atomic(path, bytes.data(), bytes.size(), error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return false;
-  }
-  return true;
-}
-
 /// A forest restored from a checkpoint file (its config wins over the flags).
 bool resume(const std::string& path, HostForest& host) {
   std::vector<std::uint8_t> bytes;
@@ -501,6 +492,14 @@ int run_orf_train_impl(const Args& args) {
   if (o.positional.size() != 1 || o.find("out") == nullptr) {
     return usage_error("orf-train", "expected TRAIN.libsvm --out MODEL");
   }
+  // An output that cannot be written is an error before the training, not after it.
+  for (const char* key : {"out", "checkpoint-out"}) {
+    std::string error;
+    if (o.find(key) != nullptr && !posix::check_writable(*o.find(key), error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return kExitFailure;
+    }
+  }
   HostForest host;
   if (const std::string* from = o.find("resume")) {
     if (!resume(*from, host)) return kExitFailure;
@@ -521,16 +520,25 @@ int run_orf_train_impl(const Args& args) {
   }
   std::vector<std::uint8_t> model(host.forest.compact_model_bytes());
   std::size_t written = 0;
-  if (host.forest.write_compact_model(ByteSpan(model.data(), model.size()), written) != Status::ok ||
-      !write_bytes(*o.find("out"), model)) {
+  if (host.forest.write_compact_model(ByteSpan(model.data(), model.size()), written) != Status::ok) {
+    std::fprintf(stderr, "orf-train: serialising the model failed\n");
     return kExitFailure;
   }
+  // The model and its checkpoint are one result: both are replaced, or neither.
+  std::vector<posix::FileContent> files{{*o.find("out"), model.data(), model.size()}};
+  std::vector<std::uint8_t> checkpoint;
   if (const std::string* checkpoint_path = o.find("checkpoint-out")) {
-    std::vector<std::uint8_t> checkpoint(host.forest.checkpoint_bytes());
-    if (host.forest.write_checkpoint(ByteSpan(checkpoint.data(), checkpoint.size()), written) != Status::ok ||
-        !write_bytes(*checkpoint_path, checkpoint)) {
+    checkpoint.resize(host.forest.checkpoint_bytes());
+    if (host.forest.write_checkpoint(ByteSpan(checkpoint.data(), checkpoint.size()), written) != Status::ok) {
+      std::fprintf(stderr, "orf-train: serialising the checkpoint failed\n");
       return kExitFailure;
     }
+    files.push_back({*checkpoint_path, checkpoint.data(), checkpoint.size()});
+  }
+  std::string error;
+  if (!posix::write_files_atomic(files, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return kExitFailure;
   }
   const orf::ForestStats& st = host.forest.stats();
   std::printf("learned %llu samples (%llu in this run), %llu splits, %llu split attempts refused by full pools; "

@@ -66,8 +66,13 @@ bool read_file(const std::string& path, std::vector<std::uint8_t>& out, std::str
   return true;
 }
 
-bool write_file_atomic(const std::string& path, const void* data, std::size_t size, std::string& error) {
-  std::string temp = path + ".tmp.XXXXXX";
+namespace {
+
+/// data into a fresh temporary beside path, fsynced; its name in temp.  False (and no
+/// temporary left) on failure.
+bool write_temporary(const std::string& path, const void* data, std::size_t size, std::string& temp,
+                     std::string& error) {
+  temp = path + ".tmp.XXXXXX";
   const int fd = ::mkstemp(temp.data());
   if (fd < 0) {
     error = describe(path, "cannot create temporary file");
@@ -84,18 +89,51 @@ bool write_file_atomic(const std::string& path, const void* data, std::size_t si
     return false;
   }
   ::chmod(temp.c_str(), 0644);
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    error = describe(path, "cannot rename temporary file into place");
-    ::unlink(temp.c_str());
-    return false;
-  }
+  return true;
+}
+
+void sync_directory_of(const std::string& path) {
   const int dir = ::open(directory_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     ::fsync(dir);
     ::close(dir);
   }
+}
+
+}  // namespace
+
+bool write_files_atomic(const std::vector<FileContent>& files, std::string& error) {
+  std::vector<std::string> temps;
+  for (const FileContent& f : files) {
+    std::string temp;
+    if (!write_temporary(f.path, f.data, f.size, temp, error)) {
+      for (const std::string& t : temps) ::unlink(t.c_str());
+      return false;
+    }
+    temps.push_back(temp);
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (::rename(temps[i].c_str(), files[i].path.c_str()) != 0) {
+      error = describe(files[i].path, "cannot rename temporary file into place");
+      for (std::size_t j = i; j < temps.size(); ++j) ::unlink(temps[j].c_str());
+      return false;
+    }
+    sync_directory_of(files[i].path);
+  }
   error.clear();
   return true;
+}
+
+bool check_writable(const std::string& path, std::string& error) {
+  std::string temp;
+  if (!write_temporary(path, "", 0, temp, error)) return false;
+  ::unlink(temp.c_str());
+  error.clear();
+  return true;
+}
+
+bool write_file_atomic(const std::string& path, const void* data, std::size_t size, std::string& error) {
+  return write_files_atomic({FileContent{path, data, size}}, error);
 }
 
 }  // namespace otl::posix

@@ -16,4 +16,21 @@ bool read_file(const std::string& path, std::vector<std::uint8_t>& out, std::str
 /// old file is then untouched and the temporary removed).
 bool write_file_atomic(const std::string& path, const void* data, std::size_t size, std::string& error);
 
+/// One file of write_files_atomic().
+struct FileContent {
+  std::string path;
+  const void* data = nullptr;
+  std::size_t size = 0;
+};
+
+/// Writes several files that belong together (a model and its checkpoint) all or nothing:
+/// every file is written and fsynced to a temporary beside it first; only when all of them
+/// succeeded are they renamed into place.  A failed write leaves every old file untouched
+/// and removes the temporaries.  False with error = "path: reason".
+bool write_files_atomic(const std::vector<FileContent>& files, std::string& error);
+
+/// Whether a file can be created in path's directory (a probe file, removed again): lets a
+/// command refuse an unwritable output before its work.  False with error = "path: reason".
+bool check_writable(const std::string& path, std::string& error);
+
 }  // namespace otl::posix
