@@ -13,6 +13,17 @@ endif()
 if(NOT OTL_BUILD_HOST_TOOLS)
   return()
 endif()
+# otl/host/build_commit.hpp: the git commit of the build, for `otl --version` and metrics.json
+# (regenerated on every build, rewritten only when it changes).
+set(OTL_BUILD_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated-host/otl/host/build_commit.hpp)
+add_custom_target(otl_build_commit
+  COMMAND ${CMAKE_COMMAND} -D SOURCE_DIR=${PROJECT_SOURCE_DIR} -D OUT=${OTL_BUILD_COMMIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_commit.cmake
+  BYPRODUCTS ${OTL_BUILD_COMMIT_HEADER}
+  COMMENT "otl build commit")
+add_library(otl_build_info INTERFACE)
+target_include_directories(otl_build_info INTERFACE ${PROJECT_BINARY_DIR}/generated-host)
+add_dependencies(otl_build_info otl_build_commit)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
   add_subdirectory(report)
 endif()

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "command.hpp"
+#include "otl/core/version.hpp"
+#include "otl/host/build_commit.hpp"
 
 namespace {
 
@@ -13,7 +15,8 @@ using otl::cli::Command;
 bool is_help(const std::string& arg) { return arg == "--help" || arg == "-h"; }
 
 void print_overview(std::FILE* out) {
-  std::fputs("usage: otl <command> [arguments]   (otl <command> --help for details)\n\ncommands:\n", out);
+  std::fputs("usage: otl <command> [arguments]   (otl <command> --help for details; otl --version)\n\ncommands:\n",
+             out);
   for (const Command& command : otl::cli::commands()) {
     if (!command.hidden) std::fprintf(out, "  %-14s %s\n", command.name, command.summary);
   }
@@ -27,6 +30,10 @@ int dispatch(int argc, char* argv[]) {
   const std::string name = argv[1];
   if (is_help(name)) {
     print_overview(stdout);
+    return otl::cli::kExitOk;
+  }
+  if (name == "--version") {
+    std::printf("otl %s (commit %s)\n", otl::kVersion, otl::host::kBuildCommit);
     return otl::cli::kExitOk;
   }
   for (const Command& command : otl::cli::commands()) {

@@ -11,3 +11,10 @@ otl_add_module(core
     src/geometry.cpp
     src/self_test.cpp
   DEPENDS Eigen3::Eigen)
+
+# otl/core/version.hpp from project(otl VERSION ...): generated into the build tree, installed
+# beside the other core headers.
+set(_otl_generated ${PROJECT_BINARY_DIR}/generated)
+configure_file(version.hpp.in ${_otl_generated}/otl/core/version.hpp @ONLY)
+target_include_directories(otl_core PUBLIC $<BUILD_INTERFACE:${_otl_generated}>)
+install(FILES ${_otl_generated}/otl/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/otl/core)

@@ -13,6 +13,8 @@
 #include <map>
 #include <memory>
 
+#include "otl/core/version.hpp"
+#include "otl/host/build_commit.hpp"
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/velodyne.hpp"
@@ -577,6 +579,7 @@ int Run::execute(RunSummary& summary) {
 
 report::Json source_json(const ReplayOptions& o, const Source& train, const Split& split) {
   report::Json j = report::Json::object();
+  j.set("otl_version", otl::kVersion).set("otl_commit", otl::host::kBuildCommit);
   j.set("dir", o.dir).set("kind", kitti::to_string(train.sequence.kind)).set("sequence", train.sequence.name);
   j.set("detector", train.detector);
   report::Json files = report::Json::array();
