@@ -2,7 +2,9 @@
 // run, same crop), preprocessing, and the grid's adversarial cases (all points in one
 // cell, one dense cluster, two dense cells just out of reach).  Baseline: the KD-tree
 // (nanoflann) BFS, and for the synthetic cases a single pass over the points.  Also a digest of
-// the grid's output on every sample frame, so a speed round can show it changed nothing.
+// the grid's output on every sample frame, so a speed round can show it changed nothing, and
+// the KD-tree on degenerate clouds (identical points, points within 1 cm), which its region
+// growing once did in n² (issue 17).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "bench.hpp"
 #include "otl/cluster/clusterer.hpp"
 #include "otl/cluster/grid_clusterer.hpp"
+#include "otl/cluster/kdtree_clusterer.hpp"
 #include "otl/cluster/preprocess.hpp"
 #include "otl/core/crc32.hpp"
 #include "otl/core/random.hpp"
@@ -47,14 +50,16 @@ std::vector<PointXYZI> crop(const std::vector<PointXYZI>& in) {
   return out;
 }
 
-struct Runner {
+/// A clusterer (Clusterer, GridClusterer or KdTreeClusterer) with its arena and output set.
+template <class Method>
+struct BasicRunner {
   std::unique_ptr<unsigned char[]> buffer;
   std::size_t bytes = 0;
   std::unique_ptr<Arena> arena;
-  Clusterer clusterer;
+  Method clusterer;
   ClusterSet set;
-  explicit Runner(const ClusterConfig& config) {
-    bytes = Clusterer::required_bytes(config) + ClusterSet::required_bytes(config.max_clusters, config.max_input_points);
+  explicit BasicRunner(const ClusterConfig& config) {
+    bytes = Method::required_bytes(config) + ClusterSet::required_bytes(config.max_clusters, config.max_input_points);
     buffer.reset(new unsigned char[bytes]);
     arena = std::make_unique<Arena>(buffer.get(), bytes);
     if (clusterer.init(config, *arena) != Status::ok || set.init(*arena, config.max_clusters, config.max_input_points) != Status::ok) {
@@ -64,6 +69,7 @@ struct Runner {
   }
   void run(const std::vector<PointXYZI>& points) { clusterer.cluster(PointView(points.data(), points.size()), set); }
 };
+using Runner = BasicRunner<Clusterer>;
 
 ClusterConfig command_config(Method method) {
   ClusterConfig c;
@@ -91,24 +97,17 @@ void bench_frame(const std::string& name, const std::vector<PointXYZI>& points, 
 void bench_synthetic(const std::string& name, const std::vector<PointXYZI>& points, int repeat) {
   ClusterConfig config = command_config(Method::grid);
   config.max_points = 1000000;
-  const std::size_t bytes = GridClusterer::required_bytes(config) +
-                            ClusterSet::required_bytes(config.max_clusters, config.max_input_points);
-  std::unique_ptr<unsigned char[]> buffer(new unsigned char[bytes]);
-  Arena arena(buffer.get(), bytes);
-  GridClusterer grid;
-  ClusterSet set;
-  grid.init(config, arena);
-  set.init(arena, config.max_clusters, config.max_input_points);
+  BasicRunner<GridClusterer> grid(config);
   const auto scan_time = bench::time_runs(repeat, [&] {
     float s = 0.0F;
     for (const auto& p : points) s += p.x * p.x + p.y * p.y;
     g_sink = s;
   });
-  const auto grid_time = bench::time_runs(repeat, [&] { grid.cluster(PointView(points.data(), points.size()), set); });
+  const auto grid_time = bench::time_runs(repeat, [&] { grid.run(points); });
   bench::report(name + ": one pass (baseline)", scan_time);
   bench::report(name + ": grid", grid_time, &scan_time);
-  std::printf("  %zu points, %zu clusters, %llu point-pair tests\n", points.size(), set.size(),
-              static_cast<unsigned long long>(grid.last_pair_tests()));
+  std::printf("  %zu points, %zu clusters, %llu point-pair tests\n", points.size(), grid.set.size(),
+              static_cast<unsigned long long>(grid.clusterer.last_pair_tests()));
 }
 
 /// The grid's residual worst case: two dense arcs in neighbouring cells, concentric, radii
@@ -132,6 +131,42 @@ std::vector<PointXYZI> uniform_square(std::uint64_t seed, std::size_t n, float s
   return points;
 }
 
+/// The KD-tree method on a degenerate cloud, with the grid as the same-run baseline (both
+/// keep blobs of any size: max_points 10^6).  Also the KD-tree's reported points per input
+/// point (its work: each search in a blob reports the whole blob, so searching around every
+/// point was n²), and whether both give the same clusters.
+void bench_kdtree_degenerate(const std::string& name, const std::vector<PointXYZI>& points, int repeat) {
+  if (!kdtree_available()) return;
+  ClusterConfig config = command_config(Method::kdtree);
+  config.max_points = 1000000;
+  BasicRunner<KdTreeClusterer> kdtree(config);
+  config.method = Method::grid;
+  BasicRunner<GridClusterer> grid(config);
+  const int runs = repeat < 5 ? repeat : 5;
+  const auto grid_time = bench::time_runs(runs, [&] { grid.run(points); });
+  const auto kd_time = bench::time_runs(runs, [&] { kdtree.run(points); });
+  bool same = kdtree.set.size() == grid.set.size();
+  for (std::size_t k = 0; same && k < grid.set.size(); ++k) same = kdtree.set[k].count == grid.set[k].count;
+  bench::report(name + ": grid (baseline)", grid_time);
+  bench::report(name + ": kdtree", kd_time, &grid_time);
+  std::printf("  %zu points, %zu clusters, kdtree reported %.2f points per point, same clusters as the grid: %s\n",
+              points.size(), kdtree.set.size(),
+              static_cast<double>(kdtree.clusterer.last_reported_points()) / static_cast<double>(points.size()),
+              same ? "yes" : "NO");
+}
+
+std::vector<PointXYZI> identical_points(std::size_t n) {
+  return std::vector<PointXYZI>(n, PointXYZI{10.0F, 5.0F, -1.0F, 0.0F});
+}
+
+std::vector<PointXYZI> dense_line(std::size_t n, float length) {
+  std::vector<PointXYZI> points;
+  for (std::size_t k = 0; k < n; ++k) {
+    points.push_back(PointXYZI{10.0F + length * static_cast<float>(k) / static_cast<float>(n), 5.0F, -1.0F, 0.0F});
+  }
+  return points;
+}
+
 /// Feeds the whole output of a clustering call: stats, and per cluster its points and every
 /// float of its geometry (bit patterns).
 void feed(Crc32& crc, const ClusterSet& set) {
@@ -148,29 +183,45 @@ void feed(Crc32& crc, const ClusterSet& set) {
   }
 }
 
-/// CRC-32 of the grid's output on every .bin file under root (sorted paths), cropped as
-/// `otl cluster` does, single tolerance and rings: a speed round that claims an unchanged
-/// output must leave both digests as docs/benchmarks.md records them.
-void print_output_digest(const std::string& root) {
+struct Digests {
+  std::uint32_t single = 0;
+  std::uint32_t rings = 0;
+};
+
+/// CRC-32 of one method's output on the files, cropped as `otl cluster` does, single
+/// tolerance and rings.
+Digests output_digests(const std::vector<std::string>& files, Method method) {
+  ClusterConfig rings = command_config(method);
+  rings.use_rings = true;
+  Runner single_runner(command_config(method));
+  Runner ring_runner(rings);
+  Crc32 single_crc, ring_crc;
+  for (const std::string& file : files) {
+    const std::vector<PointXYZI> points = crop(read_velodyne(file));
+    single_runner.run(points);
+    feed(single_crc, single_runner.set);
+    ring_runner.run(points);
+    feed(ring_crc, ring_runner.set);
+  }
+  return Digests{single_crc.value(), ring_crc.value()};
+}
+
+/// The grid's digests on every .bin file under root (sorted paths): a speed round that claims
+/// an unchanged output must leave both as docs/benchmarks.md records them.  Without --smoke
+/// the KD-tree's too, which must equal the grid's (the same output, bit for bit).
+void print_output_digest(const std::string& root, bool with_kdtree) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (entry.is_regular_file() && entry.path().extension() == ".bin") files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
-  ClusterConfig rings = command_config(Method::grid);
-  rings.use_rings = true;
-  Runner single_grid(command_config(Method::grid));
-  Runner ring_grid(rings);
-  Crc32 single_crc, ring_crc;
-  for (const std::string& file : files) {
-    const std::vector<PointXYZI> points = crop(read_velodyne(file));
-    single_grid.run(points);
-    feed(single_crc, single_grid.set);
-    ring_grid.run(points);
-    feed(ring_crc, ring_grid.set);
-  }
-  std::printf("output digest over %zu frames (cropped): single tolerance %08x, rings %08x\n", files.size(),
-              single_crc.value(), ring_crc.value());
+  const Digests grid = output_digests(files, Method::grid);
+  std::printf("output digest over %zu frames (cropped): single tolerance %08x, rings %08x\n", files.size(), grid.single,
+              grid.rings);
+  if (!with_kdtree || !kdtree_available()) return;
+  const Digests kdtree = output_digests(files, Method::kdtree);
+  std::printf("kdtree output digest: single tolerance %08x, rings %08x (%s the grid's)\n", kdtree.single, kdtree.rings,
+              kdtree.single == grid.single && kdtree.rings == grid.rings ? "equal to" : "DIFFERENT FROM");
 }
 
 }  // namespace
@@ -211,7 +262,7 @@ int main(int argc, char** argv) {
     bench::report("  preprocess (paper, RANSAC 100 it)", pre_time);
     bench::report("  grid, rings + merge", ring_time);
     bench::report("  grid, single 0.5 m (pipeline default)", single_time);
-    print_output_digest(root);
+    print_output_digest(root, !options.smoke);
   } else {
     std::printf("KITTI frames not found under %s: real-frame cases skipped\n", root.c_str());
   }
@@ -220,5 +271,15 @@ int main(int argc, char** argv) {
   bench_synthetic("100k points in a 15 m square", uniform_square(3, 100000, 15.0F), options.repeat);
   bench_synthetic("2 x 1000 points, concentric arcs", concentric_arcs(1000), options.repeat);
   bench_synthetic("2 x 4000 points, concentric arcs", concentric_arcs(4000), options.repeat);
+  bench_kdtree_degenerate("40k identical points", identical_points(40000), options.repeat);
+  bench_kdtree_degenerate("40k points within 1 cm", uniform_square(4, 40000, 0.01F), options.repeat);
+  bench_kdtree_degenerate("120k identical points", identical_points(120000), options.repeat);
+  bench_kdtree_degenerate("120k points within 1 cm", uniform_square(5, 120000, 0.01F), options.repeat);
+  std::vector<PointXYZI> two_blobs = identical_points(20000);
+  const std::vector<PointXYZI> small_square = uniform_square(6, 20000, 0.01F);
+  two_blobs.insert(two_blobs.end(), small_square.begin(), small_square.end());
+  bench_kdtree_degenerate("20k identical + 20k within 1 cm (one blob)", two_blobs, options.repeat);
+  bench_kdtree_degenerate("40k points on a 1 m line", dense_line(40000, 1.0F), options.repeat);
+  bench_kdtree_degenerate("120k points in a 1 m square", uniform_square(7, 120000, 1.0F), options.repeat);
   return 0;
 }

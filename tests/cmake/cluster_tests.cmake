@@ -7,6 +7,7 @@ otl_add_test(otl_cluster_tests
     test_cluster_caps.cpp
     test_cluster_preprocess.cpp
     test_cluster_kitti.cpp
+    test_cluster_degenerate.cpp
   LIBS otl::cluster otl::kitti otl::alloc_counter)
 otl_report_skips(otl_cluster_tests)
 

@@ -5,7 +5,7 @@ namespace otl::cluster {
 std::size_t KdTreeClusterer::required_bytes(const ClusterConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
   return detail::Assembler::required_bytes(config) + 5 * Arena::bytes_for<std::uint32_t>(n) +
-         Arena::bytes_for<float>(2 * n);
+         Arena::bytes_for<float>(2 * n) + Arena::bytes_for<std::uint8_t>(n);
 }
 
 Status KdTreeClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -21,8 +21,9 @@ Status KdTreeClusterer::init(const ClusterConfig& config, Arena& arena) noexcept
   xy_ = arena.allocate<float>(2 * n);
   scratch_.queue = arena.allocate<std::uint32_t>(n);
   scratch_.found = arena.allocate<std::uint32_t>(n);
+  scratch_.covered = arena.allocate<std::uint8_t>(n);
   if (labels_ == nullptr || ring_order_ == nullptr || local_label_ == nullptr || xy_ == nullptr ||
-      scratch_.queue == nullptr || scratch_.found == nullptr) {
+      scratch_.queue == nullptr || scratch_.found == nullptr || scratch_.covered == nullptr) {
     return Status::capacity_exceeded;
   }
   initialized_ = true;
@@ -34,6 +35,7 @@ Status KdTreeClusterer::cluster(PointView points, ClusterSet& out) noexcept {
   if (!out.initialized()) return Status::invalid_argument;
   const std::uint32_t n = detail::begin_frame(points, config_, out);
   ClusterStats& stats = out.mutable_stats();
+  reported_points_ = 0;
   // Group the admitted points by ring (ascending index inside each ring).
   std::uint32_t ring_begin[kRingCount + 1] = {};
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -58,7 +60,8 @@ Status KdTreeClusterer::cluster(PointView points, ClusterSet& out) noexcept {
     const std::uint32_t count = ring_begin[r + 1] - begin;
     if (count == 0) continue;
     const Status status = detail::kdtree_components(xy_ + 2 * static_cast<std::size_t>(begin), count,
-                                                    detail::ring_tolerance(config_, r), scratch_, local_label_ + begin);
+                                                    detail::ring_tolerance(config_, r), scratch_, local_label_ + begin,
+                                                    reported_points_);
     if (status != Status::ok) {
       out.clear();
       out.set_status(status);

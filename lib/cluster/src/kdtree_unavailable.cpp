@@ -8,7 +8,7 @@ bool kdtree_available() noexcept { return false; }
 
 namespace detail {
 Status kdtree_components(const float* /*xy*/, std::uint32_t /*count*/, float /*tolerance*/, const KdTreeScratch& /*scratch*/,
-                         std::uint32_t* /*component*/) noexcept {
+                         std::uint32_t* /*component*/, std::uint64_t& /*reported*/) noexcept {
   return Status::invalid_config;
 }
 }  // namespace detail

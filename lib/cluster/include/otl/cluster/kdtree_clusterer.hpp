@@ -1,6 +1,9 @@
 #pragma once
 // KdTreeClusterer: the same clustering as GridClusterer (same partition, bit for bit) with
-// nanoflann 1.4.3 radius searches and a breadth-first region growing, as PCL does.
+// nanoflann 1.4.3 radius searches and a breadth-first region growing, as PCL does, except
+// that a point shown to have no unlabelled neighbour left is not searched around (see
+// kdtree_index.cpp): degenerate clouds (identical points, a dense blob) stay near-linear
+// instead of n² (docs/design/cluster.md, "KD-tree method").
 //
 // Host-side second method and cross-check, NOT allocation-free: building the nanoflann
 // index uses the heap (bounded by the point count) on every call, because nanoflann 1.4.3
@@ -26,8 +29,9 @@ namespace otl::cluster {
 namespace detail {
 /// Region-growing buffers of the KD-tree method, caller-owned (from the arena at init).
 struct KdTreeScratch {
-  std::uint32_t* queue = nullptr;  ///< breadth-first queue of one component
-  std::uint32_t* found = nullptr;  ///< exact neighbours of one query point
+  std::uint32_t* queue = nullptr;   ///< breadth-first queue of one component
+  std::uint32_t* found = nullptr;   ///< exact neighbours of one query point (or cover candidates)
+  std::uint8_t* covered = nullptr;  ///< per point: 1 when its own search would label nothing
 };
 }  // namespace detail
 
@@ -41,6 +45,9 @@ class KdTreeClusterer {
   /// Same contract as GridClusterer::cluster(), plus capacity_exceeded / numerical_failure
   /// (and an empty set) when nanoflann fails.
   Status cluster(PointView points, ClusterSet& out) noexcept;
+  /// Points the radius searches of the last cluster() call reported, all rings: its work,
+  /// which the cover rule keeps near-linear in the admitted points on degenerate clouds.
+  std::uint64_t last_reported_points() const noexcept { return reported_points_; }
 
  private:
   ClusterConfig config_;
@@ -50,15 +57,17 @@ class KdTreeClusterer {
   std::uint32_t* local_label_ = nullptr; // per entry of ring_order_
   float* xy_ = nullptr;                  // per entry of ring_order_
   detail::KdTreeScratch scratch_;        // region growing, max_input_points each
+  std::uint64_t reported_points_ = 0;
   bool initialized_ = false;
 };
 
 namespace detail {
 /// Connected components of the count points xy[2k], xy[2k+1] under the neighbour
 /// predicate; component[k] = smallest k of its component.  scratch holds count entries
-/// in each buffer.  Defined in the nanoflann TU.
+/// in each buffer.  Adds the number of points its searches reported to `reported`.
+/// Defined in the nanoflann TU.
 Status kdtree_components(const float* xy, std::uint32_t count, float tolerance, const KdTreeScratch& scratch,
-                         std::uint32_t* component) noexcept;
+                         std::uint32_t* component, std::uint64_t& reported) noexcept;
 }  // namespace detail
 
 }  // namespace otl::cluster
