@@ -24,6 +24,11 @@ std::uint64_t get(const Bytes& b, std::size_t at, std::size_t width) {
   return v;
 }
 
+/// A count or offset read from the file, as an index.
+std::size_t get_size(const Bytes& b, std::size_t at, std::size_t width) {
+  return static_cast<std::size_t>(get(b, at, width));
+}
+
 void put(Bytes& b, std::size_t at, std::uint64_t v, std::size_t width) {
   for (std::size_t i = 0; i < width; ++i) b.at(at + i) = static_cast<std::uint8_t>(v >> (8 * i));
 }
@@ -32,19 +37,19 @@ void put(Bytes& b, std::size_t at, std::uint64_t v, std::size_t width) {
 /// the file itself.
 struct CheckpointMap {
   explicit CheckpointMap(const Bytes& b) {
-    k = get(b, 16, 4);
-    f = get(b, 20, 4);
-    const std::size_t t = get(b, 24, 4);
-    n = get(b, 32, 4);
-    p = get(b, 36, 4);
+    k = get_size(b, 16, 4);
+    f = get_size(b, 20, 4);
+    const std::size_t t = get_size(b, 24, 4);
+    n = get_size(b, 32, 4);
+    p = get_size(b, 36, 4);
     node_bytes = 10 + 3 * p;
     test_bytes = 3 * p + 2;
     leaf_bytes = 8 + 4 * k + n * (test_bytes + 8 * k);
     std::size_t at = 148 + 8 * f;
     for (std::size_t i = 0; i < t; ++i) {
       tree_at.push_back(at);
-      node_count.push_back(get(b, at + 40, 4));
-      at += 48 + node_count.back() * node_bytes + get(b, at + 44, 4) * leaf_bytes;
+      node_count.push_back(get_size(b, at + 40, 4));
+      at += 48 + node_count.back() * node_bytes + get_size(b, at + 44, 4) * leaf_bytes;
     }
     end = at;
   }
@@ -173,7 +178,7 @@ TEST_CASE("hostile checkpoint: depths and feature ids are checked field by field
   Fixture fx;
   const std::size_t t = split_tree(fx.map);
   const std::size_t root = fx.map.node(t, 0);
-  const std::size_t left = fx.map.node(t, get(fx.checkpoint, root, 4));
+  const std::size_t left = fx.map.node(t, get_size(fx.checkpoint, root, 4));
   CHECK(with_field(fx.checkpoint, root + 4, 1, 1) == Status::corrupt_data);          // root depth 1
   CHECK(with_field(fx.checkpoint, left + 4, 2, 1) == Status::corrupt_data);          // child depth != parent + 1
   CHECK(with_field(fx.checkpoint, left + 4, 0xFF, 1) == Status::corrupt_data);
@@ -454,7 +459,7 @@ TEST_CASE("hostile compact model: header counts that wrap 32-bit size arithmetic
 TEST_CASE("hostile compact model: leaf frequencies that do not sum to one are refused") {
   orf_test::TinyForest tiny;
   const Bytes good = orf_test::compact_bytes(tiny.owned.forest);
-  const std::size_t leaves_at = good.size() - 4 - 4 * get(good, 16, 4);  // K = 2: 4 bytes a leaf
+  const std::size_t leaves_at = good.size() - 4 - 4 * get_size(good, 16, 4);  // K = 2: 4 bytes a leaf
   for (std::size_t leaf = 0; leaf < get(good, 16, 4); ++leaf) {
     const std::uint64_t sum = get(good, leaves_at + 4 * leaf, 2) + get(good, leaves_at + 4 * leaf + 2, 2);
     CHECK(sum >= 65535 - 1);
