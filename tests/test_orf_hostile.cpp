@@ -40,17 +40,24 @@ struct CheckpointMap {
     node_bytes = 10 + 3 * p;
     test_bytes = 3 * p + 2;
     leaf_bytes = 8 + 4 * k + n * (test_bytes + 8 * k);
-    std::size_t at = 148 + 8 * f;
+    std::size_t at = kTrees + 8 * f;
     for (std::size_t i = 0; i < t; ++i) {
       tree_at.push_back(at);
-      node_count.push_back(get(b, at + 40, 4));
-      at += 48 + node_count.back() * node_bytes + get(b, at + 44, 4) * leaf_bytes;
+      node_count.push_back(get(b, at + kNodeCount, 4));
+      at += kTreeHeader + node_count.back() * node_bytes + get(b, at + kNodeCount + 4, 4) * leaf_bytes;
     }
     end = at;
   }
-  static std::size_t stat(std::size_t i) { return 84 + 8 * i; }  // samples_learned .. oob_errors
+  static constexpr std::size_t kStats = 100;      // 9 x u64 after the config and the forest's PCG32
+  static constexpr std::size_t kTrees = 172;      // + 8F (feature ranges)
+  static constexpr std::size_t kTreeHeader = 80;  // PCG32, 6 x u64 counters, 2 x u32 window, 2 x u32 counts
+  static constexpr std::size_t kNodeCount = 72;   // within the tree header; the leaf count follows
+  static constexpr std::size_t kWindow = 64;      // window OOB samples, errors (u32 each)
+  /// samples_learned, rejected x3, splits, splits_refused, oob_samples, oob_errors, trees_replaced
+  static std::size_t stat(std::size_t i) { return kStats + 8 * i; }
+  /// oob_samples, oob_errors, splits_refused, splits, replaced, age
   std::size_t tree_counter(std::size_t t, std::size_t i) const { return tree_at[t] + 16 + 8 * i; }
-  std::size_t node(std::size_t t, std::size_t i) const { return tree_at[t] + 48 + i * node_bytes; }
+  std::size_t node(std::size_t t, std::size_t i) const { return tree_at[t] + kTreeHeader + i * node_bytes; }
   std::size_t leaf(std::size_t t, std::size_t s) const { return node(t, node_count[t]) + s * leaf_bytes; }
   std::size_t label(std::size_t t, std::size_t s, std::size_t c) const { return leaf(t, s) + 8 + 4 * c; }
   std::size_t leaf_test(std::size_t t, std::size_t s, std::size_t i) const {
@@ -120,6 +127,13 @@ Status with_field(const Bytes& good, std::size_t at, std::uint64_t v, std::size_
   return restore(b);
 }
 
+/// samples_learned = v and every tree's age with it (the fixtures' trees were never
+/// replaced, so each has aged with every sample): only the value changes, no relation.
+void set_samples_learned(Bytes& b, const CheckpointMap& m, std::uint64_t v) {
+  put(b, CheckpointMap::stat(0), v, 8);
+  for (std::size_t t = 0; t < m.tree_at.size(); ++t) put(b, m.tree_counter(t, 5), v, 8);
+}
+
 /// Index of a tree with at least one split (node 0 is then a split node).
 std::size_t split_tree(const CheckpointMap& map) {
   for (std::size_t t = 0; t < map.node_count.size(); ++t) {
@@ -161,11 +175,11 @@ TEST_CASE("hostile checkpoint: child indices near 2^32 are refused (the bound ch
   // Node and leaf-slot counts.
   for (const std::uint64_t count : std::initializer_list<std::uint64_t>{0ULL, 0xFFFFFFFFULL, 0xFFFFFFFEULL, nodes + 1, 17ULL}) {
     INFO("node count " << count);
-    CHECK(with_field(fx.checkpoint, fx.map.tree_at[t] + 40, count, 4) == Status::corrupt_data);
+    CHECK(with_field(fx.checkpoint, fx.map.tree_at[t] + CheckpointMap::kNodeCount, count, 4) == Status::corrupt_data);
   }
   for (const std::uint64_t count : std::initializer_list<std::uint64_t>{0ULL, 0xFFFFFFFFULL, nodes}) {
     INFO("leaf count " << count);
-    CHECK(with_field(fx.checkpoint, fx.map.tree_at[t] + 44, count, 4) == Status::corrupt_data);
+    CHECK(with_field(fx.checkpoint, fx.map.tree_at[t] + CheckpointMap::kNodeCount + 4, count, 4) == Status::corrupt_data);
   }
 }
 
@@ -228,13 +242,20 @@ TEST_CASE("hostile checkpoint: implausible forest and tree counters are refused"
   const Bytes& good = fx.checkpoint;
   // Any forest counter at 2^64 - 1 or past 2^53 (samples_learned first: every relation
   // between the counters still holds, only the bound refuses it).
-  for (std::size_t i = 0; i < 8; ++i) {
+  for (std::size_t i = 0; i < 9; ++i) {
     for (const std::uint64_t v : std::initializer_list<std::uint64_t>{~0ULL, (1ULL << 53) + 1}) {
       INFO("stat " << i << " = " << v);
-      CHECK(with_field(good, CheckpointMap::stat(i), v, 8) == Status::corrupt_data);
+      Bytes b = good;
+      if (i == 0) set_samples_learned(b, fx.map, v);
+      put(b, CheckpointMap::stat(i), v, 8);
+      CHECK(restore(b) == Status::corrupt_data);
     }
   }
-  CHECK(with_field(good, CheckpointMap::stat(0), 1ULL << 53, 8) == Status::ok);  // the bound itself
+  {
+    Bytes b = good;  // the bound itself
+    set_samples_learned(b, fx.map, 1ULL << 53);
+    CHECK(restore(b) == Status::ok);
+  }
   CHECK(with_field(good, CheckpointMap::stat(1), 1ULL << 53, 8) == Status::ok);
   // The forest's split and refusal counters are the trees' sums.
   const std::uint64_t splits = get(good, CheckpointMap::stat(4), 8);
@@ -269,7 +290,7 @@ TEST_CASE("hostile checkpoint: implausible forest and tree counters are refused"
         Status::corrupt_data);
   {
     Bytes b = good;
-    put(b, CheckpointMap::stat(0), tree_oob_sum + 10, 8);
+    set_samples_learned(b, fx.map, tree_oob_sum + 10);
     put(b, CheckpointMap::stat(6), tree_oob_sum + 1, 8);  // more forest OOB samples than tree OOB events
     CHECK(restore(b) == Status::corrupt_data);
     put(b, CheckpointMap::stat(6), tree_oob_max - 1, 8);  // fewer than one tree's
@@ -363,7 +384,7 @@ TEST_CASE("hostile checkpoint: visits before any sample, and inherited counts at
   put(b, m.label(0, 0, 0), 1, 4);
   for (std::size_t i = 0; i < m.n; ++i) put(b, m.side_count(0, 0, i, 0, 0), 1, 4);
   CHECK(restore(b) == Status::corrupt_data);
-  put(b, CheckpointMap::stat(0), 1, 8);  // with one sample learned it is a reachable state
+  set_samples_learned(b, m, 1);  // with one sample learned it is a reachable state
   CHECK(restore(b) == Status::ok);
   // A root leaf inherited nothing: class counts carried as a parent counter are refused.
   Bytes inherited = b;
@@ -397,6 +418,73 @@ TEST_CASE("hostile checkpoint: every field set to all-ones or zero is refused or
   }
   CHECK(refused > 0);
   CHECK(accepted < refused);
+}
+
+TEST_CASE("hostile checkpoint: tree age, replacement and window counters are checked against the forest's") {
+  Fixture fx;
+  const Bytes& good = fx.checkpoint;
+  const CheckpointMap& m = fx.map;
+  const std::uint64_t samples = get(good, CheckpointMap::stat(0), 8);
+  REQUIRE(get(good, m.tree_counter(0, 5), 8) == samples);  // never replaced: aged with every sample
+  CHECK(with_field(good, m.tree_counter(0, 5), samples - 1, 8) == Status::corrupt_data);
+  CHECK(with_field(good, m.tree_counter(0, 5), samples + 1, 8) == Status::corrupt_data);
+  // A replacement needs a full interval (1000 samples) of age: not reachable at 300 samples.
+  {
+    Bytes b = good;
+    put(b, m.tree_counter(0, 4), 1, 8);
+    put(b, CheckpointMap::stat(8), 1, 8);
+    CHECK(restore(b) == Status::corrupt_data);
+    set_samples_learned(b, m, 1000 + samples);  // ... but it is after 1000 more samples, at age 300
+    put(b, m.tree_counter(0, 5), samples, 8);
+    CHECK(restore(b) == Status::ok);
+    put(b, CheckpointMap::stat(8), 0, 8);  // the forest's count is the trees' sum
+    CHECK(restore(b) == Status::corrupt_data);
+  }
+  // Splits: at least the current tree's (node count - 1) / 2, exactly that while never replaced.
+  const std::size_t t = split_tree(m);
+  const std::uint64_t splits = get(good, m.tree_counter(t, 3), 8);
+  REQUIRE(splits == m.node_count[t] / 2);
+  {
+    Bytes b = good;
+    put(b, m.tree_counter(t, 3), splits + 1, 8);
+    put(b, CheckpointMap::stat(4), get(b, CheckpointMap::stat(4), 8) + 1, 8);
+    CHECK(restore(b) == Status::corrupt_data);
+  }
+  // The window: errors <= samples <= the age since the last check (age mod 1000 here).
+  const std::size_t window = m.tree_at[0] + CheckpointMap::kWindow;
+  const std::uint64_t window_samples = get(good, window, 4);
+  REQUIRE(window_samples == get(good, m.tree_counter(0, 0), 8));  // no check yet: every OOB sample of the tree
+  CHECK(with_field(good, window, window_samples + 1, 4) == Status::corrupt_data);
+  CHECK(with_field(good, window + 4, window_samples + 1, 4) == Status::corrupt_data);
+  CHECK(with_field(good, window, 0xFFFFFFFFULL, 4) == Status::corrupt_data);
+  CHECK(with_field(good, window + 4, 0, 4) == Status::ok);  // fewer errors: reachable
+}
+
+TEST_CASE("hostile checkpoint: the trees' leaves must fit the shared slot pool of the stored budget") {
+  Fixture fx;
+  std::uint32_t leaves = 0;
+  for (std::size_t t = 0; t < fx.map.tree_at.size(); ++t) leaves += static_cast<std::uint32_t>(fx.map.leaf_count(t));
+  for (const std::uint32_t slots : {leaves - 1U, leaves}) {
+    otl::orf::ForestConfig config = orf_test::tiny_config();
+    config.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(config, slots);
+    REQUIRE(otl::orf::Forest::pools(config).leaf_slots == slots);
+    Bytes b = fx.checkpoint;
+    put(b, 68, config.memory_budget_bytes, 8);  // the stored config's budget
+    INFO("slots " << slots << ", leaves " << leaves);
+    // (the per-tree node pool is twice the fair share, so no single tree is over its own)
+    CHECK(restore(b, config) == (slots < leaves ? Status::corrupt_data : Status::ok));
+  }
+}
+
+TEST_CASE("hostile checkpoint: a version-1 file is refused as unsupported_version, a clear status") {
+  Fixture fx;
+  Bytes b = fx.checkpoint;
+  REQUIRE(get(b, 4, 2) == 2);
+  put(b, 4, 1, 2);
+  CHECK(restore(b) == Status::unsupported_version);
+  otl::orf::ForestConfig config;
+  orf_test::reseal(b);
+  CHECK(otl::orf::Forest::read_checkpoint_config(orf_test::view(b), config) == Status::unsupported_version);
 }
 
 // ---- compact model -------------------------------------------------------------------

@@ -30,7 +30,9 @@ TEST_CASE("separable toy data is learned to 100 % (online pass and batch epochs)
                            Span<const std::uint32_t>(small.labels.data(), small.size()),
                            Span<std::uint32_t>(order.data(), order.size())) == Status::ok);
   CHECK(batch.forest.stats().samples_learned == 500);
-  CHECK(orf_test::accuracy(batch.forest, test) == 1.0);
+  // 100 distinct samples, scaling frozen after the first 50 of them: one test sample of 400
+  // near the margin may fall on the wrong side of a split drawn from the warm-up range.
+  CHECK(orf_test::accuracy(batch.forest, test) >= 0.9975);
 }
 
 TEST_CASE("XOR is learnable with 2-feature projections, even with features 1000x apart") {
@@ -76,9 +78,11 @@ TEST_CASE("determinism: same seed, same compact bytes, golden CRC shared by x86,
   orf_test::learn_all(other.forest, s);
   CHECK(bytes_a != orf_test::compact_bytes(other.forest));
   // Recorded on x86-64; the cross builds run this same test under qemu.
-  const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(bytes_a.data(), bytes_a.size()));
+  // The CRC of the content, without the file's own trailing CRC-32: over the whole file it is
+  // the CRC-32 residue 0x2144df1c for every valid file, which pinned nothing.
+  const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(bytes_a.data(), bytes_a.size() - 4));
   INFO("compact model CRC 0x" << std::hex << crc << " size " << std::dec << bytes_a.size());
-  CHECK(crc == 0x2144df1cU);
+  CHECK(crc == 0x2d840af6U);  // issue 15: beta = 0, scaling frozen after 50 samples, shared slot pool (was 0x85dc6766)
 }
 
 TEST_CASE("bad input is refused and counted: NaN, infinity, label >= K, feature count") {
@@ -128,8 +132,13 @@ TEST_CASE("config validation and an arena that is too small") {
     c.num_projection_features = 2;
   }));
   CHECK(rejects([](ForestConfig& c) { c.counter_threshold = 0; }));
-  CHECK(rejects([](ForestConfig& c) { c.max_nodes_per_tree = 0; }));
-  CHECK(rejects([](ForestConfig& c) { c.max_nodes_per_tree = 40000; }));
+  CHECK(rejects([](ForestConfig& c) { c.memory_budget_bytes = 0; }));
+  CHECK(rejects([](ForestConfig& c) {  // one byte short of a root slot per tree
+    c.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(c, c.num_trees) - 1U;
+  }));
+  CHECK(rejects([](ForestConfig& c) { c.scaling_warmup_samples = 0; }));
+  CHECK(rejects([](ForestConfig& c) { c.replacement_max_oob_error = 1.5F; }));
+  CHECK(rejects([](ForestConfig& c) { c.replacement_max_oob_error = std::numeric_limits<float>::quiet_NaN(); }));
   CHECK(rejects([](ForestConfig& c) { c.min_gain = std::numeric_limits<float>::quiet_NaN(); }));
   CHECK(otl::orf::Forest::required_bytes(ForestConfig{}) > 0);
 
@@ -144,27 +153,55 @@ TEST_CASE("config validation and an arena that is too small") {
   CHECK(f.init(bad, arena) == Status::invalid_config);
 }
 
-TEST_CASE("a full node pool: update reports capacity_exceeded, the sample is still learned, counters add up") {
+TEST_CASE("a full pool: update returns ok, the sample is learned, refusals are counted, counters add up") {
   ForestConfig c = orf_test::small_config(3, 8);
-  c.max_nodes_per_tree = 7;
+  c.replacement_interval_samples = 0;  // nothing frees slots: the pool stays full
+  orf_test::set_nodes_per_tree(c, 7);  // 4 leaf slots per tree on average, shared
+  const otl::orf::ForestPools pools = otl::orf::Forest::pools(c);
+  CHECK(pools.leaf_slots == 4 * c.num_trees);
+  CHECK(pools.nodes_per_tree == 15);  // a tree may take twice its share
   orf_test::OwnedForest f(c);
   const orf_test::Samples s = orf_test::mixed_scale(800, 8, 3);
-  std::size_t capacity_statuses = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (f.forest.update(s.row(i), s.labels[i]) == Status::capacity_exceeded) ++capacity_statuses;
-  }
+  for (std::size_t i = 0; i < s.size(); ++i) CHECK(f.forest.update(s.row(i), s.labels[i]) == Status::ok);
   CHECK(f.forest.stats().samples_learned == 800);
-  CHECK(capacity_statuses > 0);
+  CHECK(f.forest.stats().samples_lost() == 0);
   std::uint64_t refused = 0;
+  std::uint64_t leaves = 0;
   for (std::size_t t = 0; t < c.num_trees; ++t) {
     const otl::orf::TreeInfo info = f.forest.tree_info(t);
-    CHECK(info.node_count <= 7);
+    CHECK(info.node_count <= pools.nodes_per_tree);
     CHECK(info.leaf_count == (info.node_count + 1) / 2);
-    refused += info.splits_refused_pool_full;
+    refused += info.splits_refused;
+    leaves += info.leaf_count;
   }
-  CHECK(refused == f.forest.stats().splits_refused_pool_full);
-  CHECK(refused >= capacity_statuses);
+  CHECK(leaves == pools.leaf_slots);  // the shared pool is full ...
+  CHECK(refused > 0);                  // ... and said so
+  CHECK(refused == f.forest.stats().splits_refused);
+  CHECK(f.forest.stats().splits == leaves - c.num_trees);
   CHECK(f.forest.memory_footprint() <= otl::orf::Forest::required_bytes(c));
+}
+
+TEST_CASE("required_bytes is what init takes, up to alignment padding, and never above the budget") {
+  for (const std::uint32_t nodes : {7U, 63U, 255U, 1023U}) {
+    ForestConfig c = orf_test::small_config(3, 8);
+    orf_test::set_nodes_per_tree(c, nodes);
+    INFO("nodes per tree " << nodes);
+    const std::size_t need = otl::orf::Forest::required_bytes(c);
+    CHECK(need == c.memory_budget_bytes);  // the budget of exactly these slots
+    c.memory_budget_bytes += 100;          // a few bytes more buy nothing: same pools, same bytes
+    CHECK(otl::orf::Forest::required_bytes(c) == need);
+    std::vector<std::uint8_t> buffer(need);
+    otl::Arena arena(buffer.data(), buffer.size());
+    otl::orf::Forest forest;
+    REQUIRE(forest.init(c, arena) == Status::ok);
+    CHECK(arena.used() == forest.memory_footprint());
+    // Each of the 16 arrays pads at most alignof - 1 bytes (<= 7): the rest is exact.
+    CHECK(forest.memory_footprint() <= need);
+    CHECK(forest.memory_footprint() + 16U * 7U + c.num_trees * 7U >= need);
+  }
+  ForestConfig big;  // paper defaults: the 32 MiB budget
+  CHECK(otl::orf::Forest::required_bytes(big) <= big.memory_budget_bytes);
+  CHECK(otl::orf::Forest::required_bytes(big) + 2000U > big.memory_budget_bytes);  // within one slot of it
 }
 
 TEST_CASE("update and predict allocate nothing after init (allocation harness)") {
@@ -172,7 +209,7 @@ TEST_CASE("update and predict allocate nothing after init (allocation harness)")
   const orf_test::Samples s = orf_test::mixed_scale(500, 61, 9);
   ForestConfig c;  // paper defaults, smaller pool
   c.num_trees = 20;
-  c.max_nodes_per_tree = 127;
+  orf_test::set_nodes_per_tree(c, 127);
   orf_test::OwnedForest f(c);
   REQUIRE(f.status == Status::ok);
   std::vector<float> distribution(3);

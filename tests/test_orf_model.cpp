@@ -63,7 +63,7 @@ void exercise(const CompactModel& model) {
 TEST_CASE("compact model: layout sizes, and the same class as the full forest on >= 99.9 % of samples") {
   ForestConfig c;  // F = 61, K = 3, P = 2
   c.num_trees = 30;
-  c.max_nodes_per_tree = 255;
+  orf_test::set_nodes_per_tree(c, 255);
   orf_test::OwnedForest f(c);
   const orf_test::Samples train = orf_test::mixed_scale(1000, 61, 31);
   const orf_test::Samples test = orf_test::mixed_scale(3000, 61, 32);

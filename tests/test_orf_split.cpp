@@ -17,9 +17,15 @@ namespace {
 
 /// One tree on host vectors, visited directly (no Poisson draws in between).
 struct TreeFixture {
-  explicit TreeFixture(const ForestConfig& c) : config(c) {
-    const std::size_t slots = d::leaf_capacity(c);
-    nodes.resize(c.max_nodes_per_tree);
+  /// A tree with a node pool of max_nodes and its own leaf-slot pool of (max_nodes + 1) / 2
+  /// slots, or `slots` when given (fewer: the slot pool runs out first).
+  explicit TreeFixture(const ForestConfig& c, std::uint32_t max_nodes = 511, std::uint32_t slots = 0)
+      : config(c), pool_bytes(4 * 1024 * 1024), pool_arena(pool_bytes.data(), pool_bytes.size()) {
+    if (slots == 0) slots = (max_nodes + 1U) / 2U;
+    REQUIRE(pool.init(pool_arena, slots) == otl::Status::ok);
+    nodes.resize(max_nodes);
+    tree.max_nodes = max_nodes;
+    tree.slots = &pool;
     leaves.resize(slots);
     labels.resize(slots * c.num_classes);
     features.resize(slots * c.num_random_tests * c.num_projection_features);
@@ -44,6 +50,9 @@ struct TreeFixture {
   }
 
   ForestConfig config;
+  std::vector<std::uint8_t> pool_bytes;
+  otl::Arena pool_arena;
+  otl::BoundedIndexPool pool;
   std::vector<d::Node> nodes;
   std::vector<d::LeafHead> leaves;
   std::vector<std::uint32_t> labels;
@@ -152,8 +161,7 @@ TEST_CASE("depth cap: nodes at max_depth never split") {
 
 TEST_CASE("a full node pool stops splitting and counts every refused split") {
   ForestConfig c = rule_config();
-  c.max_nodes_per_tree = 3;
-  TreeFixture t(c);
+  TreeFixture t(c, 3);
   std::size_t refused = 0;
   for (std::uint32_t i = 0; i < 400; ++i) {
     if (t.visit(grid_point(i), grid_label(i) ^ (i % 3U == 0U ? 1U : 0U)) == d::UpdateOutcome::refused_pool_full) {
@@ -162,7 +170,68 @@ TEST_CASE("a full node pool stops splitting and counts every refused split") {
   }
   CHECK(t.tree.node_count == 3);
   CHECK(refused > 0);
-  CHECK(t.tree.splits_refused_pool_full == refused);
+  CHECK(t.tree.splits_refused == refused);
+}
+
+TEST_CASE("a full leaf-slot pool refuses splits though nodes are free, and replant returns every slot") {
+  ForestConfig c = rule_config();
+  TreeFixture t(c, 511, 3);  // three slots: at most two splits
+  std::size_t refused = 0;
+  std::uint64_t visits = 0;
+  for (std::uint32_t i = 0; i < 2000; ++i) {
+    if (t.visit(grid_point(i), grid_label(i) ^ (i % 3U == 0U ? 1U : 0U)) == d::UpdateOutcome::refused_pool_full) {
+      ++refused;
+    }
+    ++visits;
+  }
+  CHECK(t.tree.node_count == 5);
+  CHECK(t.tree.leaf_count == 3);
+  CHECK(t.pool.available() == 0);
+  CHECK(refused > 0);
+  CHECK(t.tree.splits_refused == refused);
+  CHECK(t.tree.splits == 2);
+  // The leaves kept learning: their counts add up to every visit.
+  std::uint64_t counted = 0;
+  for (std::uint32_t n = 0; n < t.tree.node_count; ++n) {
+    if (t.tree.nodes[n].is_leaf != 0) counted += t.tree.leaves[t.tree.nodes[n].child].counter;
+  }
+  CHECK(counted > visits / 2);
+  d::replant(t.tree, t.context);
+  CHECK(t.tree.node_count == 1);
+  CHECK(t.tree.leaf_count == 1);
+  CHECK(t.pool.used() == 1);
+  CHECK(t.tree.splits == 2);  // counted since the start, over regrowths
+}
+
+TEST_CASE("beta = 0 by default: no split ever sends nothing to a side (both children inherit samples)") {
+  ForestConfig c = rule_config();
+  CHECK(ForestConfig{}.min_gain == 0.0F);
+  REQUIRE(c.min_gain == 0.0F);
+  // A stream with few distinct points, many repeats and noisy labels: a test with an empty
+  // side is common among the leaves' 10 tests, and each split is checked as it happens.
+  for (const float noise_every : {3.0F, 5.0F}) {
+    TreeFixture t(c);
+    std::size_t splits = 0;
+    for (std::uint32_t i = 0; i < 4000; ++i) {
+      const std::uint32_t p = (i * 7U) % 4U;  // four points
+      const std::vector<float> x = {p < 2U ? 0.2F : 0.8F, p % 2U == 0U ? 0.3F : 0.6F};
+      const std::uint32_t label = (p >= 2U ? 1U : 0U) ^ (i % static_cast<std::uint32_t>(noise_every) == 0U ? 1U : 0U);
+      if (t.visit(x, label) != d::UpdateOutcome::split) continue;
+      ++splits;
+      for (std::uint32_t n = 1; n < t.tree.node_count; ++n) {  // every child inherited at least one count
+        if (t.tree.nodes[n].is_leaf != 0) CHECK(t.tree.leaves[t.tree.nodes[n].child].parent_counter > 0U);
+      }
+    }
+    CHECK(splits > 0);
+  }
+  // With beta off (the released code), the same kind of stream does split on an empty side.
+  c.min_gain = -std::numeric_limits<float>::infinity();
+  TreeFixture ungated(c);
+  for (std::uint32_t i = 0; i < 10; ++i) ungated.visit({0.3F, 0.7F}, i % 2U);
+  REQUIRE(ungated.tree.node_count == 3);
+  const std::uint32_t left = ungated.tree.leaves[ungated.tree.nodes[1].child].parent_counter;
+  const std::uint32_t right = ungated.tree.leaves[ungated.tree.nodes[2].child].parent_counter;
+  CHECK((left == 0U || right == 0U));
 }
 
 TEST_CASE("min_gain: no split when no test separates anything") {

@@ -39,6 +39,12 @@ struct Samples {
   }
 };
 
+/// A memory budget buying nodes_per_tree nodes per tree on average ((n + 1) / 2 leaf slots
+/// per tree from the shared pool), for the rest of c as it is.
+inline void set_nodes_per_tree(otl::orf::ForestConfig& c, std::uint32_t nodes_per_tree) {
+  c.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(c, c.num_trees * ((nodes_per_tree + 1U) / 2U));
+}
+
 inline otl::orf::ForestConfig small_config(std::uint32_t classes, std::uint32_t features) {
   otl::orf::ForestConfig c;
   c.num_classes = classes;
@@ -47,8 +53,8 @@ inline otl::orf::ForestConfig small_config(std::uint32_t classes, std::uint32_t 
   c.num_random_tests = 10;
   c.counter_threshold = 10;
   c.max_depth = 12;
-  c.max_nodes_per_tree = 255;
   c.seed = 11;
+  set_nodes_per_tree(c, 255);
   return c;
 }
 
@@ -127,7 +133,7 @@ inline otl::orf::ForestConfig tiny_config() {
   c.num_trees = 3;
   c.num_random_tests = 4;
   c.counter_threshold = 5;
-  c.max_nodes_per_tree = 15;
+  set_nodes_per_tree(c, 15);
   return c;
 }
 

@@ -609,13 +609,41 @@ TEST_CASE("pipeline golden: the 40-frame drive gives the same classes and model 
   }
   const std::vector<std::uint8_t> model = model_bytes(h.pipeline);
   const std::uint32_t classes_crc = otl::crc32(otl::ConstByteSpan(classes.data(), classes.size()));
-  const std::uint32_t model_crc = otl::crc32(otl::ConstByteSpan(model.data(), model.size()));
+  // Content only: with its trailing CRC-32 every valid model hashes to the residue 0x2144df1c.
+  const std::uint32_t model_crc = otl::crc32(otl::ConstByteSpan(model.data(), model.size() - 4));
   INFO("classes " << classes.size() << " crc 0x" << std::hex << classes_crc << ", model " << std::dec
                   << model.size() << " bytes crc 0x" << std::hex << model_crc);
-  CHECK(classes_crc == 0xaf19adf6U);
-  CHECK(model_crc == 0x2144df1cU);
+  CHECK(classes_crc == 0x8b9bfcc0U);  // issue 15 (was 0xaf19adf6)
+  CHECK(model_crc == 0xc5bb831fU);    // issue 15 (content CRC was 0xd6faae3d)
 }
 
 TEST_CASE("pipeline self-test (the Cortex-M7 image's) passes on the host", "[pipeline][selftest]") {
   CHECK(otl::pipeline::self_test() == 0U);
+}
+
+TEST_CASE("a full forest pool loses no sample: learned, counted as refused splits, no kFrameLearnRejected",
+          "[pipeline]") {
+  PipelineConfig roomy = otl::test::small_pipeline_config();
+  PipelineConfig full = roomy;
+  full.forest.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(full.forest, full.forest.num_trees);
+  Harness a(roomy);
+  Harness b(full);  // one slot per tree: every split attempt is refused
+  REQUIRE(a.status == Status::ok);
+  REQUIRE(b.status == Status::ok);
+  for (const auto& f : drive40()) {
+    REQUIRE(a.pipeline.step(f->frame) == Status::ok);
+    REQUIRE(b.pipeline.step(f->frame) == Status::ok);
+    CHECK((b.pipeline.flags() & otl::pipeline::kFrameLearnRejected) == 0U);
+  }
+  const auto& ca = a.pipeline.counters();
+  const auto& cb = b.pipeline.counters();
+  for (std::size_t k = 0; k < otl::label::kClassCount; ++k) CHECK(cb.samples_learned[k] == ca.samples_learned[k]);
+  CHECK(cb.samples_lost == ca.samples_lost);
+  CHECK(cb.flag_counts[13] == 0U);
+  REQUIRE(b.pipeline.forest().stats().samples_learned > 0U);
+  CHECK(b.pipeline.forest().stats().splits == 0U);
+  CHECK(cb.splits_refused > 0U);
+  CHECK(cb.splits_refused == b.pipeline.forest().stats().splits_refused);
+  CHECK(cb.trees_replaced == b.pipeline.forest().stats().trees_replaced);
+  CHECK(b.pipeline.forest().stats().samples_lost() == 0U);
 }

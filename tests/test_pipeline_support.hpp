@@ -119,7 +119,7 @@ inline pipeline::PipelineConfig small_pipeline_config() {
   c.discriminator.max_tracks = 32;
   c.discriminator.max_pending_per_track = 32;  // the overtaking car waits ~20 frames for the camera
   c.forest.num_trees = 10;
-  c.forest.max_nodes_per_tree = 255;
+  c.forest.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(c.forest, 10 * 128);  // 255 nodes a tree
   return c;
 }
 

@@ -176,7 +176,8 @@ bool number_option(const char* command, const Options& o, const std::string& nam
 
 const std::vector<std::string> kForestOptions = {"trees",    "depth",  "tests", "projection", "counter", "epochs",
                                                  "nodes",    "seed",   "score", "scaling",    "classes", "features",
-                                                 "min-gain"};
+                                                 "min-gain", "memory-bytes", "warmup", "replace-interval",
+                                                 "replace-oob-error"};
 
 std::vector<std::string> with_forest_options(std::vector<std::string> extra) {
   extra.insert(extra.end(), kForestOptions.begin(), kForestOptions.end());
@@ -194,9 +195,10 @@ bool forest_config(const char* command, const Options& o, ForestConfig& c, int& 
                           {"projection", &c.num_projection_features},
                           {"counter", &c.counter_threshold},
                           {"epochs", &c.num_epochs},
-                          {"nodes", &c.max_nodes_per_tree},
                           {"classes", &c.num_classes},
-                          {"features", &c.num_features}};
+                          {"features", &c.num_features},
+                          {"warmup", &c.scaling_warmup_samples},
+                          {"replace-interval", &c.replacement_interval_samples}};
   for (const Field& f : fields) {
     std::uint64_t v = *f.value;
     if (!number_option(command, o, f.name, v, exit_code)) return false;
@@ -214,6 +216,17 @@ bool forest_config(const char* command, const Options& o, ForestConfig& c, int& 
   c.score_formula = score == "gain" ? orf::ScoreFormula::information_gain : orf::ScoreFormula::reference;
   c.feature_scaling = scaling == "common" ? orf::FeatureScaling::common : orf::FeatureScaling::per_feature;
   if (const std::string* g = o.find("min-gain")) c.min_gain = std::strtof(g->c_str(), nullptr);
+  if (const std::string* e = o.find("replace-oob-error")) c.replacement_max_oob_error = std::strtof(e->c_str(), nullptr);
+  std::uint64_t budget = c.memory_budget_bytes;
+  if (!number_option(command, o, "memory-bytes", budget, exit_code)) return false;
+  c.memory_budget_bytes = budget;
+  // --nodes N: the budget of N nodes per tree on average ((N + 1) / 2 leaf slots per tree).
+  std::uint64_t nodes = 0;
+  if (!number_option(command, o, "nodes", nodes, exit_code)) return false;
+  if (nodes > 0) {
+    const std::uint64_t slots = c.num_trees * ((nodes > 65535 ? 65535 : nodes) + 1U) / 2U;
+    c.memory_budget_bytes = orf::Forest::budget_for_leaf_slots(c, static_cast<std::uint32_t>(slots));
+  }
   if (c.validate() != Status::ok) {
     exit_code = usage_error(command, "forest parameters out of range (see docs/design/orf.md)");
     return false;
@@ -536,7 +549,7 @@ int run_orf_train_impl(const Args& args) {
   std::printf("learned %llu samples (%llu in this run), %llu splits, %llu split attempts refused by full pools; "
               "model %zu bytes\n",
               static_cast<unsigned long long>(st.samples_learned), static_cast<unsigned long long>(train.size()),
-              static_cast<unsigned long long>(st.splits), static_cast<unsigned long long>(st.splits_refused_pool_full),
+              static_cast<unsigned long long>(st.splits), static_cast<unsigned long long>(st.splits_refused),
               model.size());
   return kExitOk;
 }
@@ -619,9 +632,17 @@ bool check_checkpoint(const std::string& path, const std::vector<std::uint8_t>& 
   }
   if (info) {
     const orf::ForestStats& st = host.forest.stats();
-    std::printf("checkpoint v1: K %u, F %u, T %u, depth %u, tests %u, projection %u, counter %u, pool %u, seed %llu\n",
+    const orf::ForestPools pools = orf::Forest::pools(c);
+    std::printf("checkpoint v2: K %u, F %u, T %u, depth %u, tests %u, projection %u, counter %u, budget %llu bytes "
+                "(%u leaf slots, %u nodes per tree), warm-up %u, replacement every %u samples above OOB error %.3f, "
+                "seed %llu\n",
                 c.num_classes, c.num_features, c.num_trees, c.max_depth, c.num_random_tests, c.num_projection_features,
-                c.counter_threshold, c.max_nodes_per_tree, static_cast<unsigned long long>(c.seed));
+                c.counter_threshold, static_cast<unsigned long long>(c.memory_budget_bytes), pools.leaf_slots,
+                pools.nodes_per_tree, c.scaling_warmup_samples, c.replacement_interval_samples,
+                static_cast<double>(c.replacement_max_oob_error), static_cast<unsigned long long>(c.seed));
+    std::printf("trees replaced %llu, split attempts refused %llu, samples lost %llu\n",
+                static_cast<unsigned long long>(st.trees_replaced), static_cast<unsigned long long>(st.splits_refused),
+                static_cast<unsigned long long>(st.samples_lost()));
     std::printf("learned %llu samples, %llu splits, OOB error %llu / %llu, %zu bytes\n",
                 static_cast<unsigned long long>(st.samples_learned), static_cast<unsigned long long>(st.splits),
                 static_cast<unsigned long long>(st.oob_errors), static_cast<unsigned long long>(st.oob_samples),

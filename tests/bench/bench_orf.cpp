@@ -36,7 +36,7 @@ struct Setup {
 
 void run(const otl::bench::Options& options, const Setup& setup) {
   otl::orf::ForestConfig config;  // paper defaults: T 100, N 30, P 2, counter 50, depth 50
-  config.max_nodes_per_tree = 1023;
+  config.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(config, config.num_trees * 512U);
   orf_test::OwnedForest f(config);
   const orf_test::Samples train = orf_test::mixed_scale(1000, 61, 1);
   const orf_test::Samples more = orf_test::mixed_scale(2000, 61, 2);

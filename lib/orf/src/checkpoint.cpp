@@ -15,9 +15,11 @@ namespace otl::orf {
 namespace {
 
 constexpr std::uint32_t kCheckpointMagic = 0x434C544FU;  // "OTLC" in file order
-constexpr std::uint16_t kCheckpointVersion = 1;
+constexpr std::uint16_t kCheckpointVersion = 2;  // 1: fixed per-tree pools, no replacement (refused)
 constexpr std::size_t kFramingBytes = 16;  // magic, version, reserved, total size
-constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8;
+constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8 + 8 + 4 + 4;
+constexpr std::size_t kStatCount = 9;
+constexpr std::size_t kTreeHeaderBytes = 16 + 6 * 8 + 2 * 4 + 2 * 4;
 constexpr std::uint8_t kNodeReferenced = 1U;
 constexpr std::uint8_t kSlotUsed = 2U;
 /// Largest value a restored 64-bit counter may hold: 2^53.  Every count stays exact as a
@@ -36,7 +38,7 @@ std::size_t leaf_record_bytes(const ForestConfig& c) noexcept {
 
 void write_config(ByteWriter& w, const ForestConfig& c) noexcept {
   for (std::uint32_t v : {c.num_classes, c.num_features, c.num_trees, c.max_depth, c.num_random_tests,
-                          c.num_projection_features, c.counter_threshold, c.num_epochs, c.max_nodes_per_tree}) {
+                          c.num_projection_features, c.counter_threshold, c.num_epochs, c.scaling_warmup_samples}) {
     w.write_u32(v);
   }
   w.write_f32(c.min_gain);
@@ -44,11 +46,14 @@ void write_config(ByteWriter& w, const ForestConfig& c) noexcept {
   w.write_u8(static_cast<std::uint8_t>(c.feature_scaling));
   w.write_u16(0);
   w.write_u64(c.seed);
+  w.write_u64(c.memory_budget_bytes);
+  w.write_f32(c.replacement_max_oob_error);
+  w.write_u32(c.replacement_interval_samples);
 }
 
 void read_config(ByteReader& r, ForestConfig& c) noexcept {
   for (std::uint32_t* v : {&c.num_classes, &c.num_features, &c.num_trees, &c.max_depth, &c.num_random_tests,
-                           &c.num_projection_features, &c.counter_threshold, &c.num_epochs, &c.max_nodes_per_tree}) {
+                           &c.num_projection_features, &c.counter_threshold, &c.num_epochs, &c.scaling_warmup_samples}) {
     r.read_u32(*v);
   }
   r.read_f32(c.min_gain);
@@ -59,6 +64,9 @@ void read_config(ByteReader& r, ForestConfig& c) noexcept {
   r.read_u8(scaling);
   r.read_u16(reserved);
   r.read_u64(c.seed);
+  r.read_u64(c.memory_budget_bytes);
+  r.read_f32(c.replacement_max_oob_error);
+  r.read_u32(c.replacement_interval_samples);
   c.score_formula = static_cast<ScoreFormula>(formula);
   c.feature_scaling = static_cast<FeatureScaling>(scaling);
   if (reserved != 0) c.num_classes = 0;  // fails validate(): reserved bits must be zero
@@ -120,7 +128,7 @@ bool records_fit(std::size_t count, std::size_t record_bytes, std::size_t remain
 
 /// What a tree record's leaf slots may hold besides their own consistency.
 struct LeafRules {
-  bool learned_any;  // samples_learned > 0: without it no leaf was ever visited
+  bool learned_any;  // the tree's age > 0: without it no leaf of it was ever visited
   bool split_tree;   // node count > 1: else slot 0 is the root's, which inherited nothing
 };
 
@@ -142,8 +150,10 @@ bool test_counts_consistent(const std::uint32_t* counts, const std::uint32_t* la
 
 /// What the forest-wide counters must agree with, summed over the trees as they are read.
 struct TreeTotals {
-  std::uint64_t splits = 0;                    // Σ (node count - 1) / 2: every split adds two nodes
-  std::uint64_t splits_refused_pool_full = 0;  // Σ of the trees' own counters
+  std::uint64_t splits = 0;          // Σ of the trees' split counters
+  std::uint64_t splits_refused = 0;  // Σ of the trees' own counters
+  std::uint64_t replaced = 0;        // Σ of the trees' replacement counters
+  std::uint64_t leaves = 0;          // Σ leaf counts: slots taken from the shared pool
   std::uint64_t oob_samples = 0;               // Σ of the trees' OOB counts
   std::uint64_t max_oob_samples = 0;           // the largest of them
 };
@@ -155,31 +165,36 @@ namespace detail {
 struct CheckpointCodec {
   static std::size_t size(const Forest& f) noexcept {
     const ForestConfig& c = f.config_;
-    std::size_t n = kFramingBytes + kConfigBytes + 16U + 8U * 8U + 8U * c.num_features + 4U;
+    std::size_t n = kFramingBytes + kConfigBytes + 16U + 8U * kStatCount + 8U * c.num_features + 4U;
     for (std::size_t t = 0; t < c.num_trees; ++t) {
       const Tree& tree = f.trees_[t];
-      n += 16U + 24U + 8U + tree.node_count * node_record_bytes(c) + tree.leaf_count * leaf_record_bytes(c);
+      n += kTreeHeaderBytes + tree.node_count * node_record_bytes(c) + tree.leaf_count * leaf_record_bytes(c);
     }
     return n;
   }
 
   static void write_stats(ByteWriter& w, const ForestStats& s) noexcept {
     for (std::uint64_t v : {s.samples_learned, s.rejected_non_finite, s.rejected_bad_label, s.rejected_bad_size,
-                            s.splits, s.splits_refused_pool_full, s.oob_samples, s.oob_errors}) {
+                            s.splits, s.splits_refused, s.oob_samples, s.oob_errors, s.trees_replaced}) {
       w.write_u64(v);
     }
   }
 
   static void write_tree(ByteWriter& w, const Tree& tree, const ForestConfig& c) noexcept {
     write_rng(w, tree.rng);
-    w.write_u64(tree.oob_samples);
-    w.write_u64(tree.oob_errors);
-    w.write_u64(tree.splits_refused_pool_full);
+    for (std::uint64_t v : {tree.oob_samples, tree.oob_errors, tree.splits_refused, tree.splits, tree.replaced, tree.age}) {
+      w.write_u64(v);
+    }
+    w.write_u32(tree.window_oob_samples);
+    w.write_u32(tree.window_oob_errors);
     w.write_u32(tree.node_count);
     w.write_u32(tree.leaf_count);
+    // Leaves are numbered by their rank in node order: which pool slots a tree holds is no
+    // part of the learning state (it never changes a decision), so it is not written.
+    std::uint32_t rank = 0;
     for (std::uint32_t i = 0; i < tree.node_count; ++i) {
       const Node& n = tree.nodes[i];
-      w.write_u32(n.child);
+      w.write_u32(n.is_leaf != 0U ? rank++ : n.child);
       w.write_u8(n.depth);
       w.write_u8(n.is_leaf);
       w.write_u16(0);
@@ -187,7 +202,9 @@ struct CheckpointCodec {
     }
     const std::uint32_t k = c.num_classes;
     const std::uint32_t tests = c.num_random_tests;
-    for (std::uint32_t s = 0; s < tree.leaf_count; ++s) {
+    for (std::uint32_t node = 0; node < tree.node_count; ++node) {
+      if (tree.nodes[node].is_leaf == 0U) continue;
+      const std::uint32_t s = tree.nodes[node].child;
       w.write_u32(tree.leaves[s].counter);
       w.write_u32(tree.leaves[s].parent_counter);
       for (std::uint32_t i = 0; i < k; ++i) w.write_u32(tree.label_counts[static_cast<std::size_t>(s) * k + i]);
@@ -260,7 +277,8 @@ struct CheckpointCodec {
   }
 
   static bool read_nodes(ByteReader& r, ConstByteSpan bytes, Tree& tree, std::uint32_t node_count,
-                         std::uint32_t leaf_count, std::uint8_t* visit, const ForestConfig& c, bool apply) noexcept {
+                         std::uint32_t leaf_count, std::uint8_t* visit, const std::uint32_t* slot_map,
+                         const ForestConfig& c, bool apply) noexcept {
     const std::size_t record = node_record_bytes(c);
     if (!records_fit(node_count, record, r.remaining())) return false;
     const std::uint8_t* nodes_at = bytes.data() + r.position();
@@ -282,6 +300,7 @@ struct CheckpointCodec {
         ok = check_split(n, i, nodes_at, record, node_count, visit, c);
       }
       set_node_test(n, n.is_leaf != 0U ? RandomTest{} : n.test);  // a leaf's test is zero (find_leaves evaluates it)
+      if (apply && n.is_leaf != 0U) n.child = slot_map[n.child];  // the file's slot -> the pool's
       if (apply) tree.nodes[i] = n;
     }
     for (std::uint32_t i = 1; ok && i < node_count; ++i) ok = (visit[i] & kNodeReferenced) != 0U;
@@ -294,7 +313,7 @@ struct CheckpointCodec {
   /// u32 the vote divides by), every test splits the same own visits of each class, no
   /// visit before any sample, nothing inherited by a root.
   static bool read_leaf(ByteReader& r, Tree& tree, std::uint32_t s, const ForestConfig& c, LeafRules rules,
-                        bool apply) noexcept {
+                        bool apply) noexcept {  // s: the pool slot the file's leaf goes to (apply only)
     const std::uint32_t k = c.num_classes;
     const std::uint32_t tests = c.num_random_tests;
     LeafHead head{};
@@ -327,34 +346,74 @@ struct CheckpointCodec {
     return ok;
   }
 
+  /// The tree's six u64 counters and two u32 window counters against the forest's stats and
+  /// its node count: a state update() and the replacement rule can reach.
+  struct TreeCounters {
+    std::uint64_t oob_samples, oob_errors, splits_refused, splits, replaced, age;
+    std::uint32_t window_samples, window_errors;
+  };
+  static bool counters_valid(const TreeCounters& k, std::uint32_t node_count, const ForestStats& stats,
+                             const ForestConfig& c) noexcept {
+    const std::uint64_t interval = c.replacement_interval_samples;
+    bool ok = k.oob_errors <= k.oob_samples && k.oob_samples <= stats.samples_learned &&
+              k.splits_refused <= kMaxPlausibleCount && k.splits <= kMaxPlausibleCount &&
+              k.splits >= node_count / 2U && (k.replaced != 0U || k.splits == node_count / 2U) &&
+              k.age <= stats.samples_learned && k.window_errors <= k.window_samples &&
+              k.window_samples <= k.oob_samples;
+    if (interval == 0U) {  // never replaced, so planted at init; no window kept
+      return ok && k.replaced == 0U && k.age == stats.samples_learned && k.window_samples == 0U;
+    }
+    // Each replacement happened at an age that was a multiple of the interval (>= 1 of them),
+    // so age + replaced * interval <= samples_learned (compared by division: no product); the
+    // window holds the OOB samples since the last multiple of the interval.
+    ok = ok && k.replaced <= (stats.samples_learned - k.age) / interval && (k.replaced != 0U || k.age == stats.samples_learned);
+    return ok && k.window_samples <= k.age % interval;
+  }
+
   /// One tree record; `stats` are the forest's counters (already read), `totals` gathers
   /// what they must agree with.
   static bool read_tree(ByteReader& r, ConstByteSpan bytes, Forest& f, Tree& tree, const ForestStats& stats,
                         TreeTotals& totals, bool apply) noexcept {
     const ForestConfig& c = f.config_;
     bool ok = read_rng(r, tree.rng, apply);
-    std::uint64_t counters[3] = {};  // oob_samples, oob_errors, splits_refused_pool_full
-    for (std::uint64_t& v : counters) r.read_u64(v);
+    TreeCounters k{};
+    for (std::uint64_t* v : {&k.oob_samples, &k.oob_errors, &k.splits_refused, &k.splits, &k.replaced, &k.age}) {
+      r.read_u64(*v);
+    }
+    r.read_u32(k.window_samples);
+    r.read_u32(k.window_errors);
     std::uint32_t node_count = 0;
     std::uint32_t leaf_count = 0;
     r.read_u32(node_count);
     r.read_u32(leaf_count);
-    // A tree is out of bag at most once per sample; node_count is bounded before it is used.
-    ok = ok && r.status() == Status::ok && node_count >= 1 && node_count <= c.max_nodes_per_tree &&
-         (node_count & 1U) == 1U && leaf_count == node_count / 2U + 1U && counters[1] <= counters[0] &&
-         counters[0] <= stats.samples_learned && counters[2] <= kMaxPlausibleCount;
-    if (!ok || !read_nodes(r, bytes, tree, node_count, leaf_count, f.visit_scratch_, c, apply)) return false;
+    // A tree is out of bag at most once per sample; node_count is bounded before it is used,
+    // and all trees' leaves together fit the shared slot pool.
+    ok = ok && r.status() == Status::ok && node_count >= 1 && node_count <= f.pools_.nodes_per_tree &&
+         (node_count & 1U) == 1U && leaf_count == node_count / 2U + 1U &&
+         leaf_count <= f.pools_.leaf_slots - totals.leaves && counters_valid(k, node_count, stats, c);
+    if (!ok) return false;
+    totals.leaves += leaf_count;
+    if (apply) {  // the validating pass proved every tree's slots fit the pool
+      for (std::uint32_t s = 0; s < leaf_count; ++s) f.slot_map_[s] = f.slots_.acquire();
+    }
+    if (!read_nodes(r, bytes, tree, node_count, leaf_count, f.visit_scratch_, f.slot_map_, c, apply)) return false;
     if (!records_fit(leaf_count, leaf_record_bytes(c), r.remaining())) return false;
-    const LeafRules rules{stats.samples_learned > 0, node_count > 1};
-    for (std::uint32_t s = 0; ok && s < leaf_count; ++s) ok = read_leaf(r, tree, s, c, rules, apply);
-    totals.splits += node_count / 2U;
-    totals.splits_refused_pool_full += counters[2];
-    totals.oob_samples += counters[0];
-    if (counters[0] > totals.max_oob_samples) totals.max_oob_samples = counters[0];
+    const LeafRules rules{k.age > 0, node_count > 1};
+    for (std::uint32_t s = 0; ok && s < leaf_count; ++s) ok = read_leaf(r, tree, apply ? f.slot_map_[s] : 0U, c, rules, apply);
+    totals.splits += k.splits;
+    totals.splits_refused += k.splits_refused;
+    totals.replaced += k.replaced;
+    totals.oob_samples += k.oob_samples;
+    if (k.oob_samples > totals.max_oob_samples) totals.max_oob_samples = k.oob_samples;
     if (apply) {
-      tree.oob_samples = counters[0];
-      tree.oob_errors = counters[1];
-      tree.splits_refused_pool_full = counters[2];
+      tree.oob_samples = k.oob_samples;
+      tree.oob_errors = k.oob_errors;
+      tree.splits_refused = k.splits_refused;
+      tree.splits = k.splits;
+      tree.replaced = k.replaced;
+      tree.age = k.age;
+      tree.window_oob_samples = k.window_samples;
+      tree.window_oob_errors = k.window_errors;
       tree.node_count = node_count;
       tree.leaf_count = leaf_count;
     }
@@ -366,7 +425,7 @@ struct CheckpointCodec {
     bool ok = read_rng(r, f.rng_, apply);
     s = ForestStats{};
     for (std::uint64_t* v : {&s.samples_learned, &s.rejected_non_finite, &s.rejected_bad_label, &s.rejected_bad_size,
-                             &s.splits, &s.splits_refused_pool_full, &s.oob_samples, &s.oob_errors}) {
+                             &s.splits, &s.splits_refused, &s.oob_samples, &s.oob_errors, &s.trees_replaced}) {
       r.read_u64(*v);
       ok = ok && *v <= kMaxPlausibleCount;
     }
@@ -396,15 +455,17 @@ struct CheckpointCodec {
     if (stored != f.config_) return Status::invalid_argument;
     ForestStats stats{};
     bool ok = read_forest_state(r, f, stats, apply);
+    if (apply) f.slots_.reset();  // every tree's slots are taken anew
     TreeTotals totals{};
     for (std::size_t t = 0; ok && t < f.config_.num_trees; ++t) {
       ok = read_tree(r, bytes, f, f.trees_[t], stats, totals, apply);
     }
     if (r.status() != Status::ok || r.remaining() != 0U) return Status::corrupt_data;
-    // The forest's counters are the trees' (every split and refusal is counted in both; a
-    // sample is out of bag for the forest when it is for at least one tree).
-    ok = ok && stats.splits == totals.splits && stats.splits_refused_pool_full == totals.splits_refused_pool_full &&
-         totals.max_oob_samples <= stats.oob_samples && stats.oob_samples <= totals.oob_samples;
+    // The forest's counters are the trees' (every split, refusal and replacement is counted
+    // in both; a sample is out of bag for the forest when it is for at least one tree).
+    ok = ok && stats.splits == totals.splits && stats.splits_refused == totals.splits_refused &&
+         stats.trees_replaced == totals.replaced && totals.max_oob_samples <= stats.oob_samples &&
+         stats.oob_samples <= totals.oob_samples;
     return ok ? Status::ok : Status::corrupt_data;
   }
 

@@ -9,43 +9,62 @@ namespace otl::orf {
 using detail::Tree;
 using detail::TreeContext;
 
-Status ForestConfig::validate() const noexcept {
-  const bool ok = num_classes >= 2 && num_classes <= kMaxClasses && num_features >= 1 &&
-                  num_features <= kMaxFeatures && num_trees >= 1 && num_trees <= kMaxTrees &&
-                  max_depth <= kMaxDepth && num_random_tests >= 1 && num_random_tests <= kMaxRandomTests &&
-                  num_projection_features >= 1 && num_projection_features <= kMaxProjectionFeatures &&
-                  num_projection_features <= num_features && counter_threshold >= 1 && max_nodes_per_tree >= 1 &&
-                  max_nodes_per_tree <= kMaxNodesPerTree && !std::isnan(min_gain) &&
-                  (score_formula == ScoreFormula::information_gain || score_formula == ScoreFormula::reference) &&
-                  (feature_scaling == FeatureScaling::per_feature || feature_scaling == FeatureScaling::common);
-  return ok ? Status::ok : Status::invalid_config;
-}
-
-bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
-  return a.num_classes == b.num_classes && a.num_features == b.num_features && a.num_trees == b.num_trees &&
-         a.max_depth == b.max_depth && a.num_random_tests == b.num_random_tests &&
-         a.num_projection_features == b.num_projection_features && a.counter_threshold == b.counter_threshold &&
-         a.num_epochs == b.num_epochs && a.max_nodes_per_tree == b.max_nodes_per_tree &&
-         !(a.min_gain < b.min_gain) && !(b.min_gain < a.min_gain) && a.score_formula == b.score_formula &&
-         a.feature_scaling == b.feature_scaling && a.seed == b.seed;
-}
-
 namespace {
 
-struct TreeSizes {
-  std::size_t nodes;
-  std::size_t leaves;
-  std::size_t label_counts;
-  std::size_t tests;
-  std::size_t projected;  ///< tests x P: features and weights
-  std::size_t test_counts;
-};
+constexpr std::uint64_t kMaxLeavesPerTree = (kMaxNodesPerTree + 1U) / 2U;
 
-TreeSizes tree_sizes(const ForestConfig& c) noexcept {
-  const std::size_t leaves = detail::leaf_capacity(c);
-  return TreeSizes{c.max_nodes_per_tree, leaves, leaves * c.num_classes, leaves * c.num_random_tests,
-                   leaves * c.num_random_tests * c.num_projection_features,
-                   leaves * c.num_random_tests * 2U * c.num_classes};
+bool fields_valid(const ForestConfig& c) noexcept {
+  return c.num_classes >= 2 && c.num_classes <= kMaxClasses && c.num_features >= 1 && c.num_features <= kMaxFeatures &&
+         c.num_trees >= 1 && c.num_trees <= kMaxTrees && c.max_depth <= kMaxDepth && c.num_random_tests >= 1 &&
+         c.num_random_tests <= kMaxRandomTests && c.num_projection_features >= 1 &&
+         c.num_projection_features <= kMaxProjectionFeatures && c.num_projection_features <= c.num_features &&
+         c.counter_threshold >= 1 && !std::isnan(c.min_gain) && c.scaling_warmup_samples >= 1 &&
+         c.replacement_max_oob_error >= 0.0F && c.replacement_max_oob_error <= 1.0F &&
+         (c.score_formula == ScoreFormula::information_gain || c.score_formula == ScoreFormula::reference) &&
+         (c.feature_scaling == FeatureScaling::per_feature || c.feature_scaling == FeatureScaling::common);
+}
+
+/// A tree may hold up to twice its fair share of the shared slots (and at most what the
+/// compact model's 15-bit node links address).
+std::uint64_t leaves_per_tree(const ForestConfig& c, std::uint64_t slots) noexcept {
+  const std::uint64_t fair = (slots + c.num_trees - 1U) / c.num_trees;
+  return 2U * fair < kMaxLeavesPerTree ? 2U * fair : kMaxLeavesPerTree;
+}
+
+/// Arena::bytes_for<T>(count) in 64 bits (no wrap on 32-bit targets for any budget).
+template <class T>
+std::uint64_t bytes_of(std::uint64_t count) noexcept {
+  return count * sizeof(T) + alignof(T) - 1U;
+}
+
+/// Every array init() takes, in init()'s order, for `slots` shared leaf slots.
+std::uint64_t forest_bytes(const ForestConfig& c, std::uint64_t slots) noexcept {
+  const std::uint64_t leaves = leaves_per_tree(c, slots);
+  const std::uint64_t nodes = 2U * leaves - 1U;
+  const std::uint64_t tests = slots * c.num_random_tests;
+  const std::uint64_t projected = tests * c.num_projection_features;
+  return bytes_of<Tree>(c.num_trees) + 6U * bytes_of<float>(c.num_features) + bytes_of<std::uint8_t>(nodes) +
+         bytes_of<std::uint32_t>(leaves) + c.num_trees * bytes_of<detail::Node>(nodes) +
+         bytes_of<detail::LeafHead>(slots) + bytes_of<std::uint32_t>(slots * c.num_classes) +
+         bytes_of<std::uint16_t>(projected) + bytes_of<float>(projected) + bytes_of<float>(tests) +
+         bytes_of<std::uint32_t>(tests * 2U * c.num_classes) + bytes_of<IndexPoolRef::Index>(slots);
+}
+
+ForestPools derive_pools(const ForestConfig& c) noexcept {
+  if (!fields_valid(c)) return ForestPools{};
+  std::uint64_t lo = c.num_trees;  // every tree needs its root's slot
+  std::uint64_t hi = c.num_trees * kMaxLeavesPerTree;
+  const std::uint64_t fits_in = c.memory_budget_bytes < SIZE_MAX ? c.memory_budget_bytes : SIZE_MAX;
+  if (forest_bytes(c, lo) > fits_in) return ForestPools{};
+  while (lo < hi) {  // forest_bytes grows with the slot count: the largest that fits
+    const std::uint64_t mid = lo + (hi - lo + 1U) / 2U;
+    if (forest_bytes(c, mid) <= fits_in) {
+      lo = mid;
+    } else {
+      hi = mid - 1U;
+    }
+  }
+  return ForestPools{static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(2U * leaves_per_tree(c, lo) - 1U)};
 }
 
 template <class T>
@@ -59,36 +78,63 @@ std::uint64_t tree_stream(std::size_t t) noexcept { return static_cast<std::uint
 
 }  // namespace
 
+Status ForestConfig::validate() const noexcept {
+  return derive_pools(*this).leaf_slots != 0 ? Status::ok : Status::invalid_config;
+}
+
+bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
+  return a.num_classes == b.num_classes && a.num_features == b.num_features && a.num_trees == b.num_trees &&
+         a.max_depth == b.max_depth && a.num_random_tests == b.num_random_tests &&
+         a.num_projection_features == b.num_projection_features && a.counter_threshold == b.counter_threshold &&
+         a.num_epochs == b.num_epochs && a.memory_budget_bytes == b.memory_budget_bytes &&
+         !(a.min_gain < b.min_gain) && !(b.min_gain < a.min_gain) && a.score_formula == b.score_formula &&
+         a.feature_scaling == b.feature_scaling && a.scaling_warmup_samples == b.scaling_warmup_samples &&
+         a.replacement_interval_samples == b.replacement_interval_samples &&
+         !(a.replacement_max_oob_error < b.replacement_max_oob_error) &&
+         !(b.replacement_max_oob_error < a.replacement_max_oob_error) && a.seed == b.seed;
+}
+
+ForestPools Forest::pools(const ForestConfig& c) noexcept { return derive_pools(c); }
+
+std::uint64_t Forest::budget_for_leaf_slots(const ForestConfig& c, std::uint32_t leaf_slots) noexcept {
+  if (!fields_valid(c) || leaf_slots < c.num_trees || leaf_slots > c.num_trees * kMaxLeavesPerTree) return 0;
+  return forest_bytes(c, leaf_slots);
+}
+
 std::size_t Forest::required_bytes(const ForestConfig& c) noexcept {
-  if (c.validate() != Status::ok) return 0;
-  const TreeSizes s = tree_sizes(c);
-  const std::size_t per_tree = Arena::bytes_for<detail::Node>(s.nodes) + Arena::bytes_for<detail::LeafHead>(s.leaves) +
-                               Arena::bytes_for<std::uint32_t>(s.label_counts) +
-                               Arena::bytes_for<std::uint16_t>(s.projected) +
-                               Arena::bytes_for<float>(s.projected) + Arena::bytes_for<float>(s.tests) +
-                               Arena::bytes_for<std::uint32_t>(s.test_counts);
-  return Arena::bytes_for<Tree>(c.num_trees) + c.num_trees * per_tree + 6U * Arena::bytes_for<float>(c.num_features) +
-         Arena::bytes_for<std::uint8_t>(c.max_nodes_per_tree);
+  const ForestPools p = derive_pools(c);
+  return p.leaf_slots != 0 ? static_cast<std::size_t>(forest_bytes(c, p.leaf_slots)) : 0U;
 }
 
 Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   initialized_ = false;
-  if (config.validate() != Status::ok) return Status::invalid_config;
+  const ForestPools p = derive_pools(config);
+  if (p.leaf_slots == 0) return Status::invalid_config;
   const std::size_t used_before = arena.used();
   const std::size_t f = config.num_features;
+  const std::size_t slots = p.leaf_slots;
+  const std::size_t tests = slots * config.num_random_tests;
+  const std::size_t projected = tests * config.num_projection_features;
   bool ok = take(arena, trees_, config.num_trees) && take(arena, feature_min_, f) && take(arena, feature_max_, f) &&
             take(arena, offset_, f) && take(arena, scale_, f) && take(arena, draw_lo_, f) && take(arena, draw_hi_, f) &&
-            take(arena, visit_scratch_, config.max_nodes_per_tree);
-  const TreeSizes s = tree_sizes(config);
+            take(arena, visit_scratch_, p.nodes_per_tree) && take(arena, slot_map_, (p.nodes_per_tree + 1U) / 2U);
   for (std::size_t t = 0; ok && t < config.num_trees; ++t) {
     Tree* tree = ::new (static_cast<void*>(trees_ + t)) Tree();
-    ok = take(arena, tree->nodes, s.nodes) && take(arena, tree->leaves, s.leaves) &&
-         take(arena, tree->label_counts, s.label_counts) && take(arena, tree->test_features, s.projected) &&
-         take(arena, tree->test_weights, s.projected) && take(arena, tree->test_thresholds, s.tests) &&
-         take(arena, tree->test_counts, s.test_counts);
+    ok = take(arena, tree->nodes, p.nodes_per_tree);
   }
+  detail::LeafHead* heads = nullptr;
+  std::uint32_t* label_counts = nullptr;
+  std::uint16_t* test_features = nullptr;
+  float* test_weights = nullptr;
+  float* test_thresholds = nullptr;
+  std::uint32_t* test_counts = nullptr;
+  ok = ok && take(arena, heads, slots) && take(arena, label_counts, slots * config.num_classes) &&
+       take(arena, test_features, projected) && take(arena, test_weights, projected) &&
+       take(arena, test_thresholds, tests) && take(arena, test_counts, tests * 2U * config.num_classes) &&
+       slots_.init(arena, slots) == Status::ok;
   if (!ok) return Status::capacity_exceeded;
   config_ = config;
+  pools_ = p;
   footprint_ = arena.used() - used_before;
   stats_ = ForestStats{};
   rng_.seed_with(config.seed);
@@ -99,8 +145,17 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   refresh_scaling();
   const TreeContext context{&config_, draw_lo_, draw_hi_};
   for (std::size_t t = 0; t < config.num_trees; ++t) {
-    trees_[t].rng.seed_with(config.seed, tree_stream(t));
-    detail::plant_root(trees_[t], context);
+    Tree& tree = trees_[t];
+    tree.slots = &slots_;
+    tree.max_nodes = p.nodes_per_tree;
+    tree.leaves = heads;
+    tree.label_counts = label_counts;
+    tree.test_features = test_features;
+    tree.test_weights = test_weights;
+    tree.test_thresholds = test_thresholds;
+    tree.test_counts = test_counts;
+    tree.rng.seed_with(config.seed, tree_stream(t));
+    detail::plant_root(tree, context);
   }
   initialized_ = true;
   return Status::ok;
@@ -139,11 +194,14 @@ void Forest::refresh_scaling() noexcept {
     hi = feature_max_[f] > hi ? feature_max_[f] : hi;
   }
   const bool common = config_.feature_scaling == FeatureScaling::common;
+  // Once frozen, a feature that never varied during the warm-up keeps its raw units
+  // (scale 1) rather than 0, so it still counts if it varies later, under a fixed map.
+  const float empty_range_scale = stats_.samples_learned >= config_.scaling_warmup_samples ? 1.0F : 0.0F;
   for (std::size_t f = 0; f < f_count; ++f) {
     const float min = common ? lo : feature_min_[f];
     const float max = common ? hi : feature_max_[f];
     offset_[f] = min;
-    scale_[f] = max > min ? 1.0F / (max - min) : 0.0F;
+    scale_[f] = max > min ? 1.0F / (max - min) : empty_range_scale;
     // Before any sample, and per feature always, tests see [0, 1]; the common map puts each
     // feature's range at its own place inside [0, 1].
     const bool known = common && stats_.samples_learned > 0 && hi > lo;
@@ -173,14 +231,17 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
   }
   const bool first = stats_.samples_learned == 0;
   ++stats_.samples_learned;
-  learn_range(features.data(), first);
+  // The ranges (and so the scaling) are learned during the warm-up only, then frozen: no
+  // later extreme moves an existing split's raw-space boundary.
+  if (stats_.samples_learned <= config_.scaling_warmup_samples) learn_range(features.data(), first);
+  if (stats_.samples_learned == config_.scaling_warmup_samples) refresh_scaling();
   float scaled[kMaxFeatures];
   scale(features.data(), scaled);
 
   const TreeContext context{&config_, draw_lo_, draw_hi_};
   float oob_votes[kMaxClasses] = {};
   bool any_oob = false;
-  bool refused = false;
+  const bool windowed = config_.replacement_interval_samples != 0;
   // Trees in chunks: the chunk's Poisson draws (in tree order, the forest stream's only
   // use here), then its leaves found in lockstep batches, then the visits.
   constexpr std::size_t kChunk = 4 * detail::kLeafBatch;
@@ -200,22 +261,43 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
       Tree& tree = trees_[start + i];
       if (visits[i] == 0) {
         detail::add_leaf_vote(tree, leaves[i], config_.num_classes, oob_votes);
+        const bool wrong = detail::leaf_label(tree, leaves[i], config_.num_classes) != label;
         ++tree.oob_samples;
-        if (detail::leaf_label(tree, leaves[i], config_.num_classes) != label) ++tree.oob_errors;
+        if (wrong) ++tree.oob_errors;
+        if (windowed) {
+          ++tree.window_oob_samples;
+          if (wrong) ++tree.window_oob_errors;
+        }
         any_oob = true;
       }
       for (std::uint32_t v = 0; v < visits[i]; ++v) {  // repeat visits walk on from the leaf reached
         const detail::UpdateOutcome outcome = detail::update_tree(tree, context, scaled, label, leaves[i]);
         if (outcome == detail::UpdateOutcome::split) ++stats_.splits;
-        if (outcome == detail::UpdateOutcome::refused_pool_full) {
-          ++stats_.splits_refused_pool_full;
-          refused = true;
-        }
+        if (outcome == detail::UpdateOutcome::refused_pool_full) ++stats_.splits_refused;  // learned all the same
       }
+      age_and_replace(tree);
     }
   }
   if (any_oob) account_oob(oob_votes, label);  // skipped when no tree is out of bag (Q20)
-  return refused ? Status::capacity_exceeded : Status::ok;
+  return Status::ok;
+}
+
+void Forest::age_and_replace(Tree& tree) noexcept {
+  ++tree.age;
+  const std::uint32_t interval = config_.replacement_interval_samples;
+  if (interval == 0 || tree.age % interval != 0U) return;
+  // Temporal knowledge weighting: the tree's OOB error over the interval just ended.
+  const bool worse = tree.window_oob_samples > 0 &&
+                     static_cast<double>(tree.window_oob_errors) >
+                         static_cast<double>(config_.replacement_max_oob_error) * tree.window_oob_samples;
+  tree.window_oob_samples = 0;
+  tree.window_oob_errors = 0;
+  if (!worse) return;
+  const TreeContext context{&config_, draw_lo_, draw_hi_};
+  detail::replant(tree, context);
+  tree.age = 0;
+  ++tree.replaced;
+  ++stats_.trees_replaced;
 }
 
 Status Forest::train(Span<const float> rows, Span<const std::uint32_t> labels, Span<std::uint32_t> order_scratch,
@@ -265,7 +347,7 @@ TreeInfo Forest::tree_info(std::size_t t) const noexcept {
   if (!initialized_ || t >= config_.num_trees) return TreeInfo{};
   const Tree& tree = trees_[t];
   return TreeInfo{tree.node_count, tree.leaf_count, detail::tree_depth(tree), tree.oob_samples, tree.oob_errors,
-                  tree.splits_refused_pool_full};
+                  tree.splits_refused, tree.replaced, tree.age};
 }
 
 float Forest::feature_min(std::size_t f) const noexcept {

@@ -7,6 +7,8 @@
 namespace otl::orf {
 namespace {
 
+constexpr std::size_t kForestStorageBytes = 40 * 1024;
+
 ForestConfig self_test_config() noexcept {
   ForestConfig c;
   c.num_classes = 2;
@@ -15,7 +17,7 @@ ForestConfig self_test_config() noexcept {
   c.max_depth = 6;
   c.num_random_tests = 8;
   c.counter_threshold = 8;
-  c.max_nodes_per_tree = 31;
+  c.memory_budget_bytes = kForestStorageBytes;  // the pools the static storage holds
   c.seed = 7;
   return c;
 }
@@ -31,7 +33,7 @@ bool toy_sample(std::uint32_t i, float* x, std::uint32_t& label) noexcept {
   return true;
 }
 
-alignas(16) std::uint8_t g_forest_storage[40 * 1024];
+alignas(16) std::uint8_t g_forest_storage[kForestStorageBytes];
 std::uint8_t g_model_storage[4096];
 
 }  // namespace

@@ -104,7 +104,9 @@ void split_leaf(Tree& tree, const TreeContext& c, std::uint32_t node, std::uint3
   const RandomTest test = leaf_test(tree, *c.config, slot, best);
   const std::uint32_t child = tree.node_count;
   tree.node_count += 2;
-  const std::uint32_t right_slot = tree.leaf_count++;
+  ++tree.leaf_count;
+  ++tree.splits;
+  const std::uint32_t right_slot = tree.slots->acquire();  // the caller checked one is free
   Node& parent = tree.nodes[node];
   parent.is_leaf = 0;
   parent.child = child;
@@ -114,8 +116,6 @@ void split_leaf(Tree& tree, const TreeContext& c, std::uint32_t node, std::uint3
 }
 
 }  // namespace
-
-std::size_t leaf_capacity(const ForestConfig& config) noexcept { return (config.max_nodes_per_tree + 1U) / 2U; }
 
 void draw_test(Pcg32& rng, const TreeContext& c, RandomTest& test) noexcept {
   test = RandomTest{};
@@ -141,7 +141,14 @@ void draw_test(Pcg32& rng, const TreeContext& c, RandomTest& test) noexcept {
 void plant_root(Tree& tree, const TreeContext& context) noexcept {
   tree.node_count = 1;
   tree.leaf_count = 1;
-  init_leaf(tree, context, 0, 0, 0, nullptr);
+  init_leaf(tree, context, 0, tree.slots->acquire(), 0, nullptr);
+}
+
+void replant(Tree& tree, const TreeContext& context) noexcept {
+  for (std::uint32_t i = 0; i < tree.node_count; ++i) {
+    if (tree.nodes[i].is_leaf != 0) (void)tree.slots->release(tree.nodes[i].child);
+  }
+  plant_root(tree, context);
 }
 
 std::uint32_t find_leaf(const Tree& tree, std::uint32_t projection, const float* scaled, std::uint32_t start) noexcept {
@@ -273,8 +280,8 @@ UpdateOutcome update_tree(Tree& tree, const TreeContext& c, const float* scaled,
       is_pure(tree, slot, config.num_classes)) {
     return UpdateOutcome::learned;
   }
-  if (tree.node_count + 2U > config.max_nodes_per_tree) {
-    ++tree.splits_refused_pool_full;
+  if (tree.node_count + 2U > tree.max_nodes || tree.slots->available() == 0) {
+    ++tree.splits_refused;
     return UpdateOutcome::refused_pool_full;
   }
   double score = 0.0;

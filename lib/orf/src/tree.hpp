@@ -1,16 +1,18 @@
 #pragma once
 // Internals of one tree: index-based node pool, leaf statistics, random tests.
 //
-// Nodes live in a fixed pool and are never freed; a split takes the next two slots, so the
-// children of a split node are always (child, child + 1) and child > the node's index.
-// Split nodes keep only their test; leaves point at a leaf slot holding the statistics
-// (visit counter, class counts, N random tests with per-side class counts).  A split
-// reuses the parent's leaf slot for the left child and takes the next one for the right,
-// so a tree with n nodes uses (n + 1) / 2 slots.
+// Nodes live in a per-tree pool; a split takes the next two, so the children of a split
+// node are always (child, child + 1) and child > the node's index; a replaced tree returns
+// them all at once (node_count back to 1).  Split nodes keep only their test; leaves point
+// at a leaf slot holding the statistics (visit counter, class counts, N random tests with
+// per-side class counts).  Leaf slots come from one pool shared by all trees: a split
+// reuses the parent's slot for the left child and acquires one for the right, so a tree
+// with n nodes holds (n + 1) / 2 slots; a replaced tree releases them.
 
 #include <cstddef>
 #include <cstdint>
 
+#include "otl/core/index_pool.hpp"
 #include "otl/core/random.hpp"
 #include "otl/orf/forest_config.hpp"
 #include "otl/orf/orf_limits.hpp"
@@ -92,18 +94,25 @@ struct LeafHead {
 /// as the floats the decision uses, not their grid codes).
 struct Tree {
   Pcg32 rng{0};
-  Node* nodes = nullptr;
+  Node* nodes = nullptr;         ///< this tree's node pool, max_nodes entries
+  IndexPoolRef* slots = nullptr; ///< the forest's leaf-slot pool; the arrays below are indexed by its slots
   LeafHead* leaves = nullptr;
   std::uint32_t* label_counts = nullptr;     ///< [slot][K], inherited + own
   std::uint16_t* test_features = nullptr;    ///< [slot][P][N]
   float* test_weights = nullptr;             ///< [slot][P][N], weight_value() of the grid code
   float* test_thresholds = nullptr;          ///< [slot][N], threshold_value() of the grid code
   std::uint32_t* test_counts = nullptr;   ///< [slot][N][side][K], side 0 = left (false), 1 = right (true)
+  std::uint32_t max_nodes = 0;
   std::uint32_t node_count = 0;
   std::uint32_t leaf_count = 0;
-  std::uint64_t oob_samples = 0;
+  std::uint64_t oob_samples = 0;     ///< since init, over every regrowth of this tree
   std::uint64_t oob_errors = 0;
-  std::uint64_t splits_refused_pool_full = 0;
+  std::uint64_t splits_refused = 0;  ///< since init
+  std::uint64_t splits = 0;          ///< since init (the current tree has (node_count - 1) / 2)
+  std::uint64_t replaced = 0;        ///< times this tree was discarded and regrown
+  std::uint64_t age = 0;             ///< samples the forest learned since this tree was planted
+  std::uint32_t window_oob_samples = 0;  ///< OOB samples since the last replacement check
+  std::uint32_t window_oob_errors = 0;
 };
 
 /// Read-only facts a tree operation needs from the forest.
@@ -115,8 +124,6 @@ struct TreeContext {
 
 enum class UpdateOutcome : std::uint8_t { learned, split, refused_pool_full };
 
-std::size_t leaf_capacity(const ForestConfig& config) noexcept;
-
 /// Asks the cache for the statistics a visit of the leaf node will touch (a hint only).
 void prefetch_leaf(const Tree& tree, const ForestConfig& config, std::uint32_t leaf_node) noexcept;
 
@@ -126,8 +133,11 @@ RandomTest leaf_test(const Tree& tree, const ForestConfig& config, std::uint32_t
 void store_leaf_test(Tree& tree, const ForestConfig& config, std::uint32_t slot, std::uint32_t i,
                      const RandomTest& test) noexcept;
 
-/// Stores the tree's arrays (from the forest's arena) and plants the root leaf.
+/// Plants the root leaf of an empty tree (its arrays and pools set), one slot from the pool.
 void plant_root(Tree& tree, const TreeContext& context) noexcept;
+/// Discards the tree: every leaf slot back to the pool, every node back to its node pool,
+/// then a fresh root (drawn with the tree's own generator, which runs on).
+void replant(Tree& tree, const TreeContext& context) noexcept;
 /// One visit of a (scaled) sample: leaf statistics, then the split rule.  `leaf` is where
 /// the walk to the sample's leaf starts (0, the root, or the leaf an earlier visit of the
 /// same sample reached: a split only changes the tree below it) and receives the leaf.

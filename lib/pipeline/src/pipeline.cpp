@@ -414,6 +414,8 @@ Status Pipeline::learn_kept() noexcept {
   Status first = Status::ok;
   for (std::size_t i = 0; i < kept_.size(); ++i) {
     const label::SampleInfo& info = kept_.info(i);
+    // ok also when a full pool refused a split: the sample was learned (the forest counts
+    // the refusal in splits_refused); only a refused sample is lost.
     const Status s = forest_.update(kept_.features(i), static_cast<std::uint32_t>(info.label));
     if (s == Status::ok) {
       ++counters_.samples_learned[info.label];
@@ -423,6 +425,8 @@ Status Pipeline::learn_kept() noexcept {
     ++counters_.samples_lost;
     raise(kFrameLearnRejected, Status::ok);
   }
+  counters_.splits_refused = forest_.stats().splits_refused;
+  counters_.trees_replaced = forest_.stats().trees_replaced;
   return first;
 }
 

@@ -28,8 +28,8 @@ PipelineConfig small_config() noexcept {
   c.discriminator.max_samples_per_frame = 16;
   c.selection.balance = label::Balance::none;
   c.forest.num_trees = 4;
-  c.forest.max_nodes_per_tree = 63;
   c.forest.counter_threshold = 5;
+  c.forest.memory_budget_bytes = orf::Forest::budget_for_leaf_slots(c.forest, 4 * 32);  // 32 leaves per tree
   return c;
 }
 

@@ -30,7 +30,7 @@ __attribute__((noinline)) void measured_compact(const otl::orf::CompactModel& m,
 int main(int argc, char** argv) {
   const bool full = argc > 1 && std::strcmp(argv[1], "full") == 0;
   otl::orf::ForestConfig config;
-  config.max_nodes_per_tree = 1023;
+  config.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(config, config.num_trees * 512U);
   orf_test::OwnedForest f(config);
   const orf_test::Samples train = orf_test::mixed_scale(1000, 61, 1);
   const orf_test::Samples more = orf_test::mixed_scale(2000, 61, 2);
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       otl::orf::ForestConfig c = config;
       if (variant == 1) c.num_projection_features = 3;
       if (variant == 2) { c.score_formula = otl::orf::ScoreFormula::reference; c.feature_scaling = otl::orf::FeatureScaling::common; }
-      if (variant == 3) { c.num_projection_features = 1; c.num_random_tests = 7; c.max_nodes_per_tree = 63; }
+      if (variant == 3) { c.num_projection_features = 1; c.num_random_tests = 7; c.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(c, c.num_trees * 32U); }
       orf_test::OwnedForest g(c);
       (void)g.forest.train(otl::Span<const float>(train.rows.data(), train.rows.size()),
                          otl::Span<const std::uint32_t>(train.labels.data(), train.size()),

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "otl/core/arena.hpp"
+#include "otl/core/index_pool.hpp"
 #include "otl/core/random.hpp"
 #include "otl/core/span.hpp"
 #include "otl/core/status.hpp"
@@ -33,9 +34,21 @@ struct ForestStats {
   std::uint64_t rejected_bad_label = 0;        ///< samples refused: label >= K
   std::uint64_t rejected_bad_size = 0;         ///< samples refused: feature count != F
   std::uint64_t splits = 0;                    ///< leaves turned into split nodes
-  std::uint64_t splits_refused_pool_full = 0;  ///< split attempts refused because a node pool was full
+  /// Split attempts refused because the tree's node pool or the shared leaf-slot pool was
+  /// full; the sample was learned all the same (leaf statistics).
+  std::uint64_t splits_refused = 0;
   std::uint64_t oob_samples = 0;               ///< samples with at least one out-of-bag tree
   std::uint64_t oob_errors = 0;                ///< of those, misclassified by the out-of-bag trees' soft vote
+  std::uint64_t trees_replaced = 0;            ///< trees discarded and regrown (temporal knowledge weighting)
+
+  /// Samples given to update() and not learned: the refused ones (a full pool never loses one).
+  std::uint64_t samples_lost() const noexcept { return rejected_non_finite + rejected_bad_label + rejected_bad_size; }
+};
+
+/// The pools a ForestConfig's memory budget buys (docs/design/orf.md, "Memory").
+struct ForestPools {
+  std::uint32_t leaf_slots = 0;      ///< forest-wide: leaves (statistics + random tests) of all trees together
+  std::uint32_t nodes_per_tree = 0;  ///< each tree's node pool (odd); 0 for a budget too small or an invalid config
 };
 
 /// One tree's shape and bookkeeping.
@@ -43,9 +56,11 @@ struct TreeInfo {
   std::uint32_t node_count = 0;
   std::uint32_t leaf_count = 0;
   std::uint32_t depth = 0;  ///< deepest leaf
-  std::uint64_t oob_samples = 0;
-  std::uint64_t oob_errors = 0;  ///< the tree's own vote wrong on a sample it did not learn
-  std::uint64_t splits_refused_pool_full = 0;
+  std::uint64_t oob_samples = 0;     ///< since init (over every regrowth)
+  std::uint64_t oob_errors = 0;      ///< the tree's own vote wrong on a sample it did not learn
+  std::uint64_t splits_refused = 0;  ///< since init
+  std::uint64_t replaced = 0;        ///< times discarded and regrown
+  std::uint64_t age = 0;             ///< samples learned since the tree was (re)planted
 };
 
 class Forest {
@@ -54,8 +69,14 @@ class Forest {
   Forest(const Forest&) = delete;
   Forest& operator=(const Forest&) = delete;
 
-  /// Arena bytes init() takes for config (worst case: every pool full); 0 for an invalid config.
+  /// Arena bytes init() takes for config (worst case alignment padding included; at most
+  /// config.memory_budget_bytes); 0 for an invalid config.
   static std::size_t required_bytes(const ForestConfig& config) noexcept;
+  /// The pools config.memory_budget_bytes buys: the most leaf slots whose forest fits.
+  static ForestPools pools(const ForestConfig& config) noexcept;
+  /// The smallest memory_budget_bytes that buys `leaf_slots` shared leaf slots with the
+  /// rest of config (for tests and tools that think in leaves); 0 when none does.
+  static std::uint64_t budget_for_leaf_slots(const ForestConfig& config, std::uint32_t leaf_slots) noexcept;
 
   /// Validates config (invalid_config), takes its storage from arena (capacity_exceeded
   /// when it does not fit; the forest then stays uninitialised) and plants T root leaves.
@@ -63,10 +84,10 @@ class Forest {
   bool initialized() const noexcept { return initialized_; }
   const ForestConfig& config() const noexcept { return config_; }
 
-  /// Learns one sample (features.size() == F, label < K), one online pass.
-  /// ok; capacity_exceeded when a node pool was full and a split was refused (the sample was
-  /// still learned); invalid_argument (F mismatch or label >= K) and non_finite_input are
-  /// refused and counted in stats(); not_initialized.
+  /// Learns one sample (features.size() == F, label < K), one online pass, then applies
+  /// the tree replacement rule.  ok, also when a full pool refused a split (the sample was
+  /// learned; counted in stats().splits_refused); invalid_argument (F mismatch or label >= K)
+  /// and non_finite_input are refused and counted in stats(); not_initialized.
   Status update(Span<const float> features, std::uint32_t label) noexcept;
 
   /// Batch training: `epochs` passes over the samples (rows of F floats, row-major), each in
@@ -88,7 +109,8 @@ class Forest {
   TreeInfo tree_info(std::size_t tree) const noexcept;
   /// Arena bytes this forest holds.
   std::size_t memory_footprint() const noexcept { return footprint_; }
-  /// Running min/max of feature f over the learned samples (0, 0 before any).
+  /// Min/max of feature f over the first scaling_warmup_samples learned samples (0, 0 before
+  /// any): the ranges the frozen feature scaling was made from.
   float feature_min(std::size_t f) const noexcept;
   float feature_max(std::size_t f) const noexcept;
 
@@ -116,18 +138,22 @@ class Forest {
   void refresh_scaling() noexcept;
   void scale(const float* x, float* scaled) const noexcept;
   void account_oob(const float* oob_votes, std::uint32_t label) noexcept;
+  void age_and_replace(detail::Tree& tree) noexcept;
 
   ForestConfig config_{};
   bool initialized_ = false;
   Pcg32 rng_{0};
   detail::Tree* trees_ = nullptr;
+  BoundedIndexPool slots_;        // the shared leaf-slot pool
+  ForestPools pools_{};
   float* feature_min_ = nullptr;  // running range of the raw features
   float* feature_max_ = nullptr;
   float* offset_ = nullptr;       // scaled x = (x - offset) * scale
   float* scale_ = nullptr;
   float* draw_lo_ = nullptr;      // scaled range a test's threshold is drawn from
   float* draw_hi_ = nullptr;
-  std::uint8_t* visit_scratch_ = nullptr;  // checkpoint validation: one byte per node slot
+  std::uint8_t* visit_scratch_ = nullptr;  // checkpoint validation: one byte per node of a tree
+  std::uint32_t* slot_map_ = nullptr;      // checkpoint restore: a tree's file slot -> pool slot
   ForestStats stats_{};
   std::size_t footprint_ = 0;
 };

@@ -2,8 +2,8 @@
 // Configuration of the Online Random Forest (Saffari et al. 2009 as used by Yang et al.
 // 2021; algorithms.md §10).  Defaults are the paper's / the released EOTL config.
 
+#include <cstddef>
 #include <cstdint>
-#include <limits>
 
 #include "otl/core/status.hpp"
 
@@ -45,12 +45,27 @@ struct ForestConfig {
   std::uint32_t counter_threshold = 50;
   /// Epochs of Forest::train() over a batch (update() is always one pass).
   std::uint32_t num_epochs = 20;
-  /// Node pool per tree (leaves + split nodes); a full pool stops splitting, counted.
-  std::uint32_t max_nodes_per_tree = 511;
-  /// A split needs best score > min_gain (the paper's beta); -inf = off, as in the code.
-  float min_gain = -std::numeric_limits<float>::infinity();
+  /// Arena bytes the forest may take (Forest::required_bytes() <= this).  The pools are
+  /// derived from it (docs/design/orf.md, "Memory"): one forest-wide pool of leaf slots (a
+  /// growing leaf's statistics and random tests) and per tree a node pool for up to twice
+  /// its fair share of the slots.  32 MiB keeps the capacity of the former fixed pools
+  /// (511 nodes per tree at T = 100).  A full pool refuses splits (counted), never learning.
+  std::uint64_t memory_budget_bytes = std::uint64_t{32} << 20;
+  /// A split needs best score > min_gain (the paper's beta, in bits of information gain):
+  /// 0 = a split must separate something (a test with an empty side scores exactly 0).
+  float min_gain = 0.0F;
   ScoreFormula score_formula = ScoreFormula::information_gain;
   FeatureScaling feature_scaling = FeatureScaling::per_feature;
+  /// Feature scaling is learned from the first this-many accepted samples and then frozen,
+  /// so no later extreme moves an existing split or pending test (docs/design/orf.md).
+  std::uint32_t scaling_warmup_samples = 50;
+  /// Tree replacement (Saffari et al. 2009, temporal knowledge weighting): every
+  /// replacement_interval_samples samples of a tree's age its out-of-bag error over that
+  /// interval is compared with replacement_max_oob_error; a worse tree is discarded and
+  /// regrown in place (its slots and nodes return to the pools).  0 = never replace.
+  std::uint32_t replacement_interval_samples = 1000;
+  /// Largest OOB error rate (0..1) a tree may have over an interval and be kept.
+  float replacement_max_oob_error = 0.5F;
   /// Seed of every random choice (bagging, shuffles, tests).
   std::uint64_t seed = 2021;
 

@@ -75,7 +75,7 @@ enum FrameFlag : std::uint32_t {
   kFrameTrackerFault = 1U << 10,      ///< a tracker cap, dropped measurement or numerical fault (track_report().faults)
   kFrameSampleCap = 1U << 11,         ///< the discriminator's track table or the per-frame batch was full
   kFrameUnlearnedDropped = 1U << 12,  ///< deferred mode: learn() was not called, last frame's samples lost
-  kFrameLearnRejected = 1U << 13,     ///< the forest refused a sample (counted in its stats)
+  kFrameLearnRejected = 1U << 13,     ///< the forest refused a sample (bad input; counted in its stats), never a full pool
 };
 /// Number of FrameFlag bits (RunCounters::flag_counts has one counter per bit).
 constexpr std::size_t kFrameFlagCount = 14;
@@ -110,7 +110,9 @@ struct RunCounters {
   std::uint64_t samples_emitted = 0;  ///< training samples the label source produced
   std::uint64_t samples_kept = 0;     ///< of them, kept by the class balance
   std::uint64_t samples_learned[label::kClassCount] = {};
-  std::uint64_t samples_lost = 0;     ///< over a cap or not learned in deferred mode
+  std::uint64_t samples_lost = 0;     ///< over a cap, refused by the forest, or not learned in deferred mode
+  std::uint64_t splits_refused = 0;   ///< the forest's split attempts refused by a full pool (samples still learned)
+  std::uint64_t trees_replaced = 0;   ///< the forest's trees discarded and regrown
   std::uint64_t flag_counts[kFrameFlagCount] = {};  ///< frames with each FrameFlag bit (bit i -> index i)
 };
 
