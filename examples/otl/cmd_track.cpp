@@ -1,15 +1,18 @@
 // otl track: runs otl::track over a KITTI tracking sequence and writes the KITTI tracking
-// results format; with ground truth present it prints CLEAR-MOT counts.
+// results format; with ground truth present it prints the KITTI-style 3D MOT evaluation
+// (mot_eval.hpp: CLEAR MOT with the devkit's rules, sAMOTA / AMOTA) per class, and the
+// legacy centre-distance counts.  `--evaluate RESULTS` scores an existing results file.
 //
 // Measurements: `gt-centres` (label_02 box centres in the velodyne frame, so the tracker is
-// judged on real motion alone) or `detections` (3D boxes of a PointRCNN file).  Matching for
-// the CLEAR-MOT counts: per frame, ground-truth objects (every non-DontCare label) and output
-// tracks are paired by bird's-eye centre distance <= 2 m in the velodyne frame; a pair that was
-// matched in the previous frame and is still within 2 m is kept first (CLEAR-MOT), the rest is
-// paired greedily by increasing distance.  MOTA = 1 - (misses + false positives + ID switches)
-// / ground-truth objects; MOTP = mean distance of the matched pairs.
+// judged on real motion alone) or `detections` (3D boxes of PointRCNN files).  Legacy counts:
+// per frame, ground-truth objects (every non-DontCare label) and output tracks are paired by
+// bird's-eye centre distance <= 2 m in the velodyne frame; a pair that was matched in the
+// previous frame and is still within 2 m is kept first, the rest is paired greedily by
+// increasing distance.  MOTA = 1 - (misses + false positives + ID switches) / ground-truth
+// objects; MOTP = mean distance of the matched pairs.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "mot_eval.hpp"
 #include "otl/kitti/calibration.hpp"
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
@@ -37,31 +41,102 @@ struct Options {
   std::string dir;
   std::string sequence = "0000";
   std::string measurements = "gt-centres";
-  std::string detections;
+  std::vector<std::string> detections;
   std::string format = "pointrcnn";
-  bool ego = false;
+  std::string ego = "auto";  ///< auto (oxts when present), oxts, none
   std::string out;
+  std::string evaluate;      ///< score this results file instead of tracking
+  /// Per class (car, pedestrian, cyclist); NaN = the default of the measurement kind.
+  float min_score[track::kScoredClassCount] = {NAN, NAN, NAN};
+  std::vector<mot::EvalClass> eval_classes = {mot::EvalClass::car, mot::EvalClass::pedestrian, mot::EvalClass::cyclist};
+  std::vector<double> eval_iou = {0.25, 0.7};
+  double eval_distance_m = 2.0;
+  bool eval_dont_care = true;
+  bool sweep = true;
 };
+
+/// Default detection score thresholds of `otl track` for PointRCNN (raw logits), per class
+/// (docs/design/track.md, "otl track").
+constexpr float kPointRcnnMinScore[track::kScoredClassCount] = {0.5F, 0.5F, 0.5F};
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep)) out.push_back(item);
+  return out;
+}
+
+bool parse_double(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0' && std::isfinite(out);
+}
+
+int class_index(const std::string& name) {
+  if (name == "car") return 0;
+  if (name == "pedestrian") return 1;
+  if (name == "cyclist") return 2;
+  return -1;
+}
+
+bool parse_min_score(const std::string& v, Options& o) {
+  const std::size_t eq = v.find('=');
+  if (eq == std::string::npos) return false;
+  const int cls = class_index(v.substr(0, eq));
+  double score = 0.0;
+  if (cls < 0 || !parse_double(v.substr(eq + 1), score)) return false;
+  o.min_score[cls] = static_cast<float>(score);
+  return true;
+}
+
+bool parse_eval_classes(const std::string& v, Options& o) {
+  o.eval_classes.clear();
+  for (const std::string& name : split(v, ',')) {
+    mot::EvalClass c;
+    if (!mot::parse_eval_class(name, c)) return false;
+    o.eval_classes.push_back(c);
+  }
+  return !o.eval_classes.empty();
+}
+
+bool parse_iou_list(const std::string& v, Options& o) {
+  o.eval_iou.clear();
+  for (const std::string& item : split(v, ',')) {
+    double x = 0.0;
+    if (!parse_double(item, x) || !(x > 0.0) || x > 1.0) return false;
+    o.eval_iou.push_back(x);
+  }
+  return true;
+}
 
 bool parse_options(const Args& args, Options& o, int& exit_code) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
+    std::string v;
     const auto value = [&](std::string& into) {
       if (i + 1 >= args.size()) return false;
       into = args[++i];
       return true;
     };
-    std::string ego;
     bool ok = true;
     if (a == "--kitti-tracking") ok = value(o.dir);
     else if (a == "--sequence") ok = value(o.sequence);
     else if (a == "--measurements") ok = value(o.measurements);
-    else if (a == "--detections") ok = value(o.detections);
+    else if (a == "--detections") ok = value(v) && (o.detections.push_back(v), true);
     else if (a == "--format") ok = value(o.format);
     else if (a == "--out") ok = value(o.out);
-    else if (a == "--ego") {
-      ok = value(ego) && ego == "oxts";
-      o.ego = true;
+    else if (a == "--evaluate") ok = value(o.evaluate);
+    else if (a == "--ego") ok = value(o.ego) && (o.ego == "oxts" || o.ego == "none" || o.ego == "auto");
+    else if (a == "--min-score") ok = value(v) && parse_min_score(v, o);
+    else if (a == "--eval-classes") ok = value(v) && parse_eval_classes(v, o);
+    else if (a == "--eval-iou") ok = value(v) && parse_iou_list(v, o);
+    else if (a == "--eval-distance") ok = value(v) && parse_double(v, o.eval_distance_m) && o.eval_distance_m > 0.0;
+    else if (a == "--eval-dontcare") {
+      ok = value(v) && (v == "on" || v == "off");
+      o.eval_dont_care = v == "on";
+    } else if (a == "--no-sweep") {
+      o.sweep = false;
     } else {
       exit_code = usage_error(kName, "unknown argument " + a);
       return false;
@@ -156,7 +231,8 @@ struct OutputObject {
   float score = 1.0F;
 };
 
-/// The tracker's outputs of this frame, back in the velodyne frame.
+/// The tracker's outputs of this frame, back in the velodyne frame: filtered position, centre
+/// height, size and heading.
 std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl::RigidTransform* pose) {
   otl::StaticVector<track::TrackOutput, track::kMaxTracks> out;
   tracker.collect_output(out);
@@ -166,11 +242,8 @@ std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl
   for (const track::TrackOutput& o : out) {
     OutputObject obj;
     obj.id = o.id;
-    obj.box = o.track->carried.box;
-    const otl::Vec3f world(o.position.x(), o.position.y(), 0.0F);
-    const otl::Vec3f sensor = to_sensor.apply(world);
-    obj.box.center.x() = sensor.x();
-    obj.box.center.y() = sensor.y();
+    obj.box.center = to_sensor.apply(otl::Vec3f(o.position.x(), o.position.y(), o.z_m));
+    obj.box.size = o.size_m;
     obj.box.yaw_rad = track::wrap_angle(o.yaw_rad - pose_yaw);
     obj.cls = o.label;
     obj.score = o.label == track::kUnknownClass ? 1.0F : o.label_score;
@@ -179,15 +252,8 @@ std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl
   return objects;
 }
 
-void write_result(std::FILE* f, int frame, const OutputObject& obj, const kitti::Calibration& calib) {
-  std::fputs(kitti::format_tracking_result(frame, static_cast<int>(obj.id), kitti::kitti_type_name(obj.cls), obj.box, obj.score,
-                                           calib)
-                 .c_str(),
-             f);
-}
-
-/// CLEAR-MOT counting (see the file comment).
-struct ClearMot {
+/// Legacy CLEAR-MOT counting (see the file comment).
+struct LegacyCounts {
   std::size_t gt = 0, matches = 0, misses = 0, false_positives = 0, id_switches = 0;
   double distance_sum = 0.0;
   std::map<int, std::uint32_t> last_match;  ///< GT track id -> tracker id it was last matched to
@@ -236,7 +302,109 @@ struct ClearMot {
     false_positives += outputs.size() - used_outputs.size();
     previous = now;
   }
+
+  void print() const {
+    const double mota = 1.0 - static_cast<double>(misses + false_positives + id_switches) / static_cast<double>(gt);
+    std::printf("legacy counts (bird's-eye centre distance <= %.1f m, velodyne frame, every label, every output): GT objects %zu, "
+                "matches %zu, misses %zu, false positives %zu, ID switches %zu, MOTA %.4f, MOTP %.3f m\n",
+                kMatchDistanceM, gt, matches, misses, false_positives, id_switches, mota,
+                matches > 0 ? distance_sum / static_cast<double>(matches) : 0.0);
+  }
 };
+
+bool class_present(const std::vector<mot::FrameRecords>& frames, mot::EvalClass c) {
+  const kitti::ObjectType t = c == mot::EvalClass::car          ? kitti::ObjectType::car
+                              : c == mot::EvalClass::pedestrian ? kitti::ObjectType::pedestrian
+                                                                : kitti::ObjectType::cyclist;
+  for (const mot::FrameRecords& f : frames) {
+    for (const kitti::Label& l : f.truth) {
+      if (l.type == t) return true;
+    }
+  }
+  return false;
+}
+
+void print_counts(const char* what, const mot::ClearMot& m, bool distance) {
+  std::printf("  %-26s MOTA %.4f  MOTP %.4f%s  TP %zu  FP %zu  FN %zu  IDS %zu  FRAG %zu  mismatches %zu  "
+              "MT %zu  PT %zu  ML %zu  recall %.4f  precision %.4f  ids %zu  (GT %zu, ignored GT %zu, ignored outputs %zu)\n",
+              what, m.mota(), m.motp(), distance ? " m" : "", m.tp, m.fp, m.fn, m.id_switches, m.fragmentations,
+              m.mismatches, m.mostly_tracked, m.partly_tracked, m.mostly_lost, m.recall(), m.precision(), m.output_ids,
+              m.gt, m.ignored_gt, m.ignored_outputs);
+}
+
+/// The KITTI-style evaluation of every class with ground truth, per matching criterion.
+void print_evaluation(const std::vector<mot::FrameRecords>& frames, const Options& o) {
+  for (const mot::EvalClass cls : o.eval_classes) {
+    if (!class_present(frames, cls)) continue;
+    std::vector<mot::EvalOptions> criteria;
+    for (const double iou : o.eval_iou) {
+      mot::EvalOptions e;
+      e.cls = cls;
+      e.matching = mot::Matching::iou_3d;
+      e.min_iou = iou;
+      e.dont_care = o.eval_dont_care;
+      criteria.push_back(e);
+    }
+    mot::EvalOptions d;
+    d.cls = cls;
+    d.matching = mot::Matching::centre_distance;
+    d.max_distance_m = o.eval_distance_m;
+    d.dont_care = o.eval_dont_care;
+    criteria.push_back(d);
+    for (const mot::EvalOptions& e : criteria) {
+      const bool distance = e.matching == mot::Matching::centre_distance;
+      char title[160];
+      std::snprintf(title, sizeof(title), "%s, %s %.2f%s, DontCare %s", mot::to_string(cls),
+                    distance ? "centre distance <=" : "3D IoU >=", distance ? e.max_distance_m : e.min_iou,
+                    distance ? " m" : "", e.dont_care ? "on" : "off");
+      if (!o.sweep) {
+        std::printf("KITTI 3D MOT: %s\n", title);
+        print_counts("every output:", mot::evaluate(frames, e), distance);
+        continue;
+      }
+      const mot::Sweep s = mot::evaluate_sweep(frames, e);
+      std::printf("KITTI 3D MOT: %s: sAMOTA %.4f  AMOTA %.4f  AMOTP %.4f  (%zu of %zu recall steps reached)\n", title,
+                  s.samota, s.amota, s.amotp, s.points.size(), s.recall_steps);
+      print_counts("every output:", s.all, distance);
+      char best[64];
+      std::snprintf(best, sizeof(best), "best MOTA, score >= %.3f:", s.best_threshold);
+      print_counts(best, s.best, distance);
+    }
+  }
+}
+
+std::vector<mot::FrameRecords> records_from(const kitti::Sequence& seq, const std::vector<kitti::Label>& outputs) {
+  std::vector<mot::FrameRecords> frames;
+  std::map<int, std::size_t> index;
+  for (const kitti::Frame& f : seq.frames) {
+    if (!f.has_labels) continue;
+    index[f.index] = frames.size();
+    mot::FrameRecords r;
+    r.frame = f.index;
+    r.truth = f.labels;
+    frames.push_back(std::move(r));
+  }
+  for (const kitti::Label& l : outputs) {
+    const auto it = index.find(l.frame);
+    if (it != index.end()) frames[it->second].outputs.push_back(l);
+  }
+  return frames;
+}
+
+int evaluate_file(const Options& o, const kitti::Sequence& seq) {
+  auto results = kitti::read_tracking_labels(o.evaluate);
+  if (!results) {
+    std::fprintf(stderr, "%s\n", results.error().message.c_str());
+    return kExitFailure;
+  }
+  const std::vector<mot::FrameRecords> frames = records_from(seq, results.value());
+  if (frames.empty()) {
+    std::fprintf(stderr, "%s: no labelled frames to evaluate against\n", o.dir.c_str());
+    return kExitFailure;
+  }
+  print_evaluation(frames, o);
+  return kExitOk;
+}
 
 }  // namespace
 
@@ -254,27 +422,47 @@ int run_track(const Args& args) {
     std::fprintf(stderr, "%s: no frames in sequence %s\n", o.dir.c_str(), o.sequence.c_str());
     return kExitFailure;
   }
+  if (!o.evaluate.empty()) return evaluate_file(o, seq);
   const kitti::Calibration& calib = *seq.frames.front().calibration;
   std::map<int, std::vector<track::Measurement>> detections;
   std::string error;
-  if (o.measurements == "detections" && !read_pointrcnn_boxes(o.detections, calib, detections, error)) {
-    std::fprintf(stderr, "%s\n", error.c_str());
-    return kExitFailure;
+  for (const std::string& file : o.detections) {
+    std::map<int, std::vector<track::Measurement>> one;
+    if (o.measurements == "detections" && !read_pointrcnn_boxes(file, calib, one, error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return kExitFailure;
+    }
+    for (auto& kv : one) {
+      auto& frame = detections[kv.first];
+      for (track::Measurement& m : kv.second) {
+        m.index = static_cast<std::uint32_t>(frame.size());
+        frame.push_back(m);
+      }
+    }
   }
   // Poses relative to the first frame, so the world frame starts at the sensor.
-  const auto first_frame = static_cast<std::size_t>(seq.frames.empty() ? 0 : seq.frames.front().index);
-  const std::vector<otl::RigidTransform> poses =
-      o.ego ? kitti::velodyne_poses(seq.oxts, calib, first_frame) : std::vector<otl::RigidTransform>{};
-  if (o.ego && poses.size() <= static_cast<std::size_t>(seq.frames.back().index)) {
+  const auto first_frame = static_cast<std::size_t>(seq.frames.front().index);
+  const bool poses_present = seq.oxts.size() > static_cast<std::size_t>(seq.frames.back().index);
+  if (o.ego == "oxts" && !poses_present) {
     std::fprintf(stderr, "%s: --ego oxts needs an oxts record for every frame\n", o.dir.c_str());
     return kExitFailure;
   }
+  const bool ego = o.ego == "oxts" || (o.ego == "auto" && poses_present);
+  const std::vector<otl::RigidTransform> poses =
+      ego ? kitti::velodyne_poses(seq.oxts, calib, first_frame) : std::vector<otl::RigidTransform>{};
   std::FILE* out = o.out.empty() ? nullptr : std::fopen(o.out.c_str(), "w");
   if (!o.out.empty() && out == nullptr) {
     std::fprintf(stderr, "%s: cannot write\n", o.out.c_str());
     return kExitFailure;
   }
   track::TrackerConfig config;
+  for (std::size_t c = 0; c < track::kScoredClassCount; ++c) {
+    if (!std::isnan(o.min_score[c])) {
+      config.min_detection_score[c] = o.min_score[c];
+    } else if (o.measurements == "detections") {
+      config.min_detection_score[c] = kPointRcnnMinScore[c];
+    }
+  }
   std::vector<unsigned char> buffer(track::Tracker::required_bytes(config));
   otl::Arena arena(buffer.data(), buffer.size());
   track::Tracker tracker;
@@ -282,9 +470,11 @@ int run_track(const Args& args) {
     std::fprintf(stderr, "otl track: tracker init failed\n");
     return kExitFailure;
   }
-  ClearMot mot;
+  LegacyCounts legacy;
   bool has_truth = false;
   std::set<std::uint32_t> ids;
+  std::string results_text;
+  std::vector<double> step_ms;
   for (const kitti::Frame& frame : seq.frames) {
     std::vector<track::Measurement> meas;
     std::vector<std::pair<int, otl::Vec2f>> truth;
@@ -299,14 +489,17 @@ int run_track(const Args& args) {
     }
     if (o.measurements == "detections") meas = detections[frame.index];
     has_truth = has_truth || frame.has_labels;
-    const otl::RigidTransform* pose = o.ego ? &poses[static_cast<std::size_t>(frame.index)] : nullptr;
+    const otl::RigidTransform* pose = ego ? &poses[static_cast<std::size_t>(frame.index)] : nullptr;
     track::FrameInput in;
     in.timestamp_s = frame.timestamp_s;
     in.frame = static_cast<std::uint32_t>(frame.index);
     in.measurements = otl::Span<const track::Measurement>(meas.data(), meas.size());
     in.sensor_to_world = pose;
     track::FrameReport report;
+    const auto t0 = std::chrono::steady_clock::now();
     const Status status = tracker.step(in, report);
+    const std::vector<OutputObject> outputs = frame_outputs(tracker, pose);
+    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (status != Status::ok) {
       std::fprintf(stderr, "frame %d: %s (faults 0x%x)\n", frame.index, otl::to_string(status), report.faults);
     }
@@ -315,22 +508,32 @@ int run_track(const Args& args) {
                    frame.index, (report.faults & track::kFaultTimeGap) != 0U ? "time gap" : "clock went back",
                    report.dt_s, report.frames_missed, report.tracks_gap_closed, report.tracks_bridged);
     }
-    const std::vector<OutputObject> outputs = frame_outputs(tracker, pose);
     for (const OutputObject& obj : outputs) {
       ids.insert(obj.id);
-      if (out != nullptr) write_result(out, frame.index, obj, *frame.calibration);
+      results_text += kitti::format_tracking_result(frame.index, static_cast<int>(obj.id), kitti::kitti_type_name(obj.cls),
+                                                    obj.box, obj.score, *frame.calibration);
     }
-    if (frame.has_labels) mot.frame(truth, outputs);
+    if (frame.has_labels) legacy.frame(truth, outputs);
   }
-  if (out != nullptr) std::fclose(out);
-  std::printf("frames %zu, output tracks %zu\n", seq.frames.size(), ids.size());
-  if (has_truth && mot.gt > 0) {
-    const double mota =
-        1.0 - static_cast<double>(mot.misses + mot.false_positives + mot.id_switches) / static_cast<double>(mot.gt);
-    std::printf("CLEAR-MOT (bird's-eye centre distance <= %.1f m): GT objects %zu, matches %zu, misses %zu, "
-                "false positives %zu, ID switches %zu, MOTA %.4f, MOTP %.3f m\n",
-                kMatchDistanceM, mot.gt, mot.matches, mot.misses, mot.false_positives, mot.id_switches, mota,
-                mot.matches > 0 ? mot.distance_sum / static_cast<double>(mot.matches) : 0.0);
+  if (out != nullptr) {
+    std::fputs(results_text.c_str(), out);
+    std::fclose(out);
+  }
+  std::vector<double> sorted = step_ms;
+  std::sort(sorted.begin(), sorted.end());
+  double total_ms = 0.0;
+  for (const double t : step_ms) total_ms += t;
+  std::printf("frames %zu, output tracks %zu, ego %s; tracker step + output %.4f ms/frame mean, %.4f median\n",
+              seq.frames.size(), ids.size(), ego ? "oxts" : "none (sensor frame)",
+              total_ms / static_cast<double>(step_ms.size()), sorted[sorted.size() / 2]);
+  if (has_truth && legacy.gt > 0) {
+    legacy.print();
+    auto written = kitti::parse_tracking_labels(results_text, "otl track results");
+    if (!written) {
+      std::fprintf(stderr, "%s\n", written.error().message.c_str());
+      return kExitFailure;
+    }
+    print_evaluation(records_from(seq, written.value()), o);
   }
   return kExitOk;
 }

@@ -125,16 +125,27 @@ const std::vector<Command>& commands() {
        "info: header, trees, nodes, depth histogram, bytes.  verify: CRC and full structure\n"
        "check; exit 1 on any defect.\n",
        run_model, false},
-      {"track", "IMM-UKF-PDA tracking of a KITTI sequence; KITTI results file, CLEAR-MOT counts",
+      {"track", "IMM-UKF-PDA tracking of a KITTI sequence; KITTI results file, KITTI 3D MOT evaluation",
        "usage: otl track --kitti-tracking DIR [--sequence 0000] [--measurements gt-centres|detections]\n"
-       "                 [--detections FILE --format pointrcnn] [--ego oxts] [--out results.txt]\n"
+       "                 [--detections FILE ... --format pointrcnn] [--min-score CLASS=S ...]\n"
+       "                 [--ego auto|oxts|none] [--out results.txt] [--evaluate results.txt]\n"
+       "                 [--eval-classes car,pedestrian,cyclist] [--eval-iou 0.25,0.7] [--eval-distance 2]\n"
+       "                 [--eval-dontcare on|off] [--no-sweep]\n"
        "\n"
        "Runs otl::track (default config) over the sequence.  gt-centres: the label_02 box centres in the\n"
-       "velodyne frame are the measurements; detections: the 3D boxes of a PointRCNN file.  --ego oxts\n"
-       "tracks in a world frame from the oxts poses (default: the sensor frame, like the reference).\n"
-       "--out writes the KITTI tracking results format (frame id type -1 -1 alpha x1 y1 x2 y2 h w l x y z\n"
-       "ry score).  With labels present prints CLEAR-MOT counts: matching by bird's-eye centre distance\n"
-       "<= 2 m (previous pairs kept first, then greedy), misses, false positives, ID switches, MOTA.\n",
+       "velodyne frame are the measurements; detections: the 3D boxes of PointRCNN files (--detections\n"
+       "repeatable: one file per class).  --min-score CLASS=S drops detections of CLASS (car, pedestrian,\n"
+       "cyclist) scored below S (default for PointRCNN: 1.0 each; gt-centres: none).  --ego: auto (default)\n"
+       "tracks in a world frame from the oxts poses when the sequence has them, oxts requires them, none\n"
+       "tracks in the sensor frame.  --out writes the KITTI tracking results format (frame id type -1 -1\n"
+       "alpha x1 y1 x2 y2 h w l x y z ry score).  With labels present prints, per class with ground\n"
+       "truth, the KITTI-style 3D MOT evaluation (CLEAR MOT with the devkit's rules: Hungarian matching\n"
+       "by 3D IoU >= each --eval-iou and by bird's-eye centre distance <= --eval-distance m, DontCare\n"
+       "areas, Van / Person_sitting as neighbour classes, truncation > 0, occlusion > 2 and outputs <= 25\n"
+       "px high ignored; MOTA, MOTP, IDS, FRAG, MT/PT/ML; sAMOTA, AMOTA, AMOTP over 40 recall steps and\n"
+       "the best MOTA over those score thresholds) and the legacy centre-distance counts (every label,\n"
+       "previous pairs kept first, then greedy).  --evaluate scores an existing results file instead of\n"
+       "tracking.  docs/design/track.md gives every rule.\n",
        run_track, false},
       {"replay", "replay a KITTI drive through the pipeline: learn on-line from the camera, evaluate, report",
        "usage: otl replay DIR [--sequence 0000] [--layout tracking|raw|auto]\n"

@@ -18,3 +18,9 @@ if(TARGET otl_cli)
   otl_add_test(otl_track_gap_kitti_tests SOURCES test_track_gap_kitti.cpp LIBS otl_cli)
   otl_report_skips(otl_track_gap_kitti_tests)
 endif()
+
+# The KITTI-style 3D MOT evaluation of `otl track` (examples/otl/mot_eval.cpp), hand-computed cases.
+if(TARGET otl_cli)
+  otl_add_test(otl_track_eval_tests SOURCES test_track_eval.cpp LIBS otl_cli)
+  otl_report_skips(otl_track_eval_tests)
+endif()

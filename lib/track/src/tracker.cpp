@@ -106,6 +106,7 @@ void Tracker::reset() noexcept {
   slots_.reset();
   has_time_ = false;
   has_refused_time_ = false;
+  frames_since_start_ = 0;
   last_time_s_ = 0.0;
   refused_time_s_ = 0.0;
   interval_s_ = 0.0;
@@ -140,6 +141,9 @@ Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
   report = FrameReport{};
   report.faults = clock.faults;
   report.dt_s = clock.dt_s;
+  // The output warm-up (output_at_start) restarts with the clock: first frame, reset(), gap.
+  const bool restart = !has_time_ || (clock.faults & kFaultTimeGap) != 0U;
+  frames_since_start_ = restart ? 0U : (frames_since_start_ < 0xFFFFFFFFU ? frames_since_start_ + 1U : frames_since_start_);
   // Across a gap every track moves in frames_missed + 1 equal steps: the missed frames
   // coast (bridge_gap), this frame is the last step.
   const float dt = static_cast<float>(clock.dt_s / (static_cast<double>(clock.missed) + 1.0));
@@ -244,6 +248,11 @@ void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) 
       report.faults |= kFaultNonFiniteMeasurement;
       continue;
     }
+    if (m.annotator_class >= 0 && static_cast<std::size_t>(m.annotator_class) < kScoredClassCount &&
+        m.annotator_score < config_.min_detection_score[m.annotator_class]) {
+      ++report.measurements_below_score;
+      continue;
+    }
     if (positions_.full()) {
       ++report.measurements_dropped;
       report.faults |= kFaultMeasurementCap;
@@ -267,6 +276,9 @@ void Tracker::update_track(Track& track, float dt, const FrameInput& input, Fram
     return;
   }
   if (!predict_track(track, dt, report)) return;
+  track.size_var_m2 += config_.size_process_var_m2;
+  track.z_var_m2 += config_.z_process_var_m2;
+  track.box_yaw_var_rad2 += config_.box_yaw_process_var_rad2;
   Innovations inn;
   if (!innovations_for(track, inn, report)) return;
   StaticVector<Gated, kMaxGated> gated;
@@ -433,6 +445,7 @@ void Tracker::filter_update(Track& track, const Innovations& inn, const StaticVe
 
 void Tracker::associate(Track& track, const Gated& best, const FrameInput& input) noexcept {
   const Measurement& m = input.measurements[source_[best.measurement]];
+  const bool first = track.history.empty();
   track.carried = m;
   track.carried_position = positions_[best.measurement];
   track.carried_yaw_rad = m.box.yaw_rad;
@@ -440,6 +453,7 @@ void Tracker::associate(Track& track, const Gated& best, const FrameInput& input
     const Mat3f& rot = input.sensor_to_world->rotation;
     track.carried_yaw_rad = wrap_angle(m.box.yaw_rad + std::atan2(rot(1, 0), rot(0, 0)));
   }
+  update_box(track, m, input, first);
   track.last_nis = best.nis;
   track.misses = 0;
   if (m.annotator_class != kUnknownClass) {
@@ -451,6 +465,61 @@ void Tracker::associate(Track& track, const Gated& best, const FrameInput& input
     track.history.pop(oldest);
   }
   track.history.push(HistoryEntry{input.frame, m.index, m.annotator_class, m.annotator_score});
+}
+
+namespace {
+
+/// One scalar Kalman update of a constant: x += k (z - x), var *= (1 - k).
+void scalar_update(float& x, float& var, float z, float r) noexcept {
+  const float k = var / (var + r);
+  x += k * (z - x);
+  var *= 1.0F - k;
+}
+
+}  // namespace
+
+void Tracker::update_box(Track& track, const Measurement& m, const FrameInput& input, bool first) const noexcept {
+  const RigidTransform* pose = input.sensor_to_world;
+  const Vec3f centre = pose != nullptr ? pose->apply(m.box.center) : m.box.center;
+  float yaw = track.carried_yaw_rad;  // the box heading in the tracking frame
+  if (first) {
+    track.size_m = m.box.size;
+    track.size_var_m2 = config_.size_measurement_var_m2;
+    track.z_m = std::isfinite(centre.z()) ? centre.z() : 0.0F;
+    track.z_var_m2 = config_.z_measurement_var_m2;
+    track.box_yaw_rad = yaw;
+    track.box_yaw_var_rad2 = config_.box_yaw_measurement_var_rad2;
+    return;
+  }
+  // A box heading is ambiguous by pi: take the measured one on the side of the reference,
+  // the motion heading for a moving track (the filtered box heading follows it too), else
+  // the filtered box heading (the track's history).
+  constexpr float kPiF = static_cast<float>(kPi);
+  const float speed = track.x(kSpeed);
+  float reference = track.box_yaw_rad;
+  if (track.stage >= kStageTentative && std::fabs(speed) >= config_.heading_min_speed_mps) {
+    reference = wrap_angle(track.x(kYaw) + (speed < 0.0F ? kPiF : 0.0F));
+    if (std::fabs(wrap_angle(track.box_yaw_rad - reference)) > 0.5F * kPiF) {
+      track.box_yaw_rad = wrap_angle(track.box_yaw_rad + kPiF);
+    }
+  }
+  if (std::fabs(wrap_angle(yaw - reference)) > 0.5F * kPiF) yaw = wrap_angle(yaw + kPiF);
+  const float k = track.box_yaw_var_rad2 / (track.box_yaw_var_rad2 + config_.box_yaw_measurement_var_rad2);
+  track.box_yaw_rad = wrap_angle(track.box_yaw_rad + k * wrap_angle(yaw - track.box_yaw_rad));
+  track.box_yaw_var_rad2 *= 1.0F - k;
+  float size_var = track.size_var_m2;
+  for (int i = 0; i < 3; ++i) {
+    size_var = track.size_var_m2;
+    scalar_update(track.size_m[i], size_var, m.box.size[i], config_.size_measurement_var_m2);
+  }
+  track.size_var_m2 = size_var;
+  if (std::isfinite(centre.z())) scalar_update(track.z_m, track.z_var_m2, centre.z(), config_.z_measurement_var_m2);
+}
+
+bool Tracker::output_stage(std::uint8_t stage) const noexcept {
+  if (stage == kStageDead || stage > config_.stable_stage + 1) return false;
+  const bool warm_up = config_.output_at_start && frames_since_start_ + 1U < config_.output_min_stage;
+  return warm_up || stage >= config_.output_min_stage;
 }
 
 void Tracker::update_static_and_output(Track& track) noexcept {
@@ -467,14 +536,9 @@ void Tracker::update_static_and_output(Track& track) noexcept {
   track.is_static = stable && track.lifetime > config_.static_min_lifetime && mean_speed < config_.static_speed_mps &&
                     speed < config_.static_speed_mps;
   const bool confirmed_now = track.stage == config_.stable_stage || track.stage == config_.stable_stage + 1;
-  track.is_output = track.stage != kStageDead && (track.stage < config_.stable_stage || confirmed_now);
-  if (confirmed_now && !track.is_static) {
-    track.output_position = track.x.head<2>();
-    track.output_yaw_rad = track.x(kYaw);
-  } else {
-    track.output_position = track.carried_position;
-    track.output_yaw_rad = track.carried_yaw_rad;
-  }
+  track.is_output = output_stage(track.stage);
+  track.output_position = confirmed_now && !track.is_static ? Vec2f(track.x.head<2>()) : track.carried_position;
+  track.output_yaw_rad = track.box_yaw_rad;
   track.phase = phase_of(track.stage, config_);
 }
 
@@ -526,7 +590,9 @@ void Tracker::remove_redundant(FrameReport& report) noexcept {
   unique_positions_.clear();
   redundant_.clear();
   for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
-    if (!slot_alive(slot) || !tracks_[slot].is_output) continue;
+    // The reference's pool: every track of stage 1 .. stable_stage + 1, also those hidden
+    // from the output (output_min_stage), so that a duplicate is removed while tentative.
+    if (!slot_alive(slot) || tracks_[slot].stage > config_.stable_stage + 1) continue;
     output_slots_.push_back(static_cast<std::uint32_t>(slot));
     redundant_.push_back(0U);
   }
@@ -592,6 +658,8 @@ Status Tracker::collect_output(VectorRef<TrackOutput>& out) const noexcept {
     o.id = t.id;
     o.phase = t.phase;
     o.position = t.output_position;
+    o.z_m = t.z_m;
+    o.size_m = t.size_m;
     o.yaw_rad = t.output_yaw_rad;
     o.speed_mps = t.x(kSpeed);
     o.yaw_rate_radps = t.x(kYawRate);

@@ -1,6 +1,7 @@
 #include "otl/track/tracker_config.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "otl/track/ukf.hpp"
 
@@ -47,15 +48,27 @@ bool valid_filter(const TrackerConfig& c) noexcept {
          (c.association == Association::nearest || c.association == Association::all_gated);
 }
 
+bool valid_box_estimate(const TrackerConfig& c) noexcept {
+  for (const float s : c.min_detection_score) {
+    if (std::isnan(s) || s == std::numeric_limits<float>::infinity()) return false;
+  }
+  return positive(c.size_process_var_m2) && positive(c.size_measurement_var_m2) && positive(c.z_process_var_m2) &&
+         positive(c.z_measurement_var_m2) && positive(c.box_yaw_process_var_rad2) &&
+         positive(c.box_yaw_measurement_var_rad2) && std::isfinite(c.heading_min_speed_mps) &&
+         c.heading_min_speed_mps >= 0.0F;
+}
+
 bool valid_lifecycle(const TrackerConfig& c) noexcept {
-  return c.stable_stage >= 2 && c.lost_stage > c.stable_stage && positive(c.same_position_m) &&
+  return c.stable_stage >= 2 && c.lost_stage > c.stable_stage && c.output_min_stage >= 1 &&
+         c.output_min_stage <= c.stable_stage && positive(c.same_position_m) &&
          positive(c.merge_distance_m) && std::isfinite(c.static_speed_mps) && c.static_speed_mps >= 0.0F;
 }
 
 }  // namespace
 
 Status TrackerConfig::validate() const noexcept {
-  if (!valid_capacities(*this) || !valid_modes(*this) || !valid_filter(*this) || !valid_lifecycle(*this)) {
+  if (!valid_capacities(*this) || !valid_modes(*this) || !valid_filter(*this) || !valid_lifecycle(*this) ||
+      !valid_box_estimate(*this)) {
     return Status::invalid_config;
   }
   return Status::ok;

@@ -32,6 +32,8 @@ constexpr std::size_t kMaxMeasurements = OTL_TRACK_MAX_MEASUREMENTS;
 constexpr std::size_t kMaxGated = OTL_TRACK_MAX_GATED;
 constexpr std::size_t kMaxHistory = OTL_TRACK_MAX_HISTORY;
 constexpr std::size_t kMaxSpeedHistory = OTL_TRACK_MAX_SPEED_HISTORY;
+/// Annotator classes with a detection score threshold (0 car, 1 pedestrian, 2 cyclist).
+constexpr std::size_t kScoredClassCount = 3;
 
 static_assert(kMaxTracks > 0 && kMaxTracks < (std::size_t{1} << 31), "OTL_TRACK_MAX_TRACKS out of range");
 static_assert(kMaxMeasurements > 0 && kMaxMeasurements < (std::size_t{1} << 31),

@@ -89,6 +89,14 @@ struct Track {
 
   std::int32_t label = kUnknownClass;  ///< sticky: latest known annotator class
   float label_score = 0.0F;
+  // Box estimate (output only): filtered size, centre height and heading, tracking frame.
+  Vec3f size_m = Vec3f::Zero();  ///< length, width, height
+  float size_var_m2 = 0.0F;      ///< variance of each size component
+  float z_m = 0.0F;              ///< box centre height
+  float z_var_m2 = 0.0F;
+  float box_yaw_rad = 0.0F;      ///< box heading, pi ambiguity resolved against the motion / history
+  float box_yaw_var_rad2 = 0.0F;
+
   Measurement carried;                  ///< the last associated measurement (sensor frame, as given)
   Vec2f carried_position = Vec2f::Zero();  ///< its centroid in the tracking frame
   float carried_yaw_rad = 0.0F;            ///< its box heading in the tracking frame
@@ -132,6 +140,7 @@ struct FrameReport {
   std::size_t tracks_gap_closed = 0;  ///< a gap: tracks beyond their coasting budget, closed
   std::size_t tracks_bridged = 0;     ///< a gap: tracks coasted across it (frames_missed empty frames)
   std::size_t measurements_used = 0;  ///< accepted into this frame
+  std::size_t measurements_below_score = 0;  ///< dropped by min_detection_score (not a fault)
   std::size_t measurements_dropped = 0;     ///< beyond max_measurements
   std::size_t measurements_non_finite = 0;  ///< skipped
   std::size_t tracks_spawned = 0;
@@ -150,7 +159,9 @@ struct TrackOutput {
   std::uint32_t id = 0;
   TrackPhase phase = TrackPhase::dead;
   Vec2f position = Vec2f::Zero();
-  float yaw_rad = 0.0F;
+  float z_m = 0.0F;               ///< filtered box centre height
+  Vec3f size_m = Vec3f::Zero();   ///< filtered box length, width, height
+  float yaw_rad = 0.0F;           ///< filtered box heading (Track::box_yaw_rad)
   float speed_mps = 0.0F;
   float yaw_rate_radps = 0.0F;
   bool is_static = false;
@@ -242,6 +253,8 @@ class Tracker {
   void second_initialisation(Track& track, const Gated& best, float dt) noexcept;
   void filter_update(Track& track, const Innovations& inn, const StaticVector<Gated, kMaxGated>& gated) noexcept;
   void associate(Track& track, const Gated& best, const FrameInput& input) noexcept;
+  void update_box(Track& track, const Measurement& m, const FrameInput& input, bool first) const noexcept;
+  bool output_stage(std::uint8_t stage) const noexcept;
   void advance_stage(Track& track, bool detected) noexcept;
   void update_static_and_output(Track& track) noexcept;
   void spawn_tracks(const FrameInput& input, FrameReport& report) noexcept;
@@ -266,6 +279,7 @@ class Tracker {
   double last_time_s_ = 0.0;      ///< timestamp of the last processed frame
   double interval_s_ = 0.0;       ///< dt of the last normal step (no gap, no clock jump); 0 unknown
   double refused_time_s_ = 0.0;   ///< timestamp of the last frame refused as not increasing
+  std::uint32_t frames_since_start_ = 0;  ///< processed frames since the first frame, reset() or a gap
   bool has_time_ = false;
   bool has_refused_time_ = false; ///< refused_time_s_ is set and no frame was processed since
   bool initialized_ = false;

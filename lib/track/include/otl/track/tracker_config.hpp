@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "otl/core/status.hpp"
 #include "otl/track/limits.hpp"
@@ -54,11 +55,40 @@ struct TrackerConfig {
   float gate_probability = 0.99F;         ///< P_G
   float detection_probability = 0.9F;     ///< P_D
   Association association = Association::nearest;
+  /// Per annotator class (0 car, 1 pedestrian, 2 cyclist): a measurement whose
+  /// annotator_score is below it is dropped before anything else (counted, not a fault).
+  /// Measurements of unknown class are never dropped.  Default: keep every score.
+  float min_detection_score[kScoredClassCount] = {-std::numeric_limits<float>::infinity(),
+                                                  -std::numeric_limits<float>::infinity(),
+                                                  -std::numeric_limits<float>::infinity()};
+
+  // --- box estimate (output only: never enters association or the motion filter) ---
+  /// Box size (length, width, height) and centre height z: a constant per track, filtered
+  /// with a scalar Kalman filter per component: variance += process per frame, measurement
+  /// variance below.
+  float size_process_var_m2 = 0.0025F;
+  float size_measurement_var_m2 = 0.04F;
+  float z_process_var_m2 = 0.01F;
+  float z_measurement_var_m2 = 0.01F;
+  /// Box heading (tracking frame): the measured box yaw, first turned by pi to the side of
+  /// the reference heading (the motion heading when |v| >= heading_min_speed_mps, else the
+  /// filtered box heading), then filtered the same way (innovation wrapped).
+  float box_yaw_process_var_rad2 = 0.01F;
+  float box_yaw_measurement_var_rad2 = 0.01F;
+  float heading_min_speed_mps = 1.0F;
 
   // --- lifecycle (reference counts) ---
   std::uint8_t stable_stage = 4;          ///< stage reached after 3 associations past Init: confirmed
   std::uint8_t lost_stage = 10;           ///< a confirmed track coasts stable_stage+1 .. lost_stage, then dies
   float explosion_threshold = 1000.0F;    ///< det(P), P[yaw rate], det(S) above it kill the track
+
+  // --- output set ---
+  /// A track is output from this stage on (up to one miss, stage stable_stage + 1).  Default:
+  /// confirmed tracks only; tentative ones (stages 1 .. stable_stage - 1) are hidden.
+  std::uint8_t output_min_stage = 4;
+  /// During the first output_min_stage - 1 frames after the clock started (first frame,
+  /// reset(), a gap) no track can be confirmed yet: then every live track is output.
+  bool output_at_start = true;
 
   // --- output: redundancy removal and static objects ---
   bool redundancy_removal = true;
