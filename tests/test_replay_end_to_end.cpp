@@ -12,6 +12,7 @@
 #include "otl/core/arena.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/orf/compact_model.hpp"
+#include "otl/pipeline/pipeline.hpp"
 #include "otl/orf/forest.hpp"
 #include "otl/replay/replay.hpp"
 #include "otl/report/html.hpp"
@@ -255,6 +256,13 @@ TEST_CASE("replay e2e: a synthetic drive gives valid files and consistent metric
   CHECK(at(metrics, "gt_balanced_teacher.samples_learned").as_uint() > 0);
   check_comparators(metrics, held_out);
 
+  // The forest's life and the pipeline's memory: nothing lost on a clean drive.
+  CHECK(at(metrics, "forest.samples_lost").as_uint() == 0);
+  CHECK(at(metrics, "forest.pipeline_samples_lost").as_uint() == 0);
+  CHECK(at(metrics, "forest").find("trees_replaced") != nullptr);
+  CHECK(at(metrics, "forest").find("splits_refused") != nullptr);
+  CHECK(at(metrics, "memory.required_bytes").as_uint() ==
+        otl::pipeline::Pipeline::required_bytes(otl::replay::replay_pipeline_config(otl::pipeline::Wiring::full, 2021)));
   const Json& timing = at(metrics, "timing_ms");
   for (const char* stage : {"preprocess", "cluster", "describe", "predict", "annotate", "track", "discriminate",
                             "learn", "total"}) {

@@ -110,6 +110,10 @@ void add_scores(report::HtmlReport& html, const RunSummary& s) {
   rows.emplace_back("frames skipped (unreadable)", std::to_string(s.frames_skipped));
   rows.emplace_back("held out", held_out_text(s));
   rows.emplace_back("samples learned (car, pedestrian, cyclist)", counts_text(s.samples_learned));
+  rows.emplace_back("forest: trees replaced / splits refused (full pool) / samples lost",
+                    std::to_string(s.trees_replaced) + " / " + std::to_string(s.splits_refused) + " / " +
+                        std::to_string(s.forest_samples_lost + s.pipeline_samples_lost));
+  rows.emplace_back("pipeline memory (Pipeline::required_bytes)", std::to_string(s.required_bytes) + " bytes");
   rows.emplace_back("learned classifier: accuracy / macro-F1",
                     fixed(report::accuracy(s.learned)) + " / " + fixed(report::macro_f1_present(s.learned)));
   rows.emplace_back("gt_balanced_teacher: accuracy / macro-F1",
@@ -208,6 +212,12 @@ report::Json summary_json(const RunSummary& s) {
   }
   j.set("learning_curve", curve);
   j.set("timing_ms", timing_json(s));
+  j.set("forest", report::Json::object()
+                      .set("trees_replaced", s.trees_replaced)
+                      .set("splits_refused", s.splits_refused)
+                      .set("samples_lost", s.forest_samples_lost)
+                      .set("pipeline_samples_lost", s.pipeline_samples_lost));
+  j.set("memory", report::Json::object().set("required_bytes", s.required_bytes));
   report::Json counts = report::Json::object();
   for (const auto& [name, n] : s.status_counts) counts.set(name, n);
   j.set("status_counts", counts);

@@ -494,6 +494,12 @@ void Run::finish() {
   for (std::size_t k = 0; k < label::kClassCount; ++k) {
     s_.samples_learned[k] = p.selector().learned(static_cast<std::int32_t>(k));
   }
+  const orf::ForestStats& forest = p.forest().stats();
+  s_.trees_replaced = forest.trees_replaced;
+  s_.splits_refused = forest.splits_refused;
+  s_.forest_samples_lost = forest.samples_lost();
+  s_.pipeline_samples_lost = p.counters().samples_lost;
+  s_.required_bytes = pipeline::Pipeline::required_bytes(config_);
   s_.teacher_samples = teacher_->forest().stats().samples_learned;
   for (std::size_t k = 0; k < label::kClassCount; ++k) {
     s_.teacher_offered[k] = teacher_->offered()[k];

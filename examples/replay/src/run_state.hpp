@@ -62,6 +62,12 @@ struct RunSummary {
   std::vector<std::string> pictures;  ///< BEV PNGs, relative to the output directory
   bool interrupted = false;
   bool has_truth = false;
+  /// The learned forest's life (metrics.json "forest") and the pipeline's arena ("memory").
+  std::uint64_t trees_replaced = 0;
+  std::uint64_t splits_refused = 0;
+  std::uint64_t forest_samples_lost = 0;   ///< refused by the forest (bad input), never a full pool
+  std::uint64_t pipeline_samples_lost = 0; ///< over a cap or not learned (RunCounters::samples_lost)
+  std::uint64_t required_bytes = 0;        ///< Pipeline::required_bytes of the configuration
 };
 
 /// The perfect_camera comparator: the whole pipeline taught by the ground-truth 2D boxes.
