@@ -168,3 +168,38 @@ TEST_CASE("replay teachers: time blocks of the real sequence and the object fram
   CHECK(at(metrics, "held_out.clusters").as_uint() > 0);
   CHECK(at(metrics, "held_out.classes_absent").size() == 0);  // the object frames hold all three classes
 }
+
+TEST_CASE("replay teachers: two deleted oxts lines of the real sequence are said, the intact file is not", "[replay][data]") {
+  OTL_KITTI_DATA_OR_SKIP(data);
+  otl::replay::SourceOptions options;
+  auto intact = otl::replay::open_source(data, options);
+  REQUIRE(intact.ok());
+  for (const std::string& w : intact.value().warnings) CHECK(w.find("oxts") == std::string::npos);
+
+  TempDir tmp("oxts_lines");
+  const std::string copy = tmp / "tracking";
+  // A copy of the directory tree whose files are links to the shared (read-only) data.
+  for (const auto& e : fs::recursive_directory_iterator(data + "/tracking")) {
+    const fs::path target = fs::path(copy) / fs::relative(e.path(), data + "/tracking");
+    if (e.is_directory()) {
+      fs::create_directories(target);
+    } else {
+      fs::create_symlink(e.path(), target);
+    }
+  }
+  const std::string oxts = copy + "/training/oxts/0000.txt";
+  std::vector<std::string> lines = lines_of(read_text(oxts));
+  REQUIRE(lines.size() > 80);
+  lines.erase(lines.begin() + 59, lines.begin() + 61);  // the records of frames 59 and 60
+  fs::remove(oxts);
+  std::string text;
+  for (const std::string& l : lines) text += l + "\n";
+  write_text(oxts, text);
+  auto damaged = otl::replay::open_source(copy + "/training", options);
+  REQUIRE(damaged.ok());
+  bool said = false;
+  for (const std::string& w : damaged.value().warnings) {
+    said = said || w.find("the oxts poses of frames 58 and 59 are") != std::string::npos;
+  }
+  CHECK(said);
+}

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -205,6 +206,32 @@ std::vector<kitti::Detection> ground_truth_detections(const kitti::Frame& frame)
   return out;
 }
 
+/// Ego poses whose step between two frames disagrees with the oxts forward speed over the
+/// frames' time difference (lines deleted or shuffled shift every later pose): the first such
+/// step, or "".
+std::string oxts_jump(const Source& source) {
+  const kitti::Sequence& seq = source.sequence;
+  if (source.poses.size() != seq.frames.size()) return std::string();
+  for (std::size_t i = 1; i < seq.frames.size(); ++i) {
+    const kitti::Frame& a = seq.frames[i - 1];
+    const kitti::Frame& b = seq.frames[i];
+    if (!a.oxts || !b.oxts) continue;
+    const double dt = b.timestamp_s - a.timestamp_s;
+    const double expected = 0.5 * (std::fabs(a.oxts->forward_speed_mps()) + std::fabs(b.oxts->forward_speed_mps())) * dt;
+    const double moved = static_cast<double>((source.poses[i].translation - source.poses[i - 1].translation).norm());
+    // 1.5x the travelled distance plus 0.5 m: GPS/IMU noise and speed changes within a frame stay far below.
+    if (moved > 1.5 * expected + 0.5 || moved < expected / 1.5 - 0.5) {
+      char text[256];
+      std::snprintf(text, sizeof(text),
+                    "%s: the oxts poses of frames %d and %d are %.1f m apart where the speed gives %.1f m (oxts "
+                    "lines missing or out of order?)",
+                    seq.path.c_str(), a.index, b.index, moved, expected);
+      return text;
+    }
+  }
+  return std::string();
+}
+
 std::vector<std::string> suspicious_input(const Source& source) {
   std::vector<std::string> out;
   const kitti::Sequence& seq = source.sequence;
@@ -245,6 +272,7 @@ std::vector<std::string> suspicious_input(const Source& source) {
       break;
     }
   }
+  if (const std::string jump = oxts_jump(source); !jump.empty()) out.push_back(jump);
   if (!seq.oxts.empty() && !seq.frames.empty() && source.poses.empty()) {
     out.push_back(seq.path + ": the oxts file has " + std::to_string(seq.oxts.size()) +
                   " records but the frames go to " + std::to_string(seq.frames.back().index) +

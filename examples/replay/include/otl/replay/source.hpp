@@ -60,7 +60,7 @@ struct Source {
 /// The warnings of a drive: detections or labels for frames the sequence does not hold,
 /// empty cloud files, a degenerate calibration (P2 or Tr_velo_cam without a rotation), label
 /// boxes with a non-positive or absurd (> 30 m) size, an oxts file shorter than the frames
-/// (ego motion off).
+/// (ego motion off), a pose step that disagrees with the oxts speed (lines deleted or shuffled).
 std::vector<std::string> suspicious_input(const Source& source);
 
 /// Opens dir (a KITTI root, a tracking training dir, a raw drive...).  Errors name the file.
