@@ -14,6 +14,7 @@
 #include "otl/core/random.hpp"
 #include "otl/posix/file.hpp"
 #include "otl/replay/resume_state.hpp"
+#include "command.hpp"
 #include "test_replay_support.hpp"
 
 using otl::report::Json;
@@ -176,4 +177,28 @@ TEST_CASE("replay outputs: a hostile resume.state is refused, never followed", "
   // The intact state still resumes.
   write_text(path, good);
   CHECK(replay({"--resume", out}) == 0);
+}
+
+TEST_CASE("otl track --out on a full disk: exit 1, the previous results file whole", "[replay][track]") {
+  TempDir tmp("track_out");
+  const std::string results = tmp / "results.txt";
+  REQUIRE(otl::cli::run_track({"--kitti-tracking", drive_dir(), "--out", results}) == 0);
+  const std::string before = read_text(results);
+  REQUIRE(before.size() > 4096);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{4096, 4096};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    ::_exit(otl::cli::run_track({"--kitti-tracking", drive_dir(), "--out", results}));
+  }
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  CHECK(read_text(results) == before);
+  // An --out that cannot be written fails before the tracking.
+  CHECK(otl::cli::run_track({"--kitti-tracking", drive_dir(), "--out", tmp / "missing/results.txt"}) == 1);
 }

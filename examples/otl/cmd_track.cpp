@@ -29,6 +29,7 @@
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/oxts.hpp"
 #include "otl/kitti/sequence.hpp"
+#include "otl/posix/file.hpp"
 #include "otl/track/tracker.hpp"
 
 namespace otl::cli {
@@ -450,9 +451,9 @@ int run_track(const Args& args) {
   const bool ego = o.ego == "oxts" || (o.ego == "auto" && poses_present);
   const std::vector<otl::RigidTransform> poses =
       ego ? kitti::velodyne_poses(seq.oxts, calib, first_frame) : std::vector<otl::RigidTransform>{};
-  std::FILE* out = o.out.empty() ? nullptr : std::fopen(o.out.c_str(), "w");
-  if (!o.out.empty() && out == nullptr) {
-    std::fprintf(stderr, "%s: cannot write\n", o.out.c_str());
+  // The results file is written atomically at the end; an unwritable --out fails before the work.
+  if (!o.out.empty() && !posix::check_writable(o.out, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
     return kExitFailure;
   }
   track::TrackerConfig config;
@@ -515,9 +516,9 @@ int run_track(const Args& args) {
     }
     if (frame.has_labels) legacy.frame(truth, outputs);
   }
-  if (out != nullptr) {
-    std::fputs(results_text.c_str(), out);
-    std::fclose(out);
+  if (!o.out.empty() && !posix::write_file_atomic(o.out, results_text.data(), results_text.size(), error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());  // the previous results file, if any, is untouched
+    return kExitFailure;
   }
   std::vector<double> sorted = step_ms;
   std::sort(sorted.begin(), sorted.end());
