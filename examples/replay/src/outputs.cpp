@@ -126,8 +126,9 @@ void add_scores(report::HtmlReport& html, const RunSummary& s) {
   std::vector<std::vector<std::string>> quality;
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) {
     const report::ClassScores c = s.pseudo_labels.scores(k);
-    quality.push_back({std::to_string(s.pseudo_labels.labelled(k)), std::to_string(c.support), fixed(c.precision),
-                       fixed(c.recall)});
+    const bool labelled = s.pseudo_labels.labelled(k) > 0;
+    quality.push_back({std::to_string(s.pseudo_labels.labelled(k)), std::to_string(c.support),
+                       labelled ? fixed(c.precision) : "-", c.support > 0 ? fixed(c.recall) : "-"});
   }
   html.add_matrix("Pseudo-labels produced by the Label Generator, against ground truth", "class",
                   {"labelled", "truth", "precision", "recall"}, class_names(), quality);
