@@ -206,3 +206,47 @@ TEST_CASE("preprocess caps and config validation", "[cluster][preprocess][caps]"
   CHECK(cluster::detail::deterministic_cos(0.1F) == Approx(std::cos(0.1)).margin(1e-7));
   CHECK(cluster::detail::deterministic_cos(1.5F) == Approx(std::cos(1.5)).margin(1e-6));
 }
+
+TEST_CASE("max_voxels caps the cloud after the voxel grid: kept voxels exact, the rest counted", "[cluster][preprocess][caps]") {
+  Pcg32 rng(29);
+  std::vector<PointXYZI> in;
+  for (int i = 0; i < 3000; ++i) {
+    const float x = 5.0F + 10.0F * rng.uniform_float();
+    const float y = -5.0F + 10.0F * rng.uniform_float();
+    in.push_back(PointXYZI{x, y, -1.0F + 0.5F * rng.uniform_float(), rng.uniform_float()});
+  }
+  PreprocessConfig config = only(false, true, false, false);
+  config.max_input_points = 4000;
+  Runner full(config);
+  REQUIRE(full.run(in) == Status::ok);
+  REQUIRE(full.out.size() > 200);
+  config.max_voxels = 200;
+  REQUIRE(config.validate() == Status::ok);
+  CHECK(config.cloud_capacity() == 200);
+  PreprocessConfig uncapped = config;
+  uncapped.max_voxels = 0;
+  CHECK(Preprocessor::required_bytes(config) < Preprocessor::required_bytes(uncapped));
+  Runner capped(config);
+  REQUIRE(capped.init_status == Status::ok);
+  CHECK(capped.run(in) == Status::capacity_exceeded);
+  REQUIRE(capped.out.size() == 200);
+  // The first 200 voxels (in order of their first point) are kept with all their points.
+  for (std::size_t v = 0; v < 200; ++v) {
+    CHECK(capped.out[v].x == full.out[v].x);
+    CHECK(capped.out[v].z == full.out[v].z);
+    CHECK(capped.out[v].intensity == full.out[v].intensity);
+  }
+  std::uint32_t dropped = 0;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (full.origin[i] >= 200) {
+      CHECK(capped.origin[i] == kRemoved);
+      ++dropped;
+    } else {
+      CHECK(capped.origin[i] == full.origin[i]);
+    }
+  }
+  CHECK(capped.pre.stats().over_capacity_points == dropped);
+  CHECK(capped.pre.stats().voxel_merged + dropped + 200 == in.size());
+  config.max_voxels = 4001;
+  CHECK(config.validate() == Status::invalid_config);
+}

@@ -58,6 +58,7 @@ PreprocessConfig PreprocessConfig::minimal() noexcept {
 
 Status PreprocessConfig::validate() const noexcept {
   if (!valid_capacity(max_input_points, kMaxPointsPerFrame)) return Status::invalid_config;
+  if (max_voxels > max_input_points) return Status::invalid_config;
   if (!in_range(max_abs_coordinate_m, 1.0F, 1.0e6F)) return Status::invalid_config;
   if (range_crop && !(in_range(min_range_m, 0.0F, 1.0e6F) && in_range(max_range_m, 0.0F, 1.0e6F) &&
                       min_range_m < max_range_m)) {

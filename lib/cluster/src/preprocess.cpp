@@ -88,8 +88,9 @@ std::uint32_t compact(VectorRef<PointXYZI>& points, std::uint32_t* remap, Keep&&
 
 std::size_t Preprocessor::required_bytes(const PreprocessConfig& config) noexcept {
   const std::size_t n = config.max_input_points;
-  return detail::VoxelGrid::required_bytes(n) + detail::InlierCounter::required_bytes(n) +
-         3 * Arena::bytes_for<std::uint32_t>(n);
+  const std::size_t v = config.cloud_capacity();
+  return detail::VoxelGrid::required_bytes(v) + detail::InlierCounter::required_bytes(v) +
+         Arena::bytes_for<std::uint32_t>(n) + 2 * Arena::bytes_for<std::uint32_t>(v);
 }
 
 Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept {
@@ -97,10 +98,11 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
   if (config.validate() != Status::ok) return Status::invalid_config;
   config_ = config;
   const std::size_t n = config.max_input_points;
-  if (voxels_.init(arena, n) != Status::ok || inliers_.init(arena, n) != Status::ok) return Status::capacity_exceeded;
+  const std::size_t v = config.cloud_capacity();
+  if (voxels_.init(arena, v) != Status::ok || inliers_.init(arena, v) != Status::ok) return Status::capacity_exceeded;
   voxel_of_ = arena.allocate<std::uint32_t>(n);
-  step_ = arena.allocate<std::uint32_t>(n);
-  tail_ = arena.allocate<std::uint32_t>(n);
+  step_ = arena.allocate<std::uint32_t>(v);
+  tail_ = arena.allocate<std::uint32_t>(v);
   if (voxel_of_ == nullptr || step_ == nullptr || tail_ == nullptr) return Status::capacity_exceeded;
   min_normal_z_ = detail::deterministic_cos(config.ground_max_tilt_rad);
   initialized_ = true;
@@ -160,14 +162,16 @@ void Preprocessor::finish_origin(std::uint32_t* origin, std::size_t n) const noe
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t j = origin[i];
     if (j == kRemoved) continue;
-    origin[i] = tail_[voxel_of != nullptr ? voxel_of[j] : j];
+    const std::uint32_t v = voxel_of != nullptr ? voxel_of[j] : j;
+    origin[i] = v != kRemoved ? tail_[v] : kRemoved;
   }
 }
 
 void Preprocessor::voxelize(VectorRef<PointXYZI>& points) noexcept {
   const std::size_t n = points.size();
   const std::uint32_t count = voxels_.apply(points, config_.voxel_leaf_m, voxel_of_);
-  stats_.voxel_merged = static_cast<std::uint32_t>(n - count);
+  stats_.over_capacity_points += voxels_.last_refused();
+  stats_.voxel_merged = static_cast<std::uint32_t>(n - count - voxels_.last_refused());
 }
 
 void Preprocessor::clip_z(VectorRef<PointXYZI>& points) noexcept {

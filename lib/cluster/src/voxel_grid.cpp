@@ -48,13 +48,14 @@ std::size_t VoxelGrid::slot_count(std::size_t entries) noexcept {
   return slots;
 }
 
-std::size_t VoxelGrid::required_bytes(std::size_t max_points) noexcept {
-  const std::size_t n = max_points;
+std::size_t VoxelGrid::required_bytes(std::size_t max_voxels) noexcept {
+  const std::size_t n = max_voxels;
   return Arena::bytes_for<std::uint32_t>(slot_count(2 * n)) + Arena::bytes_for<std::uint64_t>(n) +
          Arena::bytes_for<PointXYZI>(n) + Arena::bytes_for<Vec4f>(n) + Arena::bytes_for<std::uint32_t>(n);
 }
 
-Status VoxelGrid::init(Arena& arena, std::size_t max_points) noexcept {
+Status VoxelGrid::init(Arena& arena, std::size_t max_voxels) noexcept {
+  const std::size_t max_points = max_voxels;
   const std::size_t slots = slot_count(2 * max_points);
   slots_ = arena.allocate<std::uint32_t>(slots);
   voxel_key_ = arena.allocate<std::uint64_t>(max_points);
@@ -66,7 +67,7 @@ Status VoxelGrid::init(Arena& arena, std::size_t max_points) noexcept {
     return Status::capacity_exceeded;
   }
   full_slots_ = static_cast<std::uint32_t>(slots);
-  max_points_ = static_cast<std::uint32_t>(max_points);
+  max_voxels_ = static_cast<std::uint32_t>(max_voxels);
   return Status::ok;
 }
 
@@ -105,6 +106,7 @@ std::uint32_t VoxelGrid::find_or_insert(std::uint64_t key) noexcept {
     ++probe;
   }
   max_probe_ = probe > max_probe_ ? probe : max_probe_;
+  if (voxels_ == max_voxels_) return kEmpty;
   const std::uint32_t id = voxels_;
   voxel_key_[id] = key;
   slots_[s] = id;
@@ -134,6 +136,11 @@ void VoxelGrid::accumulate(const PointXYZI* points, std::uint32_t n, float inv_l
         continue;
       }
     }
+    if (v == kEmpty) {  // a new voxel beyond max_voxels (later points of it too)
+      voxel_of[k] = kEmpty;
+      ++refused_;
+      continue;
+    }
     const PointXYZI& r = voxel_ref_[v];
     voxel_sum_[v] += Vec4f(p.x - r.x, p.y - r.y, p.z - r.z, p.intensity - r.intensity);
     ++voxel_count_[v];
@@ -142,8 +149,8 @@ void VoxelGrid::accumulate(const PointXYZI* points, std::uint32_t n, float inv_l
 }
 
 std::uint32_t VoxelGrid::apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept {
-  if (points.size() > max_points_) points.resize(max_points_);  // the Preprocessor never passes more
   voxels_ = 0;
+  refused_ = 0;
   max_probe_ = 0;
   use_slots(slot_count(points.size()));
   accumulate(points.data(), static_cast<std::uint32_t>(points.size()), 1.0F / leaf_m, voxel_of);

@@ -64,6 +64,11 @@ struct PreprocessConfig {
   /// Voxel grid: one point per occupied cubic voxel, the mean of x, y, z and intensity.
   bool voxel_grid = true;
   float voxel_leaf_m = 0.1F;
+  /// Capacity of the voxel grid's output (the cloud after it), 0 = max_input_points: the
+  /// steps after the grid are sized by it, so a dense sweep (KITTI HDL-64: ~123 k points,
+  /// 45-65 k voxels of 0.1 m) fits a smaller budget.  A point whose voxel would be beyond it is
+  /// dropped (counted in over_capacity_points).  <= max_input_points; used with voxel_grid.
+  std::uint32_t max_voxels = 0;
   /// Height clip, inclusive: z_min <= z <= z_max.
   bool z_clip = true;
   float z_min_m = -2.0F;
@@ -79,6 +84,11 @@ struct PreprocessConfig {
   bool ground_refine = true;
 
   Status validate() const noexcept;
+  /// Capacity of the cloud after the voxel grid: max_voxels, or max_input_points when 0 or
+  /// the grid is off.
+  std::uint32_t cloud_capacity() const noexcept {
+    return voxel_grid && max_voxels != 0 ? max_voxels : max_input_points;
+  }
   /// Paper preset (algorithms.md §12): every step on with the values above.
   static PreprocessConfig paper() noexcept { return PreprocessConfig{}; }
   /// Only the always-on drop of non-finite / zero-range / out-of-range points.

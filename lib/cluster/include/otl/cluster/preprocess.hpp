@@ -23,7 +23,7 @@ constexpr std::uint32_t kRemoved = 0xFFFFFFFFU;
 
 struct PreprocessStats {
   std::uint32_t input_points = 0;
-  std::uint32_t over_capacity_points = 0;  ///< beyond max_input_points: dropped
+  std::uint32_t over_capacity_points = 0;  ///< beyond max_input_points, or opening a voxel beyond max_voxels: dropped
   std::uint32_t non_finite_points = 0;     ///< a NaN / infinite field
   std::uint32_t zero_range_points = 0;     ///< exactly at the origin (KITTI reader artefact)
   std::uint32_t out_of_range_points = 0;   ///< |coordinate| > max_abs_coordinate_m

@@ -28,12 +28,16 @@ namespace otl::cluster::detail {
 
 class VoxelGrid {
  public:
-  static std::size_t required_bytes(std::size_t max_points) noexcept;
-  Status init(Arena& arena, std::size_t max_points) noexcept;
+  /// max_voxels: the most voxels one apply() keeps (its input may hold more points).
+  static std::size_t required_bytes(std::size_t max_voxels) noexcept;
+  Status init(Arena& arena, std::size_t max_voxels) noexcept;
 
-  /// Replaces points (at most max_points) by their voxel means; voxel_of[k] = the index of
-  /// point k's voxel in the result.  Returns the voxel count.
+  /// Replaces points by their voxel means; voxel_of[k] = the index of point k's voxel in the
+  /// result, or 0xFFFFFFFF for a point whose voxel would have been beyond max_voxels (dropped,
+  /// counted in last_refused()).  Returns the voxel count.
   std::uint32_t apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept;
+  /// Points the last apply() dropped because every voxel slot was taken.
+  std::uint32_t last_refused() const noexcept { return refused_; }
 
   /// Longest probe sequence of the last apply() and the slots it ended with (tests).
   std::uint32_t last_max_probe() const noexcept { return max_probe_; }
@@ -45,7 +49,8 @@ class VoxelGrid {
   /// Empties slots [0, slots) and uses them (a power of two).
   void use_slots(std::size_t slots) noexcept;
   std::uint32_t home_slot(std::uint64_t key) const noexcept;
-  /// Voxel id of key, inserting it (id = voxels so far) when absent.
+  /// Voxel id of key, inserting it (id = voxels so far) when absent; kEmpty when absent and
+  /// max_voxels are taken.
   std::uint32_t find_or_insert(std::uint64_t key) noexcept;
   void insert_slot(std::uint64_t key, std::uint32_t id) noexcept;
   /// Doubles the slots in use and re-inserts voxels [0, voxels).
@@ -61,7 +66,8 @@ class VoxelGrid {
   Vec4f* voxel_sum_ = nullptr;      // per voxel: sum of (p - first point)
   std::uint32_t* voxel_count_ = nullptr;
   std::uint32_t voxels_ = 0;
-  std::uint32_t max_points_ = 0;
+  std::uint32_t max_voxels_ = 0;
+  std::uint32_t refused_ = 0;
   std::uint32_t max_probe_ = 0;
 };
 
