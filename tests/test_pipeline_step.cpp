@@ -100,6 +100,24 @@ TEST_CASE("pipeline config: paper preset validates, inconsistent sizes are rejec
   CHECK(c.validate() == Status::invalid_config);
 }
 
+TEST_CASE("pipeline ecu preset: validates, <= 16 MiB, init() succeeds in exactly required_bytes", "[pipeline]") {
+  const PipelineConfig c = PipelineConfig::ecu();
+  REQUIRE(c.validate() == Status::ok);
+  const std::size_t need = Pipeline::required_bytes(c);
+  CHECK(need <= std::size_t{16} << 20);
+  CHECK(need < Pipeline::required_bytes(PipelineConfig::paper()));
+  std::vector<unsigned char> buffer(need);
+  otl::Arena arena(buffer.data(), buffer.size());
+  auto p = std::make_unique<Pipeline>();
+  CHECK(p->init(c, arena) == Status::ok);
+  CHECK(p->initialized());
+  CHECK(arena.used() <= need);
+  std::vector<unsigned char> short_buffer(need - 64 * 1024);
+  otl::Arena short_arena(short_buffer.data(), short_buffer.size());
+  auto q = std::make_unique<Pipeline>();
+  CHECK(q->init(c, short_arena) == Status::capacity_exceeded);
+}
+
 TEST_CASE("pipeline init: a short arena or a bad config leaves it uninitialised", "[pipeline]") {
   const PipelineConfig c = otl::test::small_pipeline_config();
   const std::size_t need = Pipeline::required_bytes(c);

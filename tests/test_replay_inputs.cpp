@@ -144,6 +144,25 @@ TEST_CASE("replay inputs: a hostile --model-in is a clear file error, exit 1", "
   CHECK(fs::exists(out + "/model.otl"));
 }
 
+TEST_CASE("replay inputs: --config paper|ecu picks the pipeline preset", "[replay]") {
+  std::string error;
+  otl::replay::ReplayOptions plain;
+  REQUIRE(otl::replay::parse_replay_options({"d"}, plain, error));
+  CHECK_FALSE(plain.ecu_config);
+  otl::replay::ReplayOptions o;
+  REQUIRE(otl::replay::parse_replay_options({"d", "--config", "ecu"}, o, error));
+  CHECK(o.ecu_config);
+  const otl::pipeline::PipelineConfig ecu = otl::replay::replay_pipeline_config(otl::pipeline::Wiring::full, 2021, true);
+  CHECK(otl::pipeline::Pipeline::required_bytes(ecu) <= std::size_t{16} << 20);
+  CHECK(ecu.forest.seed == 2021);
+  otl::replay::ReplayOptions p;
+  REQUIRE(otl::replay::parse_replay_options({"d", "--config", "paper"}, p, error));
+  CHECK_FALSE(p.ecu_config);
+  otl::replay::ReplayOptions bad;
+  CHECK_FALSE(otl::replay::parse_replay_options({"d", "--config", "tiny"}, bad, error));
+  CHECK(error == "bad value 'tiny' for --config");
+}
+
 TEST_CASE("replay inputs: --frames parses A:B, an empty range exits 1, a malformed one 2", "[replay]") {
   otl::replay::ReplayOptions o;
   std::string error;

@@ -154,7 +154,7 @@ const std::vector<Command>& commands() {
        "                  [--labels auto|none] [--wiring full|no-tracker|volumetric-only] [--model-in CHECKPOINT]\n"
        "                  [--checkpoint-every N] [--out OUTDIR] [--seed S] [--frames A:B]\n"
        "                  [--eval DIR | --eval-split 0.2 | --eval-frames A:B] [--ablation] [--no-comparators]\n"
-       "                  [--strict] [--force] [--pictures 6] [--resume OUTDIR]\n"
+       "                  [--strict] [--force] [--pictures 6] [--resume OUTDIR] [--config paper|ecu]\n"
        "\n"
        "DIR is a KITTI root, a tracking training dir or a raw drive (real, or written by otl synth).  Each\n"
        "frame goes through otl::pipeline as on the ECU; the forest learns from the camera's pseudo-labels.\n"
@@ -175,6 +175,7 @@ const std::vector<Command>& commands() {
        "tracks.txt, metrics.json, pictures and index.html (docs/replay.md).  An OUTDIR holding a previous\n"
        "run is refused unless --force (the old run is replaced only once the new one has finished).\n"
        "Ctrl-C stops after the current frame and saves (exit 130); --resume continues a stopped run.\n"
+       "--config ecu: PipelineConfig::ecu() (the pipeline in <= 16 MiB, docs/benchmarks.md) instead of paper.\n"
        "examples: otl replay ../shared/data/kitti --eval-frames 100:130\n"
        "          otl replay ../shared/data/kitti --detections car=D/rrc_Car/0000.txt --detections cyclist=D/pointrcnn_Cyclist/0000.txt\n",
        run_replay, false},

@@ -101,6 +101,10 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
   if (a == "--format") return one_of(v, {"yolo", "yolov8", "pointrcnn", "kitti", "2d"});
   if (a == "--labels") return one_of(v, {"auto", "none"});
   if (a == "--wiring") return parse_wiring(v, o.wiring);
+  if (a == "--config") {
+    o.ecu_config = v == "ecu";
+    return one_of(v, {"paper", "ecu"});
+  }
   if (a == "--checkpoint-every") return parse_count(v, 0, 100000000, o.checkpoint_every);
   if (a == "--pictures") return parse_count(v, 0, 1000, o.pictures);
   if (a == "--crash-after-frames") return parse_count(v, 1, 100000000, o.crash_after_frames);
@@ -118,7 +122,7 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
 
 bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o, std::string& error) {
   static const char* const kValued[] = {"--sequence", "--layout", "--detections", "--detector", "--format",
-                                        "--labels", "--wiring", "--model-in", "--checkpoint-every", "--out",
+                                        "--labels", "--wiring", "--config", "--model-in", "--checkpoint-every", "--out",
                                         "--seed", "--frames", "--eval", "--eval-split", "--eval-frames",
                                         "--pictures", "--resume", "--crash-after-frames"};
   o.args = args;

@@ -121,7 +121,7 @@ class Run {
   Run(const ReplayOptions& o, const Source& train, const Source& eval, Split split, std::string out_dir,
       bool main_run)
       : o_(o), train_(train), eval_(eval), split_(std::move(split)), out_(std::move(out_dir)), main_(main_run),
-        config_(replay_pipeline_config(o.wiring, o.seed)) {}
+        config_(replay_pipeline_config(o.wiring, o.seed, o.ecu_config)) {}
 
   int execute(RunSummary& summary);
 
@@ -709,8 +709,8 @@ bool commit_output(const ReplayOptions& o, std::string& error) {
 
 }  // namespace
 
-pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed) {
-  pipeline::PipelineConfig c = pipeline::PipelineConfig::paper();
+pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed, bool ecu) {
+  pipeline::PipelineConfig c = ecu ? pipeline::PipelineConfig::ecu() : pipeline::PipelineConfig::paper();
   c.wiring = wiring;
   c.forest.seed = seed;
   c.selection.seed = seed + 1U;

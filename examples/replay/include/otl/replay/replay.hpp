@@ -16,6 +16,7 @@ struct ReplayOptions {
   std::string dir;
   SourceOptions source;
   pipeline::Wiring wiring = pipeline::Wiring::full;
+  bool ecu_config = false;             ///< --config ecu: PipelineConfig::ecu() instead of paper()
   std::string model_in;                ///< a checkpoint (`checkpoint.otl`) to continue learning from
   std::uint32_t checkpoint_every = 0;  ///< frames between checkpoints; 0: at the end only
   std::string out = "otl-replay";
@@ -50,8 +51,8 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
 /// after saving).  Progress and warnings go to stderr, the summary to stdout.
 int run_replay(const ReplayOptions& options);
 
-/// The pipeline configuration a replay uses: the paper preset with the wiring and the seed
-/// (forest, class balance and RANSAC seeds derived from it).
-pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed);
+/// The pipeline configuration a replay uses: the paper preset (or, with ecu, the ECU preset)
+/// with the wiring and the seed (forest, class balance and RANSAC seeds derived from it).
+pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed, bool ecu = false);
 
 }  // namespace otl::replay

@@ -56,6 +56,10 @@ struct PipelineConfig {
   /// The released research code's behaviour where it differs (reference matching, the
   /// fixed 1/16, 1/2, 1 undersampling, the direct wiring, volumetric height 0.1 m).
   static PipelineConfig reference() noexcept;
+  /// An ECU budget: the paper's algorithm with Pipeline::required_bytes <= 16 MiB
+  /// (docs/benchmarks.md § memory): a smaller forest pool and capacities sized for a KITTI
+  /// HDL-64 sweep (~120 k points) rather than the compile-time maxima.
+  static PipelineConfig ecu() noexcept;
 };
 
 }  // namespace otl::pipeline
