@@ -1,7 +1,7 @@
 // Cost of one synthetic frame: the LiDAR sweep (ray casting) dominates.  Baseline: the
 // same sweep cast against the ground alone (no primitives), so the ratio shows what the
 // scene's boxes and cylinders cost on top of the bare per-ray work.
-//   build/rel/bin/otl_bench_synth --repeat 30
+//   build/release/bin/otl_bench_synth --repeat 30
 
 #include <cstdio>
 #include <ctime>
