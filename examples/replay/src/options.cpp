@@ -108,8 +108,10 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
   if (a == "--checkpoint-every") return parse_count(v, 0, 100000000, o.checkpoint_every);
   if (a == "--pictures") return parse_count(v, 0, 1000, o.pictures);
   if (a == "--crash-after-frames") return parse_count(v, 1, 100000000, o.crash_after_frames);
-  if (a == "--frames") return o.has_frames = parse_range(v, o.first_frame, o.end_frame);
-  if (a == "--eval-frames") return o.has_eval_frames = parse_range(v, o.eval_first_frame, o.eval_end_frame);
+  if (a == "--frames") o.has_frames = parse_range(v, o.first_frame, o.end_frame);
+  if (a == "--eval-frames") o.has_eval_frames = parse_range(v, o.eval_first_frame, o.eval_end_frame);
+  if (a == "--frames") return o.has_frames;
+  if (a == "--eval-frames") return o.has_eval_frames;
   if (a == "--eval-split") return parse_split(v, o.eval_split);
   if (a == "--seed") {
     if (!parse_int(v, 0, 0x7FFFFFFF, n)) return false;

@@ -156,11 +156,6 @@ report::Json majority_json(const RunSummary& s) {
   return j;
 }
 
-report::Json at_or_empty(const report::Json& j, const char* key) {
-  const report::Json* v = j.find(key);
-  return v != nullptr ? *v : report::Json::array();
-}
-
 }  // namespace
 
 report::Json comparators_json(const RunSummary& main, const PerfectCamera& perfect_camera) {
@@ -192,7 +187,8 @@ report::Json summary_json(const RunSummary& s) {
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) learned_counts.set(class_names()[k], s.samples_learned[k]);
   j.set("samples_learned", learned_counts);
   j.set("pseudo_labels", report::pseudo_label_json(s.pseudo_labels));
-  j.set("learned", report::comparator_json(s.learned));
+  const report::Json learned = report::comparator_json(s.learned);
+  j.set("learned", learned);
   j.set("gt_balanced_teacher", teacher_json(s));
   j.set("majority", majority_json(s));
   j.set("prequential", report::comparator_json(s.prequential));
@@ -202,7 +198,7 @@ report::Json summary_json(const RunSummary& s) {
                         .set("frames", s.eval_frames)
                         .set("clusters", s.eval_rows)
                         .set("per_class", per_class)
-                        .set("classes_absent", at_or_empty(report::comparator_json(s.learned), "classes_absent")));
+                        .set("classes_absent", *learned.find("classes_absent")));
   report::Json curve = report::Json::array();
   for (const CurvePoint& c : s.curve) {
     report::Json p = report::Json::object();

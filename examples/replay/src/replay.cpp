@@ -288,9 +288,13 @@ void Run::score_prequential(const std::vector<kitti::ClusterTruth>& truths) {
 /// state without learning, as the pipeline's do); the training truths count for the majority.
 void Run::teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying) {
   teacher_->observe(pipeline_->p, truths, !replaying);
-  std::vector<LabelledRow> rows;
-  collect_labelled_rows(pipeline_->p, truths, rows);
-  for (const LabelledRow& r : rows) ++s_.train_truth[r.class_id];
+  const auto clusters = pipeline_->p.clusters();
+  for (std::size_t c = 0; c < truths.size() && c < clusters.size(); ++c) {  // the rows collect_labelled_rows keeps
+    std::uint32_t cls = 0;
+    if (truth_class(truths[c], cls) && cls != report::kUnlabelled && clusters[c].descriptor_status == Status::ok) {
+      ++s_.train_truth[cls];
+    }
+  }
 }
 
 void Run::append_samples() {
@@ -764,23 +768,21 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
 }
 
 /// The perfect_camera comparator: the same replay with the ground-truth 2D boxes as the
-/// camera's detections, into OUT/comparators/perfect_camera.
-int run_perfect_camera(const ReplayOptions& o, const Source& eval, const Split& split, PerfectCamera& out) {
-  SourceOptions gt = o.source;
-  gt.ground_truth_detections = true;
-  auto source = open_source(o.dir, gt);
-  if (!source) {
-    std::fprintf(stderr, "%s\n", source.error().message.c_str());
-    return kExitFailure;
-  }
+/// camera's detections, into OUT/comparators/perfect_camera.  The opened drive is copied, not
+/// read again: only the detections change.
+int run_perfect_camera(const ReplayOptions& o, const Source& train, const Source& eval, const Split& split,
+                       PerfectCamera& out) {
+  Source gt = train;
+  for (kitti::Frame& f : gt.sequence.frames) f.detections = ground_truth_detections(f);
+  gt.detector = "ground_truth";
+  gt.detection_files.clear();
+  gt.warnings.clear();
   ReplayOptions variant = o;
   variant.resume = false;
   variant.crash_after_frames = 0;
   variant.checkpoint_every = 0;
-  const Source* held_out = o.eval_dir.empty() ? &source.value() : &eval;
-  const int code = Run(variant, source.value(), *held_out, split, join(join(o.out, "comparators"), "perfect_camera"),
-                       false)
-                       .execute(out.run);
+  const int code =
+      Run(variant, gt, eval, split, join(join(o.out, "comparators"), "perfect_camera"), false).execute(out.run);
   out.ran = code == kExitOk;
   return code;
 }
@@ -874,7 +876,7 @@ int run_replay(const ReplayOptions& given) {
   int code = Run(o, train.value(), *eval, split, o.out, true).execute(main);
   if (code != kExitOk && code != kExitInterrupted) return code;
   if (o.comparators && code == kExitOk && train.value().has_labels) {
-    const int c = run_perfect_camera(o, *eval, split, extra.perfect_camera);
+    const int c = run_perfect_camera(o, train.value(), *eval, split, extra.perfect_camera);
     if (c != kExitOk) return c;
   }
   if (o.ablation && code == kExitOk) {

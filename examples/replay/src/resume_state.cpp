@@ -84,8 +84,8 @@ bool decode_resume_state(const std::vector<std::uint8_t>& bytes, ResumeState& ou
     return fail(error, "resume format " + std::to_string(format) + (format < kResumeFormat ? " was written by an older" : " was written by a newer") +
                            " otl; this one reads format " + std::to_string(kResumeFormat) + " (start the run again)");
   }
-  const std::uint32_t stored_crc = static_cast<std::uint32_t>(bytes[bytes.size() - 4]) | static_cast<std::uint32_t>(bytes[bytes.size() - 3]) << 8 |
-               static_cast<std::uint32_t>(bytes[bytes.size() - 2]) << 16 | static_cast<std::uint32_t>(bytes[bytes.size() - 1]) << 24;
+  std::uint32_t stored_crc = 0;
+  ByteReader(ConstByteSpan(bytes.data() + bytes.size() - 4, 4)).read_u32(stored_crc);
   if (crc32(ConstByteSpan(bytes.data(), bytes.size() - 4)) != stored_crc) return fail(error, "damaged (CRC mismatch)");
   r.read_u32(parts);
   if (parts != kParts) return fail(error, "damaged (" + std::to_string(parts) + " parts, expected 5)");

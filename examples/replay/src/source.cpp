@@ -143,11 +143,6 @@ std::string detector_name(const std::vector<DetectionFileUse>& files) {
 
 kitti::Expected<bool> attach_detections(const kitti::DatasetLayout& layout, const kitti::DatasetGroup& group,
                                         const SourceOptions& o, Source& out) {
-  if (o.ground_truth_detections) {
-    for (kitti::Frame& f : out.sequence.frames) f.detections = ground_truth_detections(f);
-    out.detector = "ground_truth";
-    return true;
-  }
   auto files = o.detections.empty() ? discovered_files(layout, group, o) : named_files(o);
   if (!files) return files.error();
   out.detector = detector_name(files.value());

@@ -27,9 +27,6 @@ struct SourceOptions {
   std::string detector;         ///< --detector FAMILY: the auto-discovered family to use (rrc, yolox, pointrcnn ...)
   std::string format;           ///< yolov8 | pointrcnn | kitti | 2d; empty: guessed from each file
   bool labels = true;           ///< false (--labels none): ignore ground truth
-  /// Testing/evaluation aid (the perfect_camera comparator): the ground-truth 2D boxes of
-  /// label_02 become the detections (score 1) instead of any detector file.
-  bool ground_truth_detections = false;
 };
 
 /// One detector file a replay reads, and what it gave.
