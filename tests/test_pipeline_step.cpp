@@ -665,3 +665,15 @@ TEST_CASE("a full forest pool loses no sample: learned, counted as refused split
   CHECK(cb.trees_replaced == b.pipeline.forest().stats().trees_replaced);
   CHECK(b.pipeline.forest().stats().samples_lost() == 0U);
 }
+
+TEST_CASE("frame flags: one name per bit, from the one table", "[pipeline][flags]") {
+  using namespace otl::pipeline;
+  std::set<std::string> names;
+  for (std::size_t bit = 0; bit < kFrameFlagCount; ++bit) {
+    CHECK(kFrameFlagTable[bit].flag == (1U << bit));
+    names.insert(frame_flag_name(bit));
+  }
+  CHECK(names.size() == kFrameFlagCount);
+  CHECK(std::string(frame_flag_name(9)) == "tracker_gap");
+  CHECK(std::string(frame_flag_name(kFrameFlagCount)) == "unknown");
+}

@@ -2,6 +2,7 @@ otl_add_module(core
   SOURCES
     src/assert.cpp
     src/status.cpp
+    src/classes.cpp
     src/crc32.cpp
     src/byte_io.cpp
     src/random.cpp

@@ -1,6 +1,5 @@
 otl_add_module(label
   SOURCES
-    src/classes.cpp
     src/camera.cpp
     src/annotator.cpp
     src/discriminator.cpp

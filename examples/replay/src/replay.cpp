@@ -96,11 +96,6 @@ std::vector<std::uint8_t> serialize(std::size_t size, Writer&& write) {
   return bytes;
 }
 
-const char* kFlagNames[] = {"refused", "empty", "points_capped", "non_finite_points", "cluster_cap",
-                            "descriptor_rejected", "annotator_cap", "bad_detections", "bad_camera",
-                            "tracker_gap", "tracker_fault", "sample_cap", "unlearned_dropped", "learn_rejected"};
-static_assert(sizeof(kFlagNames) / sizeof(kFlagNames[0]) == pipeline::kFrameFlagCount, "one name per FrameFlag bit");
-
 /// Training / held-out frames: positions into a source's frames.
 struct Split {
   std::vector<std::size_t> train;
@@ -270,7 +265,7 @@ void Run::collect_eval_rows() {
 void Run::count(Status status, std::uint32_t flags) {
   ++s_.status_counts[std::string("status_") + to_string(status)];
   for (std::size_t bit = 0; bit < pipeline::kFrameFlagCount; ++bit) {
-    if ((flags >> bit) & 1U) ++s_.status_counts[std::string("flag_") + kFlagNames[bit]];
+    if ((flags >> bit) & 1U) ++s_.status_counts[std::string("flag_") + pipeline::frame_flag_name(bit)];
   }
 }
 

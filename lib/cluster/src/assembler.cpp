@@ -41,11 +41,12 @@ std::uint32_t begin_frame(PointView points, const ClusterConfig& config, Cluster
 }
 
 Status frame_status(const ClusterStats& stats, Status assembled) noexcept {
-  if (stats.non_finite_points > 0) return Status::non_finite_input;
-  if (stats.out_of_range_points > 0) return Status::out_of_bounds;
-  if (stats.over_capacity_points > 0 || assembled == Status::capacity_exceeded) return Status::capacity_exceeded;
-  if (stats.input_points == 0) return Status::empty_input;
-  return assembled;
+  Status s = assembled;
+  if (stats.input_points == 0) s = more_severe(s, Status::empty_input);
+  if (stats.over_capacity_points > 0) s = more_severe(s, Status::capacity_exceeded);
+  if (stats.out_of_range_points > 0) s = more_severe(s, Status::out_of_bounds);
+  if (stats.non_finite_points > 0) s = more_severe(s, Status::non_finite_input);
+  return s;
 }
 
 float ring_tolerance(const ClusterConfig& config, std::uint32_t ring) noexcept {

@@ -13,18 +13,6 @@ namespace {
 constexpr std::size_t kK = label::kClassCount;
 constexpr std::uint32_t kNoSlot = 0xFFFFFFFFU;
 
-/// Severity order of the statuses a processed frame can end with (higher wins).
-int severity(Status s) noexcept {
-  switch (s) {
-    case Status::ok: return 0;
-    case Status::capacity_exceeded: return 1;
-    case Status::invalid_argument: return 2;
-    case Status::non_finite_input: return 3;
-    case Status::numerical_failure: return 4;
-    default: return 5;
-  }
-}
-
 std::size_t argmax(const float* v, std::size_t n) noexcept {
   std::size_t best = 0;
   for (std::size_t i = 1; i < n; ++i) {
@@ -117,7 +105,7 @@ void Pipeline::lap(StageTimes::Stage stage, std::uint32_t& since) noexcept {
 
 void Pipeline::raise(std::uint32_t flag, Status status) noexcept {
   flags_ |= flag;
-  if (severity(status) > severity(status_)) status_ = status;
+  status_ = more_severe(status_, status);
 }
 
 Status Pipeline::check_frame(const Frame& frame) noexcept {

@@ -50,11 +50,13 @@ detail::PdaParams pda_params(const TrackerConfig& c) noexcept {
   return params;
 }
 
-Status severity(const FrameReport& r) noexcept {
-  if ((r.faults & kFaultNumerical) != 0U) return Status::numerical_failure;
-  if ((r.faults & kFaultNonFiniteMeasurement) != 0U) return Status::non_finite_input;
-  if ((r.faults & (kFaultMeasurementCap | kFaultTrackCap | kFaultGatedCap)) != 0U) return Status::capacity_exceeded;
-  return Status::ok;
+/// The frame's status: the most severe of the conditions its fault bits name.
+Status status_of(const FrameReport& r) noexcept {
+  Status s = Status::ok;
+  if ((r.faults & (kFaultMeasurementCap | kFaultTrackCap | kFaultGatedCap)) != 0U) s = more_severe(s, Status::capacity_exceeded);
+  if ((r.faults & kFaultNonFiniteMeasurement) != 0U) s = more_severe(s, Status::non_finite_input);
+  if ((r.faults & kFaultNumerical) != 0U) s = more_severe(s, Status::numerical_failure);
+  return s;
 }
 
 }  // namespace
@@ -163,7 +165,7 @@ Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
   has_refused_time_ = false;
   report.live_tracks = slots_.used();
   for (const Track& t : tracks_) report.output_tracks += (t.stage != kStageDead && t.is_output) ? 1U : 0U;
-  report.status = severity(report);
+  report.status = status_of(report);
   return report.status;
 }
 

@@ -1,32 +1,17 @@
 #pragma once
-// Object classes of the Label Generator (algorithms.md §0): 0 car, 1 pedestrian, 2 cyclist,
-// and kUnknownClass for "no label".  The same ids flow through the tracker, the features
-// and the ORF, so they are fixed here once.
+// The label generator's names for the shared class vocabulary (otl/core/classes.hpp):
+// re-exported so label code can say label::kUnknownClass; nothing is defined here.
 
-#include <cstddef>
-#include <cstdint>
-
-#include "otl/track/tracker.hpp"
+#include "otl/core/classes.hpp"
 
 namespace otl::label {
 
-/// "No label": a cluster no detection matched, a track without enough evidence.
-constexpr std::int32_t kUnknownClass = -1;
-static_assert(kUnknownClass == otl::track::kUnknownClass, "label and track must agree on the unknown class id");
-
-/// Number of known classes; class ids are 0 .. kClassCount - 1.
-constexpr std::size_t kClassCount = 3;
-
-constexpr std::int32_t kCarClass = 0;
-constexpr std::int32_t kPedestrianClass = 1;
-constexpr std::int32_t kCyclistClass = 2;
-
-/// True for 0 .. kClassCount - 1 (not for kUnknownClass or anything else).
-constexpr bool is_known_class(std::int32_t class_id) noexcept {
-  return class_id >= 0 && static_cast<std::size_t>(class_id) < kClassCount;
-}
-
-/// "car", "pedestrian", "cyclist", or "unknown" for any other id; never null.
-const char* class_name(std::int32_t class_id) noexcept;
+using otl::class_name;
+using otl::is_known_class;
+using otl::kCarClass;
+using otl::kClassCount;
+using otl::kCyclistClass;
+using otl::kPedestrianClass;
+using otl::kUnknownClass;
 
 }  // namespace otl::label

@@ -77,8 +77,48 @@ enum FrameFlag : std::uint32_t {
   kFrameUnlearnedDropped = 1U << 12,  ///< deferred mode: learn() was not called, last frame's samples lost
   kFrameLearnRejected = 1U << 13,     ///< the forest refused a sample (bad input; counted in its stats), never a full pool
 };
+/// The last FrameFlag: kept beside the enum so the table below is checked against it.
+constexpr FrameFlag kLastFrameFlag = kFrameLearnRejected;
+
+/// One row per FrameFlag bit, in bit order: the flag and its stable name (host tools print
+/// and count flags by these names).
+struct FrameFlagInfo {
+  FrameFlag flag;
+  const char* name;
+};
+inline constexpr FrameFlagInfo kFrameFlagTable[] = {
+    {kFrameRefused, "refused"},
+    {kFrameEmpty, "empty"},
+    {kFramePointsCapped, "points_capped"},
+    {kFrameNonFinitePoints, "non_finite_points"},
+    {kFrameClusterCap, "cluster_cap"},
+    {kFrameDescriptorRejected, "descriptor_rejected"},
+    {kFrameAnnotatorCap, "annotator_cap"},
+    {kFrameBadDetections, "bad_detections"},
+    {kFrameBadCamera, "bad_camera"},
+    {kFrameTrackerGap, "tracker_gap"},
+    {kFrameTrackerFault, "tracker_fault"},
+    {kFrameSampleCap, "sample_cap"},
+    {kFrameUnlearnedDropped, "unlearned_dropped"},
+    {kFrameLearnRejected, "learn_rejected"},
+};
 /// Number of FrameFlag bits (RunCounters::flag_counts has one counter per bit).
-constexpr std::size_t kFrameFlagCount = 14;
+constexpr std::size_t kFrameFlagCount = sizeof(kFrameFlagTable) / sizeof(kFrameFlagTable[0]);
+
+namespace detail {
+constexpr bool frame_flag_table_in_bit_order() noexcept {
+  for (std::size_t i = 0; i < kFrameFlagCount; ++i) {
+    if (kFrameFlagTable[i].flag != (1U << i)) return false;
+  }
+  return kFrameFlagTable[kFrameFlagCount - 1].flag == kLastFrameFlag;
+}
+}  // namespace detail
+static_assert(detail::frame_flag_table_in_bit_order(), "kFrameFlagTable: one row per FrameFlag bit, in bit order");
+
+/// The stable name of FrameFlag bit `bit` ("tracker_gap"), "unknown" beyond the table.
+constexpr const char* frame_flag_name(std::size_t bit) noexcept {
+  return bit < kFrameFlagCount ? kFrameFlagTable[bit].name : "unknown";
+}
 
 /// One kept cluster of the frame.
 struct ClusterOutput {

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "otl/core/arena.hpp"
+#include "otl/core/classes.hpp"
 #include "otl/core/geometry.hpp"
 #include "otl/core/index_pool.hpp"
 #include "otl/core/ring_buffer.hpp"
@@ -25,7 +26,7 @@
 
 namespace otl::track {
 
-constexpr std::int32_t kUnknownClass = -1;
+using otl::kUnknownClass;  // the shared class vocabulary (otl/core/classes.hpp)
 
 /// One detection of the frame, as the pipeline hands a cluster over: its centroid (the
 /// measurement), its box and what the annotator said, plus an opaque index for the caller.

@@ -35,9 +35,10 @@ inline bool admit(const PointXYZI& p, const ClusterConfig& config, ClusterStats&
   }
   return true;
 }
-/// The status a clustering call reports, most severe first: non_finite_input,
+/// The status a clustering call reports: the most severe (otl::severity) of non_finite_input,
 /// out_of_bounds (coordinates beyond max_abs_coordinate_m), capacity_exceeded, empty_input
-/// (no points at all), ok.  Clusters of the valid points are produced in every case.
+/// (no points at all) and what assembling said.  Clusters of the valid points are produced
+/// in every case.
 Status frame_status(const ClusterStats& stats, Status assembled) noexcept;
 /// Ring of p (0 .. kRingCount-1) by sqrt(x*x + y*y) against config.ring_limits_m; 0
 /// when rings are off.

@@ -1,6 +1,6 @@
-#include "otl/label/classes.hpp"
+#include "otl/core/classes.hpp"
 
-namespace otl::label {
+namespace otl {
 
 const char* class_name(std::int32_t class_id) noexcept {
   switch (class_id) {
@@ -15,4 +15,4 @@ const char* class_name(std::int32_t class_id) noexcept {
   }
 }
 
-}  // namespace otl::label
+}  // namespace otl
