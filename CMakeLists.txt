@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(otl VERSION 0.2.0 LANGUAGES CXX
+project(otl VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Online transfer learning of a LiDAR object classifier for automotive ECUs")
 
 # Tests, examples and -Werror only when otl is the top-level project (a consumer that
@@ -42,6 +42,10 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# C: the C API's header, example and tests (lib/capi, examples/c_ecu_loop, tests/capi).
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Every executable of a build lands in build/<preset>/bin/.
@@ -50,6 +54,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 find_program(OTL_CCACHE ccache)
 if(OTL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${OTL_CCACHE})
+endif()
+if(OTL_CCACHE AND NOT CMAKE_C_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${OTL_CCACHE})
 endif()
 
 include(GNUInstallDirs)

@@ -1,14 +1,14 @@
 # Compile flags shared by every otl target.
 #
 # otl_apply_flags(<target> [LIB])
-#   Strict warnings on every target; LIB targets (lib/) also build without exceptions
+#   Strict warnings on every target (C and C++ sources); LIB targets (lib/) also build without exceptions
 #   and RTTI, so the library stays freestanding-clean.  -ffp-contract=off keeps float
 #   results bit-identical across x86 and ARM: GCC would otherwise fuse a*b+c into an
 #   FMA on aarch64 but not on x86-64, and replays would diverge.
 
 set(OTL_WARNINGS
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
-  -Wdouble-promotion -Wold-style-cast -Wcast-qual -Wundef)
+  -Wdouble-promotion -Wcast-qual -Wundef $<$<COMPILE_LANGUAGE:CXX>:-Wold-style-cast>)
 
 set(OTL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
@@ -20,7 +20,7 @@ function(otl_apply_flags target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(ARG_LIB)
-    target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
+    target_compile_options(${target} PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions;-fno-rtti>")
   endif()
   if(OTL_BAREMETAL)
     target_compile_options(${target} PRIVATE -ffunction-sections -fdata-sections)

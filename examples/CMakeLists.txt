@@ -9,6 +9,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
   add_subdirectory(synth)
 endif()
+# The C API's ECU loop (C99; also built by the cross presets, its tests run under qemu).
+add_subdirectory(c_ecu_loop)
 # report, replay and the otl tool: host tools (OTL_BUILD_HOST_TOOLS, off in cross presets).
 if(NOT OTL_BUILD_HOST_TOOLS)
   return()

@@ -14,4 +14,7 @@ add_library(otl_all INTERFACE)
 set_target_properties(otl_all PROPERTIES EXPORT_NAME otl)
 target_link_libraries(otl_all INTERFACE ${_otl_modules})
 add_library(otl::otl ALIAS otl_all)
-set(OTL_INSTALL_TARGETS ${_otl_modules} otl_all PARENT_SCOPE)
+
+# The C API (otl.h) on top of the modules, outside the umbrella: lib/capi/CMakeLists.txt.
+add_subdirectory(capi)
+set(OTL_INSTALL_TARGETS ${_otl_modules} otl_all otl_capi PARENT_SCOPE)

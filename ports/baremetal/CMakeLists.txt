@@ -53,3 +53,21 @@ foreach(expected_symbol malloc _Znwj)
   set_tests_properties(otl_m7_heap_canary_detects_${expected_symbol} PROPERTIES
     PASS_REGULAR_EXPRESSION "forbidden symbol ${expected_symbol}:")
 endforeach()
+
+# The C API tests (tests/capi/test_capi.c, C99) in an image of their own: the C API's step,
+# read-out, save / load and prediction, and its bad-input checks, on the M7.  The no-heap
+# check proves the allocation-free property here (the host tests count heap calls).
+otl_m7_image(otl_m7_capi_tests
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/capi/test_capi.c ${PROJECT_SOURCE_DIR}/examples/c_ecu_loop/ecu_scene.c
+  LIBS otl::capi)
+target_include_directories(otl_m7_capi_tests PRIVATE
+  ${PROJECT_SOURCE_DIR}/tests/capi ${PROJECT_SOURCE_DIR}/examples/c_ecu_loop)
+otl_m7_check_no_heap_command(_otl_capi_check otl_m7_capi_tests)
+add_custom_command(TARGET otl_m7_capi_tests POST_BUILD
+  COMMAND ${_otl_capi_check}
+  COMMAND "${OTL_M7_SIZE_TOOL}" "$<TARGET_FILE:otl_m7_capi_tests>"
+  COMMENT "otl_m7_capi_tests: no-heap check and image size"
+  VERBATIM)
+add_test(NAME otl_m7_capi_tests COMMAND otl_m7_capi_tests)
+set_tests_properties(otl_m7_capi_tests PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "RESULT: FAIL")
+add_test(NAME otl_m7_capi_tests_no_heap COMMAND ${_otl_capi_check})
