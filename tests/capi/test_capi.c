@@ -164,6 +164,9 @@ static void test_init_bad_arguments(void) {
   if (need > sizeof g_a.bytes) return;
   CHECK_STATUS(otl_pipeline_init(g_a.bytes, need, &cfg, &p), OTL_OK); /* exactly enough */
   CHECK(p != NULL);
+  /* a failed re-init leaves no usable handle behind */
+  CHECK_STATUS(otl_pipeline_init(g_a.bytes, sizeof g_a.bytes, &bad, &p), OTL_INVALID_CONFIG);
+  CHECK_STATUS(otl_pipeline_reset((otl_pipeline*)g_a.bytes), OTL_NOT_INITIALIZED);
 }
 
 static void test_handle_checks(void) {

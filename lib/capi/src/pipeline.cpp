@@ -107,6 +107,9 @@ otl_status otl_pipeline_init(void* buffer, size_t size, const otl_config* cfg, o
   *out = nullptr;
   if (buffer == nullptr || cfg == nullptr) return OTL_NULL_POINTER;
   if (!capi::aligned(buffer, OTL_PIPELINE_ALIGNMENT)) return OTL_MISALIGNED;
+  // A failed init leaves no usable handle behind, also where an earlier init succeeded: the
+  // magic word (the handle's first member) is cleared before anything else can fail.
+  if (size >= sizeof(std::uint32_t)) std::memset(buffer, 0, sizeof(std::uint32_t));
   pipeline::PipelineConfig config;
   if (capi::to_pipeline_config(*cfg, config) != Status::ok) return OTL_INVALID_CONFIG;
   if (size < otl_pipeline_required_bytes(cfg)) return OTL_BUFFER_TOO_SMALL;
