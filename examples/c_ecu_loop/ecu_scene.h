@@ -13,7 +13,7 @@
 extern "C" {
 #endif
 
-#define ECU_SCENE_MAX_POINTS 6144u  /* points of any frame (about 5 400) */
+#define ECU_SCENE_MAX_POINTS 6144u  /* points of any frame (each has 5 435) */
 #define ECU_SCENE_OBJECTS 3u
 
 /* Timestamp of frame i (10 Hz). */
