@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "capi_check.h"
@@ -467,6 +468,22 @@ static void test_deferred_learning(void) {
   CHECK(samples > 0);
 }
 
+/* Learning switched off: frames still produce tracks, the forest learns nothing. */
+static void test_learning_disabled(void) {
+  const otl_config cfg = small_config();
+  otl_pipeline* p = init_small(&g_a, &cfg);
+  uint32_t i;
+  uint64_t samples = 1;
+  CHECK_STATUS(otl_pipeline_set_learning(NULL, false), OTL_NULL_POINTER);
+  CHECK_STATUS(otl_pipeline_set_learning(p, false), OTL_OK);
+  for (i = 0; i < LEARN_FRAMES; ++i) {
+    const otl_frame f = scene_frame(i);
+    CHECK_STATUS(otl_pipeline_step(p, &f), OTL_OK);
+  }
+  CHECK_STATUS(otl_pipeline_samples_learned(p, &samples), OTL_OK);
+  CHECK(samples == 0);
+}
+
 #ifdef OTL_CAPI_LARGE_BUFFERS
 /* The ECU preset initialises in exactly its required bytes and runs the drive. */
 static void test_ecu_preset(void) {
@@ -497,6 +514,13 @@ static void test_no_allocation(void) {
     printf("SKIPPED: allocation counting is compiled out in sanitizer builds\n");
     return;
   }
+  /* control: the probe sees a C malloc (the --wrap covers this object too) */
+  before = otl_test_allocations_so_far();
+  {
+    void* volatile block = malloc(16);
+    free(block);
+  }
+  CHECK(otl_test_allocations_so_far() == before + 1);
   before = otl_test_allocations_so_far();
   (void)otl_pipeline_init(g_a.bytes, sizeof g_a.bytes, &cfg, &p);
   for (i = 0; i < LEARN_FRAMES; ++i) {
@@ -529,6 +553,7 @@ int main(void) {
   test_strided_points();
   test_model_and_checkpoint();
   test_deferred_learning();
+  test_learning_disabled();
 #ifdef OTL_CAPI_LARGE_BUFFERS
   test_ecu_preset();
 #endif

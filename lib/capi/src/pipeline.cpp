@@ -186,6 +186,13 @@ otl_status otl_pipeline_reset(otl_pipeline* p) {
   return OTL_OK;
 }
 
+otl_status otl_pipeline_set_learning(otl_pipeline* p, bool enabled) {
+  const otl_status handle = check_handle(p);
+  if (handle != OTL_OK) return handle;
+  p->pipeline.set_learning_enabled(enabled);
+  return OTL_OK;
+}
+
 otl_status otl_pipeline_frame_flags(const otl_pipeline* p, uint32_t* flags) {
   const otl_status handle = check_handle(p);
   if (handle != OTL_OK) return handle;

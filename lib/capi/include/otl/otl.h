@@ -220,6 +220,10 @@ otl_status otl_pipeline_learn(otl_pipeline* p);
 /* Forgets the stream (tracks, clock); keeps what was learned. */
 otl_status otl_pipeline_reset(otl_pipeline* p);
 
+/* false: samples are still produced and selected but not learned (e.g. replaying frames after
+ * a checkpoint load to rebuild the tracks); true (after init): learning on. */
+otl_status otl_pipeline_set_learning(otl_pipeline* p, bool enabled);
+
 /* Condition bits of the last step (OTL_FRAME_*). */
 otl_status otl_pipeline_frame_flags(const otl_pipeline* p, uint32_t* flags);
 
