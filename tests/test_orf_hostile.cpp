@@ -431,7 +431,8 @@ TEST_CASE("hostile checkpoint: tree age, replacement and window counters are che
   const CheckpointMap& m = fx.map;
   const std::uint64_t samples = get(good, CheckpointMap::stat(0), 8);
   REQUIRE(get(good, m.tree_counter(0, 5), 8) == samples);  // never replaced: aged with every sample
-  CHECK(with_field(good, m.tree_counter(0, 5), samples - 1, 8) == Status::corrupt_data);
+  // Younger than the forest is reachable (a tree a fleet merge brought in), older is not.
+  CHECK(with_field(good, m.tree_counter(0, 5), samples - 1, 8) == Status::ok);
   CHECK(with_field(good, m.tree_counter(0, 5), samples + 1, 8) == Status::corrupt_data);
   // A replacement needs a full interval (1000 samples) of age: not reachable at 300 samples.
   {

@@ -6,4 +6,5 @@ otl_add_module(orf
     src/compact_model.cpp
     src/checkpoint.cpp
     src/self_test.cpp
+    src/forest_merge.cpp
   DEPENDS otl::core)

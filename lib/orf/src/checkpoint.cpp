@@ -360,13 +360,13 @@ struct CheckpointCodec {
               k.splits >= node_count / 2U && (k.replaced != 0U || k.splits == node_count / 2U) &&
               k.age <= stats.samples_learned && k.window_errors <= k.window_samples &&
               k.window_samples <= k.oob_samples;
-    if (interval == 0U) {  // never replaced, so planted at init; no window kept
-      return ok && k.replaced == 0U && k.age == stats.samples_learned && k.window_samples == 0U;
-    }
+    // A tree may be younger than its forest without a replacement: a fleet merge
+    // (forest_merge.hpp) brings trees from forests that learned fewer samples.
+    if (interval == 0U) return ok && k.replaced == 0U && k.window_samples == 0U;  // no replacement, no window
     // Each replacement happened at an age that was a multiple of the interval (>= 1 of them),
     // so age + replaced * interval <= samples_learned (compared by division: no product); the
     // window holds the OOB samples since the last multiple of the interval.
-    ok = ok && k.replaced <= (stats.samples_learned - k.age) / interval && (k.replaced != 0U || k.age == stats.samples_learned);
+    ok = ok && k.replaced <= (stats.samples_learned - k.age) / interval;
     return ok && k.window_samples <= k.age % interval;
   }
 

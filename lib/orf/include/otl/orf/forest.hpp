@@ -22,6 +22,7 @@ class Forest;
 namespace detail {
 struct Tree;
 struct CheckpointCodec;
+struct ForestMerger;  // fleet merge (forest_merge.hpp): copies trees between forests
 /// restore_checkpoint() without the CRC check: for tests that prove the structural checks
 /// alone keep every access in bounds.  Never use it on data from outside.
 Status restore_checkpoint_without_checksum(Forest& forest, ConstByteSpan checkpoint) noexcept;
@@ -132,6 +133,7 @@ class Forest {
 
  private:
   friend struct detail::CheckpointCodec;
+  friend struct detail::ForestMerger;
 
   Status check_sample(Span<const float> features) const noexcept;
   void learn_range(const float* x, bool first) noexcept;
