@@ -434,6 +434,13 @@ TEST_CASE("hostile checkpoint: tree age, replacement and window counters are che
   // Younger than the forest is reachable (a tree a fleet merge brought in), older is not.
   CHECK(with_field(good, m.tree_counter(0, 5), samples - 1, 8) == Status::ok);
   CHECK(with_field(good, m.tree_counter(0, 5), samples + 1, 8) == Status::corrupt_data);
+  {  // ... except in format 2, written before fleet merges: there it aged with every sample
+    Bytes b = good;
+    put(b, 4, 2, 2);
+    CHECK(restore(b) == Status::ok);
+    put(b, m.tree_counter(0, 5), samples - 1, 8);
+    CHECK(restore(b) == Status::corrupt_data);
+  }
   // A replacement needs a full interval (1000 samples) of age: not reachable at 300 samples.
   {
     Bytes b = good;
@@ -482,15 +489,19 @@ TEST_CASE("hostile checkpoint: the trees' leaves must fit the shared slot pool o
   }
 }
 
-TEST_CASE("hostile checkpoint: a version-1 file is refused as unsupported_version, a clear status") {
+TEST_CASE("hostile checkpoint: versions 1, 0 and 4 are refused as unsupported_version, 2 and 3 read") {
   Fixture fx;
   Bytes b = fx.checkpoint;
-  REQUIRE(get(b, 4, 2) == 2);
-  put(b, 4, 1, 2);
-  CHECK(restore(b) == Status::unsupported_version);
-  otl::orf::ForestConfig config;
-  orf_test::reseal(b);
-  CHECK(otl::orf::Forest::read_checkpoint_config(orf_test::view(b), config) == Status::unsupported_version);
+  REQUIRE(get(b, 4, 2) == 3);
+  for (const std::uint64_t version : {1U, 0U, 4U, 0xFFFFU}) {
+    put(b, 4, version, 2);
+    CHECK(restore(b) == Status::unsupported_version);
+    otl::orf::ForestConfig config;
+    orf_test::reseal(b);
+    CHECK(otl::orf::Forest::read_checkpoint_config(orf_test::view(b), config) == Status::unsupported_version);
+  }
+  put(b, 4, 2, 2);
+  CHECK(restore(b) == Status::ok);
 }
 
 // ---- compact model -------------------------------------------------------------------

@@ -15,6 +15,8 @@
 #include "otl/core/random.hpp"
 #include "otl/orf/compact_model.hpp"
 #include "otl/orf/forest.hpp"
+#include "otl/orf/forest_merge.hpp"
+#include "otl/orf/format_version.hpp"
 #include "otl/posix/file.hpp"
 #include "otl/report/metrics.hpp"
 
@@ -481,6 +483,17 @@ bool read_bytes(const std::string& path, std::vector<std::uint8_t>& bytes) {
   return true;
 }
 
+/// Why a model file was refused: for a format version this build does not read, which
+/// otl wrote it and which versions this one reads; else the status name.
+std::string refusal(const std::vector<std::uint8_t>& bytes, Status s) {
+  char text[256];
+  if (s == Status::unsupported_version &&
+      orf::describe_unreadable_format(ConstByteSpan(bytes.data(), bytes.size()), text, sizeof text) != 0) {
+    return text;
+  }
+  return to_string(s);
+}
+
 /// A forest restored from a checkpoint file (its config wins over the flags).
 bool resume(const std::string& path, HostForest& host) {
   std::vector<std::uint8_t> bytes;
@@ -489,7 +502,7 @@ bool resume(const std::string& path, HostForest& host) {
   Status s = orf::Forest::read_checkpoint_config(ConstByteSpan(bytes.data(), bytes.size()), stored);
   if (s == Status::ok) s = host.init(stored);
   if (s == Status::ok) s = host.forest.restore_checkpoint(ConstByteSpan(bytes.data(), bytes.size()));
-  if (s != Status::ok) std::fprintf(stderr, "%s: not a usable checkpoint (%s)\n", path.c_str(), to_string(s));
+  if (s != Status::ok) std::fprintf(stderr, "%s: not a usable checkpoint (%s)\n", path.c_str(), refusal(bytes, s).c_str());
   return s == Status::ok;
 }
 
@@ -566,7 +579,9 @@ int run_orf_train_impl(const Args& args) {
 bool open_model(const std::string& path, std::vector<std::uint8_t>& bytes, orf::CompactModel& model) {
   if (!read_bytes(path, bytes)) return false;
   const Status s = model.open(ConstByteSpan(bytes.data(), bytes.size()));
-  if (s != Status::ok) std::fprintf(stderr, "%s: not a valid compact model (%s)\n", path.c_str(), to_string(s));
+  if (s != Status::ok) {
+    std::fprintf(stderr, "%s: not a valid compact model (%s)\n", path.c_str(), refusal(bytes, s).c_str());
+  }
   return s == Status::ok;
 }
 
@@ -635,17 +650,17 @@ bool check_checkpoint(const std::string& path, const std::vector<std::uint8_t>& 
   if (s == Status::ok) s = host.init(c);
   if (s == Status::ok) s = host.forest.restore_checkpoint(span);
   if (s != Status::ok) {
-    std::fprintf(stderr, "%s: invalid checkpoint (%s)\n", path.c_str(), to_string(s));
+    std::fprintf(stderr, "%s: invalid checkpoint (%s)\n", path.c_str(), refusal(bytes, s).c_str());
     return false;
   }
   if (info) {
     const orf::ForestStats& st = host.forest.stats();
     const orf::ForestPools pools = orf::Forest::pools(c);
-    std::printf("checkpoint v2: K %u, F %u, T %u, depth %u, tests %u, projection %u, counter %u, budget %llu bytes "
+    std::printf("checkpoint v%u: K %u, F %u, T %u, depth %u, tests %u, projection %u, counter %u, budget %llu bytes "
                 "(%u leaf slots, %u nodes per tree), warm-up %u, replacement every %u samples above OOB error %.3f, "
                 "seed %llu\n",
-                c.num_classes, c.num_features, c.num_trees, c.max_depth, c.num_random_tests, c.num_projection_features,
-                c.counter_threshold, static_cast<unsigned long long>(c.memory_budget_bytes), pools.leaf_slots,
+                orf::identify_model_file(span).version, c.num_classes, c.num_features, c.num_trees, c.max_depth,
+                c.num_random_tests, c.num_projection_features, c.counter_threshold, static_cast<unsigned long long>(c.memory_budget_bytes), pools.leaf_slots,
                 pools.nodes_per_tree, c.scaling_warmup_samples, c.replacement_interval_samples,
                 static_cast<double>(c.replacement_max_oob_error), static_cast<unsigned long long>(c.seed));
     std::printf("trees replaced %llu, split attempts refused %llu, samples lost %llu\n",
@@ -659,9 +674,138 @@ bool check_checkpoint(const std::string& path, const std::vector<std::uint8_t>& 
   return true;
 }
 
+// ---- model merge ------------------------------------------------------------------------------
+
+/// "A.ckpt: what is wrong" for a refused merge (report.problem says what, problem_input where).
+void print_merge_problem(const Args& inputs, const std::vector<std::vector<std::uint8_t>>& bytes,
+                         const orf::MergeReport& report, Status s) {
+  const std::string& file = inputs[report.problem_input];
+  const std::string& base = inputs[0];
+  ForestConfig mine;
+  ForestConfig theirs;
+  const auto config_of = [&bytes](std::size_t i, ForestConfig& c) {
+    (void)orf::Forest::read_checkpoint_config(ConstByteSpan(bytes[i].data(), bytes[i].size()), c);
+  };
+  config_of(report.problem_input, mine);
+  config_of(0, theirs);
+  switch (report.problem) {
+    case orf::MergeProblem::damaged_checkpoint:
+      std::fprintf(stderr, "%s: not a usable checkpoint (%s)\n", file.c_str(),
+                   refusal(bytes[report.problem_input], report.input_status).c_str());
+      break;
+    case orf::MergeProblem::classes_differ:
+      std::fprintf(stderr, "%s: a forest of %u classes, but %s has %u: class sets differ\n", file.c_str(),
+                   mine.num_classes, base.c_str(), theirs.num_classes);
+      break;
+    case orf::MergeProblem::features_differ:
+      std::fprintf(stderr, "%s: a forest of %u features, but %s has %u: feature layouts differ\n", file.c_str(),
+                   mine.num_features, base.c_str(), theirs.num_features);
+      break;
+    case orf::MergeProblem::config_differs:
+      std::fprintf(stderr, "%s: forest parameters differ from %s's (only the seed may; see otl model info)\n",
+                   file.c_str(), base.c_str());
+      break;
+    case orf::MergeProblem::feature_scaling_differs:
+      std::fprintf(stderr,
+                   "%s: its feature scaling (the warm-up ranges) differs from %s's: merge vehicles that started "
+                   "from one base checkpoint (docs/design/orf.md, \"Fleet merge\")\n",
+                   file.c_str(), base.c_str());
+      break;
+    default:
+      std::fprintf(stderr, "otl model merge: %s (%s)\n", orf::to_string(report.problem), to_string(s));
+  }
+}
+
+int run_model_merge(const Args& args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options("model", args, {"out", "model-out", "trees", "memory-bytes", "min-age"}, o, exit_code)) {
+    return exit_code;
+  }
+  if (o.positional.empty() || o.find("out") == nullptr) {
+    return usage_error("model", "merge expects A.ckpt [B.ckpt ...] --out MERGED.ckpt");
+  }
+  orf::MergeOptions options;
+  std::uint64_t trees = 0;
+  std::uint64_t budget = 0;
+  if (!number_option("model", o, "trees", trees, exit_code) ||
+      !number_option("model", o, "memory-bytes", budget, exit_code) ||
+      !number_option("model", o, "min-age", options.min_age_samples, exit_code)) {
+    return exit_code;
+  }
+  if (trees > orf::kMaxTrees) return usage_error("model", "--trees wants 1.." + std::to_string(orf::kMaxTrees));
+  if (o.positional.size() > orf::kMaxMergeInputs) {
+    return usage_error("model", "merge takes at most " + std::to_string(orf::kMaxMergeInputs) + " checkpoints");
+  }
+  options.num_trees = static_cast<std::uint32_t>(trees);
+  options.memory_budget_bytes = budget;
+  for (const char* key : {"out", "model-out"}) {
+    std::string error;
+    if (o.find(key) != nullptr && !posix::check_writable(*o.find(key), error)) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return kExitFailure;
+    }
+  }
+  const Args& inputs = o.positional;
+  std::vector<std::vector<std::uint8_t>> bytes(inputs.size());
+  std::vector<ConstByteSpan> spans;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (!read_bytes(inputs[i], bytes[i])) return kExitFailure;
+    spans.emplace_back(bytes[i].data(), bytes[i].size());
+  }
+  const Span<const ConstByteSpan> view(spans.data(), spans.size());
+  std::vector<std::uint8_t> scratch(orf::ForestMerge::scratch_bytes(view, options));
+  Arena arena(scratch.data(), scratch.size());
+  orf::ForestMerge merge;
+  orf::MergeReport report;
+  const Status s = merge.merge(view, options, arena, report);
+  if (s != Status::ok) {
+    print_merge_problem(inputs, bytes, report, s);
+    return kExitFailure;
+  }
+  const orf::Forest& merged = merge.forest();
+  std::vector<std::uint8_t> checkpoint(merged.checkpoint_bytes());
+  std::vector<std::uint8_t> model(merged.compact_model_bytes());
+  std::size_t written = 0;
+  if (merged.write_checkpoint(ByteSpan(checkpoint.data(), checkpoint.size()), written) != Status::ok ||
+      merged.write_compact_model(ByteSpan(model.data(), model.size()), written) != Status::ok) {
+    std::fprintf(stderr, "otl model merge: serialising the merged forest failed\n");
+    return kExitFailure;
+  }
+  // The merged checkpoint must read back as any other (every field validated) before it
+  // replaces anything.
+  HostForest check;
+  Status verified = check.init(merged.config());
+  if (verified == Status::ok) verified = check.forest.restore_checkpoint(ConstByteSpan(checkpoint.data(), checkpoint.size()));
+  if (verified != Status::ok) {
+    std::fprintf(stderr, "%s: the merged checkpoint does not read back (%s)\n", o.find("out")->c_str(), to_string(verified));
+    return kExitFailure;
+  }
+  std::vector<posix::FileContent> files{{*o.find("out"), checkpoint.data(), checkpoint.size()}};
+  if (const std::string* model_out = o.find("model-out")) files.push_back({*model_out, model.data(), model.size()});
+  std::string error;
+  if (!posix::write_files_atomic(files, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return kExitFailure;
+  }
+  std::printf("merged %u checkpoints into %u trees:", report.inputs, merged.config().num_trees);
+  for (std::size_t i = 0; i < inputs.size(); ++i) std::printf(" %s %u,", inputs[i].c_str(), report.chosen_from[i]);
+  std::printf(" fresh %u\n", report.fresh);
+  std::printf("candidates %u: %u duplicates skipped, %u did not fit the pools (%u by nodes, %u by leaf slots), "
+              "%u chosen below the age floor of %llu samples\n",
+              report.candidates, report.duplicates, report.did_not_fit_nodes + report.did_not_fit_slots,
+              report.did_not_fit_nodes, report.did_not_fit_slots, report.below_age_floor,
+              static_cast<unsigned long long>(options.min_age_samples));
+  std::printf("wrote %s (%zu bytes)", o.find("out")->c_str(), checkpoint.size());
+  if (const std::string* model_out = o.find("model-out")) std::printf(" and %s (%zu bytes)", model_out->c_str(), model.size());
+  std::printf("\n");
+  return kExitOk;
+}
+
 int run_model_impl(const Args& args) {
+  if (!args.empty() && args[0] == "merge") return run_model_merge(Args(args.begin() + 1, args.end()));
   if (args.size() != 2 || (args[0] != "info" && args[0] != "verify")) {
-    return usage_error("model", "expected info FILE or verify FILE");
+    return usage_error("model", "expected info FILE, verify FILE or merge A.ckpt ... --out M.ckpt");
   }
   std::vector<std::uint8_t> bytes;
   if (!read_bytes(args[1], bytes)) return kExitFailure;
@@ -673,7 +817,7 @@ int run_model_impl(const Args& args) {
     orf::CompactModel model;
     const Status s = model.open(ConstByteSpan(bytes.data(), bytes.size()));
     if (s != Status::ok) {
-      std::fprintf(stderr, "%s: invalid compact model (%s)\n", args[1].c_str(), to_string(s));
+      std::fprintf(stderr, "%s: invalid compact model (%s)\n", args[1].c_str(), refusal(bytes, s).c_str());
       return kExitFailure;
     }
     if (info) print_model_info(model);

@@ -120,11 +120,25 @@ const std::vector<Command>& commands() {
        "Prints accuracy, macro-F1 and the confusion matrix; --predictions writes one\n"
        "\"class confidence\" line per sample.\n",
        run_orf_predict, false},
-      {"model", "inspect or verify a compact model or checkpoint file",
+      {"model", "inspect, verify or merge compact models and checkpoints",
        "usage: otl model info FILE | otl model verify FILE\n"
+       "       otl model merge A.ckpt B.ckpt ... --out MERGED.ckpt [--model-out MERGED.otl]\n"
+       "                       [--trees T] [--memory-bytes B] [--min-age 1000]\n"
        "\n"
        "info: header, trees, nodes, depth histogram, bytes.  verify: CRC and full structure\n"
-       "check; exit 1 on any defect.\n",
+       "check; exit 1 on any defect.\n"
+       "merge (fleet merge): one forest from several vehicles' checkpoints (up to 64).  Every tree of\n"
+       "every input is a candidate, ranked by its out-of-bag error (m + 1) / (n + 2) with trees younger\n"
+       "than --min-age samples after all older ones (ties: older first, then input order, tree order);\n"
+       "the best T that fit the merged forest's pools are kept in input order, fresh roots fill up.\n"
+       "The first checkpoint is the base: its parameters (with --trees and --memory-bytes), generator\n"
+       "and counters carry over.  Inputs must share classes, features, parameters (the seed may\n"
+       "differ) and the warm-up feature scaling, i.e. start from one base checkpoint (otl replay\n"
+       "--model-in BASE).  Every input is fully validated; a refused one: FILE: what, exit 1.  The\n"
+       "output is read back, then written atomically (with --model-out, both or neither).\n"
+       "Same inputs in the same order give the same bytes.  docs/design/orf.md \"Fleet merge\".\n"
+       "examples: otl model merge car1/checkpoint.otl car2/checkpoint.otl car3/checkpoint.otl --out fleet.ckpt\n"
+       "          otl model merge a.ckpt b.ckpt --out m.ckpt --model-out m.otl --memory-bytes 8388608\n",
        run_model, false},
       {"track", "IMM-UKF-PDA tracking of a KITTI sequence; KITTI results file, KITTI 3D MOT evaluation",
        "usage: otl track --kitti-tracking DIR [--sequence 0000] [--measurements gt-centres|detections]\n"

@@ -7,4 +7,5 @@ otl_add_module(orf
     src/checkpoint.cpp
     src/self_test.cpp
     src/forest_merge.cpp
+    src/format_version.cpp
   DEPENDS otl::core)

@@ -9,13 +9,13 @@
 #include "otl/core/byte_io.hpp"
 #include "otl/core/crc32.hpp"
 #include "otl/orf/forest.hpp"
+#include "otl/orf/format_version.hpp"
 #include "tree.hpp"
 
 namespace otl::orf {
 namespace {
 
-constexpr std::uint32_t kCheckpointMagic = 0x434C544FU;  // "OTLC" in file order
-constexpr std::uint16_t kCheckpointVersion = 2;  // 1: fixed per-tree pools, no replacement (refused)
+
 constexpr std::size_t kFramingBytes = 16;  // magic, version, reserved, total size
 constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8 + 8 + 4 + 4;
 constexpr std::size_t kStatCount = 9;
@@ -90,7 +90,8 @@ Status check_framing(ConstByteSpan bytes, bool verify_checksum) noexcept {
   if (bytes.size() < kFramingBytes + kConfigBytes + 4U) return Status::truncated;
   const std::uint8_t* p = bytes.data();
   if (detail::load_u32(p) != kCheckpointMagic) return Status::bad_magic;
-  if (detail::load_u16(p + 4) != kCheckpointVersion) return Status::unsupported_version;
+  const std::uint16_t version = detail::load_u16(p + 4);
+  if (version < kOldestCheckpointVersionRead || version > kCheckpointVersion) return Status::unsupported_version;
   const std::uint64_t declared = detail::load_u32(p + 8) | (static_cast<std::uint64_t>(detail::load_u32(p + 12)) << 32);
   if (declared > bytes.size()) return Status::truncated;
   if (declared < bytes.size() || detail::load_u16(p + 6) != 0) return Status::corrupt_data;
@@ -353,15 +354,18 @@ struct CheckpointCodec {
     std::uint32_t window_samples, window_errors;
   };
   static bool counters_valid(const TreeCounters& k, std::uint32_t node_count, const ForestStats& stats,
-                             const ForestConfig& c) noexcept {
+                             const ForestConfig& c, std::uint16_t version) noexcept {
     const std::uint64_t interval = c.replacement_interval_samples;
     bool ok = k.oob_errors <= k.oob_samples && k.oob_samples <= stats.samples_learned &&
               k.splits_refused <= kMaxPlausibleCount && k.splits <= kMaxPlausibleCount &&
               k.splits >= node_count / 2U && (k.replaced != 0U || k.splits == node_count / 2U) &&
               k.age <= stats.samples_learned && k.window_errors <= k.window_samples &&
               k.window_samples <= k.oob_samples;
-    // A tree may be younger than its forest without a replacement: a fleet merge
-    // (forest_merge.hpp) brings trees from forests that learned fewer samples.
+    // From format 3 a tree may be younger than its forest without a replacement: a fleet
+    // merge (forest_merge.hpp) brings trees from forests that learned fewer samples.  In
+    // format 2 every tree never replaced was planted at init and aged with every sample.
+    const bool planted_at_init = version < 3U && k.replaced == 0U;
+    ok = ok && (!planted_at_init || k.age == stats.samples_learned);
     if (interval == 0U) return ok && k.replaced == 0U && k.window_samples == 0U;  // no replacement, no window
     // Each replacement happened at an age that was a multiple of the interval (>= 1 of them),
     // so age + replaced * interval <= samples_learned (compared by division: no product); the
@@ -390,7 +394,8 @@ struct CheckpointCodec {
     // and all trees' leaves together fit the shared slot pool.
     ok = ok && r.status() == Status::ok && node_count >= 1 && node_count <= f.pools_.nodes_per_tree &&
          (node_count & 1U) == 1U && leaf_count == node_count / 2U + 1U &&
-         leaf_count <= f.pools_.leaf_slots - totals.leaves && counters_valid(k, node_count, stats, c);
+         leaf_count <= f.pools_.leaf_slots - totals.leaves &&
+         counters_valid(k, node_count, stats, c, detail::load_u16(bytes.data() + 4));
     if (!ok) return false;
     totals.leaves += leaf_count;
     if (apply) {  // the validating pass proved every tree's slots fit the pool

@@ -1,0 +1,138 @@
+#include "otl/orf/format_version.hpp"
+
+#include "little_endian.hpp"
+#include "otl/core/version.hpp"
+#include "otl/orf/compact_model.hpp"
+
+namespace otl::orf {
+namespace {
+
+/// One format version and the release that introduced it.
+struct FormatRelease {
+  std::uint16_t version;
+  const char* release;
+  bool read;  ///< read by this build
+};
+
+// The history of both formats; a new version adds a row (and keeps `read` of the previous
+// one unless docs/model-format.md says why it cannot).
+constexpr FormatRelease kCompactModelHistory[] = {{1, "0.1.0", true}};
+// Checkpoint 3 (fleet merge, issue 20) is written from the release after 0.2.0.
+constexpr FormatRelease kCheckpointHistory[] = {{1, "0.1.0", false}, {2, "0.2.0", true}, {3, "0.3.0", true}};
+constexpr std::size_t kCompactModelRows = sizeof kCompactModelHistory / sizeof kCompactModelHistory[0];
+constexpr std::size_t kCheckpointRows = sizeof kCheckpointHistory / sizeof kCheckpointHistory[0];
+static_assert(kCompactModelHistory[kCompactModelRows - 1U].version == kCompactModelVersion,
+              "the last row is the version this build writes");
+static_assert(kCheckpointHistory[kCheckpointRows - 1U].version == kCheckpointVersion,
+              "the last row is the version this build writes");
+
+template <std::size_t N>
+const FormatRelease* find(const FormatRelease (&history)[N], std::uint16_t version) noexcept {
+  for (const FormatRelease& row : history) {
+    if (row.version == version) return &row;
+  }
+  return nullptr;
+}
+
+const FormatRelease* find(ModelFileKind kind, std::uint16_t version) noexcept {
+  if (kind == ModelFileKind::compact_model) return find(kCompactModelHistory, version);
+  if (kind == ModelFileKind::checkpoint) return find(kCheckpointHistory, version);
+  return nullptr;
+}
+
+/// Appends text to a bounded C string.
+struct Text {
+  char* out;
+  std::size_t capacity;
+  std::size_t length = 0;
+  void add(const char* s) noexcept {
+    for (; *s != '\0'; ++s) {
+      if (length + 1U < capacity) out[length++] = *s;
+    }
+    if (capacity != 0) out[length] = '\0';
+  }
+  void add(std::uint32_t v) noexcept {
+    char digits[12];
+    std::size_t n = 0;
+    do {
+      digits[n++] = static_cast<char>('0' + v % 10U);
+      v /= 10U;
+    } while (v != 0);
+    char s[12];
+    for (std::size_t i = 0; i < n; ++i) s[i] = digits[n - 1U - i];
+    s[n] = '\0';
+    add(s);
+  }
+};
+
+/// " format 2" or " formats 2, 3": the versions this build reads.
+template <std::size_t N>
+void add_readable(Text& text, const FormatRelease (&history)[N]) noexcept {
+  std::size_t readable = 0;
+  for (const FormatRelease& row : history) readable += row.read ? 1U : 0U;
+  text.add(readable == 1 ? " format" : " formats");
+  std::size_t listed = 0;
+  for (const FormatRelease& row : history) {
+    if (!row.read) continue;
+    text.add(listed == 0 ? " " : ", ");
+    text.add(row.version);
+    ++listed;
+  }
+}
+
+}  // namespace
+
+FileFormat identify_model_file(ConstByteSpan bytes) noexcept {
+  FileFormat f;
+  if (bytes.size() < 6) return f;
+  const std::uint32_t magic = detail::load_u32(bytes.data());
+  if (magic == kCompactModelMagic) f.kind = ModelFileKind::compact_model;
+  if (magic == kCheckpointMagic) f.kind = ModelFileKind::checkpoint;
+  if (f.kind != ModelFileKind::unknown) f.version = detail::load_u16(bytes.data() + 4);
+  return f;
+}
+
+bool reads_format(ModelFileKind kind, std::uint16_t version) noexcept {
+  const FormatRelease* row = find(kind, version);
+  return row != nullptr && row->read;
+}
+
+const char* release_of_format(ModelFileKind kind, std::uint16_t version) noexcept {
+  const FormatRelease* row = find(kind, version);
+  return row != nullptr ? row->release : nullptr;
+}
+
+std::size_t describe_unreadable_format(ConstByteSpan bytes, char* out, std::size_t capacity) noexcept {
+  Text text{out, capacity};
+  text.add("");
+  const FileFormat f = identify_model_file(bytes);
+  if (f.kind == ModelFileKind::unknown || reads_format(f.kind, f.version)) return 0;
+  const bool checkpoint = f.kind == ModelFileKind::checkpoint;
+  const char* name = checkpoint ? "checkpoint" : "compact model";
+  const FormatRelease* row = find(f.kind, f.version);
+  const FormatRelease* newest =
+      checkpoint ? &kCheckpointHistory[kCheckpointRows - 1U] : &kCompactModelHistory[kCompactModelRows - 1U];
+  text.add(name);
+  text.add(" format ");
+  text.add(f.version);
+  if (row != nullptr) {
+    text.add(" was written by otl ");
+    text.add(row->release);
+  } else if (f.version > newest->version) {
+    text.add(" was written by an otl newer than this one");
+  } else {
+    text.add(" is no format any otl wrote");
+  }
+  text.add("; this is otl ");
+  text.add(kVersion);
+  text.add(", which reads ");
+  text.add(name);
+  if (checkpoint) {
+    add_readable(text, kCheckpointHistory);
+  } else {
+    add_readable(text, kCompactModelHistory);
+  }
+  return text.length;
+}
+
+}  // namespace otl::orf

@@ -1,0 +1,199 @@
+// Model format stability (issue 20): the golden compact model and checkpoint of the current
+// formats (tests/data/golden, made by make_golden.sh) must keep reading, on every target,
+// with the predictions stored beside them; a file of another format version is refused with
+// a sentence naming the writer's and this build's versions (docs/model-format.md).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "otl/core/crc32.hpp"
+#include "otl/core/version.hpp"
+#include "otl/orf/compact_model.hpp"
+#include "otl/orf/format_version.hpp"
+#include "test_orf_support.hpp"
+
+using otl::ConstByteSpan;
+using otl::Status;
+
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+std::string golden_path(const std::string& name) { return std::string(OTL_GOLDEN_DIR) + "/" + name; }
+
+Bytes read_golden(const std::string& name) {
+  std::ifstream in(golden_path(name), std::ios::binary);
+  INFO("golden file " << golden_path(name));
+  REQUIRE(in.good());
+  return Bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::uint32_t stored_crc(const Bytes& b) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(b[b.size() - 4 + i]) << (8 * i);
+  return v;
+}
+
+/// The probes: LIBSVM rows of 61 features (1-based indices, missing = 0).
+orf_test::Samples read_probes() {
+  std::ifstream in(golden_path("probes.libsvm"));
+  REQUIRE(in.good());
+  orf_test::Samples s;
+  s.num_features = 61;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::uint32_t label = 0;
+    fields >> label;
+    std::vector<float> x(61, 0.0F);
+    std::string token;
+    while (fields >> token) {
+      const std::size_t colon = token.find(':');
+      x[std::stoul(token.substr(0, colon)) - 1U] = std::stof(token.substr(colon + 1));
+    }
+    s.add(x, label);
+  }
+  return s;
+}
+
+struct Expected {
+  std::uint32_t label;
+  double confidence;
+};
+std::vector<Expected> read_expected() {
+  std::ifstream in(golden_path("probes.expected"));
+  REQUIRE(in.good());
+  std::vector<Expected> e;
+  Expected row{};
+  while (in >> row.label >> row.confidence) e.push_back(row);
+  return e;
+}
+
+/// A patched copy with the format version (u16 at offset 4 in both formats) and a fresh CRC.
+Bytes with_version(const Bytes& b, std::uint16_t version) {
+  Bytes patched = b;
+  patched[4] = static_cast<std::uint8_t>(version);
+  patched[5] = static_cast<std::uint8_t>(version >> 8);
+  orf_test::reseal(patched);
+  return patched;
+}
+
+std::string unreadable(const Bytes& b) {
+  char text[256];
+  const std::size_t n = otl::orf::describe_unreadable_format(orf_test::view(b), text, sizeof text);
+  return std::string(text, n);
+}
+
+}  // namespace
+
+TEST_CASE("golden compact model (format 1): CRC, header and the stored predictions") {
+  const Bytes bytes = read_golden("model-v1.otlm");
+  CHECK(otl::crc32(ConstByteSpan(bytes.data(), bytes.size() - 4)) == stored_crc(bytes));
+  otl::orf::CompactModel model;
+  REQUIRE(model.open(orf_test::view(bytes)) == Status::ok);
+  CHECK(model.num_classes() == 3U);
+  CHECK(model.num_features() == 61U);
+  CHECK(model.num_trees() == 6U);
+  const orf_test::Samples probes = read_probes();
+  const std::vector<Expected> expected = read_expected();
+  REQUIRE(probes.size() == 12U);
+  REQUIRE(expected.size() == probes.size());
+  bool classes_vary = false;
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    float distribution[3] = {};
+    std::uint32_t label = 99;
+    REQUIRE(model.predict(probes.row(i), otl::Span<float>(distribution, 3), label) == Status::ok);
+    INFO("probe " << i);
+    CHECK(label == expected[i].label);
+    // Stored with 6 decimals (orf-predict --predictions).
+    CHECK(std::fabs(static_cast<double>(distribution[label]) - expected[i].confidence) <= 5.1e-7);
+    classes_vary = classes_vary || expected[i].label != expected[0].label;
+  }
+  CHECK(classes_vary);  // the probes exercise more than one class
+}
+
+/// Restores a golden checkpoint; checks what the training run left in it and that it gives
+/// the golden model back.
+std::unique_ptr<orf_test::OwnedForest> check_golden_checkpoint(const Bytes& bytes) {
+  CHECK(otl::crc32(ConstByteSpan(bytes.data(), bytes.size() - 4)) == stored_crc(bytes));
+  otl::orf::ForestConfig config;
+  REQUIRE(otl::orf::Forest::read_checkpoint_config(orf_test::view(bytes), config) == Status::ok);
+  CHECK(config.num_trees == 6U);
+  CHECK(config.num_random_tests == 6U);
+  CHECK(config.seed == 2021U);
+  auto owned = std::make_unique<orf_test::OwnedForest>(config);
+  orf_test::OwnedForest& forest = *owned;
+  REQUIRE(forest.forest.restore_checkpoint(orf_test::view(bytes)) == Status::ok);
+  CHECK(forest.forest.stats().samples_learned == 1000U);
+  // The model and the checkpoint come from one training run: decoding the one and encoding
+  // the other reproduces it exactly (feature map, every node, every quantized leaf).
+  CHECK(orf_test::compact_bytes(forest.forest) == read_golden("model-v1.otlm"));
+  // The full forest agrees with the stored classes on the probes.
+  const orf_test::Samples probes = read_probes();
+  const std::vector<Expected> expected = read_expected();
+  for (std::size_t i = 0; i < probes.size(); ++i) {
+    float distribution[3] = {};
+    std::uint32_t label = 99;
+    REQUIRE(forest.forest.predict(probes.row(i), otl::Span<float>(distribution, 3), label) == Status::ok);
+    CHECK(label == expected[i].label);
+  }
+  return owned;
+}
+
+TEST_CASE("golden checkpoint (format 3, current): restores, writes itself and the golden model again") {
+  const Bytes bytes = read_golden("checkpoint-v3.otlc");
+  CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).version == otl::orf::kCheckpointVersion);
+  const std::unique_ptr<orf_test::OwnedForest> forest = check_golden_checkpoint(bytes);
+  CHECK(orf_test::checkpoint_bytes(forest->forest) == bytes);
+}
+
+TEST_CASE("golden checkpoint (format 2, otl 0.2.0): still read; written again it is the format-3 golden") {
+  const Bytes bytes = read_golden("checkpoint-v2.otlc");
+  CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).version == 2U);
+  const std::unique_ptr<orf_test::OwnedForest> forest = check_golden_checkpoint(bytes);
+  CHECK(orf_test::checkpoint_bytes(forest->forest) == read_golden("checkpoint-v3.otlc"));
+}
+
+TEST_CASE("a file of another format version is refused, naming both otl versions") {
+  const Bytes model = read_golden("model-v1.otlm");
+  const Bytes checkpoint = read_golden("checkpoint-v3.otlc");
+  const std::string here = std::string("; this is otl ") + otl::kVersion;
+  CHECK(unreadable(model).empty());  // readable versions need no sentence
+  CHECK(unreadable(checkpoint).empty());
+
+  const Bytes future_model = with_version(model, 2);
+  otl::orf::CompactModel m;
+  CHECK(m.open(orf_test::view(future_model)) == Status::unsupported_version);
+  CHECK(unreadable(future_model) ==
+        "compact model format 2 was written by an otl newer than this one" + here + ", which reads compact model format 1");
+
+  const Bytes future = with_version(checkpoint, 4);
+  otl::orf::ForestConfig config;
+  CHECK(otl::orf::Forest::read_checkpoint_config(orf_test::view(future), config) == Status::unsupported_version);
+  REQUIRE(otl::orf::Forest::read_checkpoint_config(orf_test::view(checkpoint), config) == Status::ok);
+  orf_test::OwnedForest forest(config);
+  CHECK(forest.forest.restore_checkpoint(orf_test::view(future)) == Status::unsupported_version);
+  CHECK(unreadable(future) ==
+        "checkpoint format 4 was written by an otl newer than this one" + here + ", which reads checkpoint formats 2, 3");
+  // Format 1 (otl 0.1.0's fixed pools) is named as such; 0 was never written.
+  const Bytes old = with_version(checkpoint, 1);
+  CHECK(forest.forest.restore_checkpoint(orf_test::view(old)) == Status::unsupported_version);
+  CHECK(unreadable(old) == "checkpoint format 1 was written by otl 0.1.0" + here + ", which reads checkpoint formats 2, 3");
+  CHECK(unreadable(with_version(checkpoint, 0)) ==
+        "checkpoint format 0 is no format any otl wrote" + here + ", which reads checkpoint formats 2, 3");
+  // The sentence is cut to the buffer, never overruns it.
+  char small[8];
+  CHECK(otl::orf::describe_unreadable_format(orf_test::view(future), small, sizeof small) == 7U);
+  CHECK(std::string(small) == "checkpo");
+  CHECK(otl::orf::release_of_format(otl::orf::ModelFileKind::compact_model, 1) == std::string("0.1.0"));
+  CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 2));
+  CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 3));
+  CHECK_FALSE(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 1));
+}
