@@ -176,8 +176,8 @@ TEST_CASE("fleet merge: the ranking by hand on two tiny forests (error, age floo
   struct Set {
     std::uint64_t age, n, m;
   };
-  const Set x[3] = {{500, 100, 10}, {500, 100, 40}, {50, 10, 0}};   // e .108, .402, .083 (too young)
-  const Set y[3] = {{300, 60, 5}, {300, 60, 30}, {300, 100, 10}};   // e .097, .500, .108 (ties x0, younger)
+  const std::vector<Set> x = {{500, 100, 10}, {500, 100, 40}, {50, 10, 0}};  // e .108, .402, .083 (too young)
+  const std::vector<Set> y = {{300, 60, 5}, {300, 60, 30}, {300, 100, 10}};  // e .097, .500, .108
   for (std::size_t v = 0; v < 2; ++v) {
     Bytes& b = forests[v];
     const TreeOffsets o = tree_offsets(b, c);
@@ -196,7 +196,8 @@ TEST_CASE("fleet merge: the ranking by hand on two tiny forests (error, age floo
   MergeOptions options;
   options.min_age_samples = 100;
   options.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(c, 3U * 16U);  // any three trees fit
-  // Rank: y0 (.097), x0 (.108, age 500), y2 (.108, age 300), x1, y1, x2 (below the floor).
+  // Relative errors e / mean e of the own forest: x .545, 2.033, .421 (mean .198);
+  // y .412, 2.129, .459 (mean .235).  Ranked, floor 100: y0, y2, x0, x1, y1, then x2 (young).
   // The three best, in input order: x0, y0, y2.
   const MergeResult r = run_merge({&forests[0], &forests[1]}, options);
   REQUIRE(r.status == Status::ok);
@@ -206,29 +207,40 @@ TEST_CASE("fleet merge: the ranking by hand on two tiny forests (error, age floo
   CHECK(r.report.below_age_floor == 0U);
   ForestConfig stored;
   REQUIRE(otl::orf::Forest::read_checkpoint_config(orf_test::view(r.checkpoint), stored) == Status::ok);
-  orf_test::OwnedForest merged(stored);
-  REQUIRE(merged.forest.restore_checkpoint(orf_test::view(r.checkpoint)) == Status::ok);
-  const Set expected[3] = {x[0], y[0], y[2]};
-  for (std::size_t t = 0; t < 3; ++t) {
-    const otl::orf::TreeInfo info = merged.forest.tree_info(t);
-    CHECK(info.age == expected[t].age);
-    CHECK(info.oob_samples == expected[t].n);
-    CHECK(info.oob_errors == expected[t].m);
-  }
-  CHECK(merged.forest.stats().samples_learned == 600U);
+  const auto check_trees = [&stored](const Bytes& checkpoint, const std::vector<Set>& expected) {
+    orf_test::OwnedForest merged(stored);
+    REQUIRE(merged.forest.restore_checkpoint(orf_test::view(checkpoint)) == Status::ok);
+    for (std::size_t t = 0; t < expected.size(); ++t) {
+      const otl::orf::TreeInfo info = merged.forest.tree_info(t);
+      INFO("tree " << t);
+      CHECK(info.age == expected[t].age);
+      CHECK(info.oob_samples == expected[t].n);
+      CHECK(info.oob_errors == expected[t].m);
+    }
+    CHECK(merged.forest.stats().samples_learned == 600U);
+  };
+  check_trees(r.checkpoint, {x[0], y[0], y[2]});
 
-  // Without the floor the young tree with the best error comes first: x2, y0, x0.
+  // Without the floor the young x2 (.421) ranks second: x2, y0, y2.
   options.min_age_samples = 0;
   const MergeResult no_floor = run_merge({&forests[0], &forests[1]}, options);
   REQUIRE(no_floor.status == Status::ok);
-  CHECK(no_floor.report.chosen_from[0] == 2U);
-  CHECK(no_floor.report.chosen_from[1] == 1U);
+  check_trees(no_floor.checkpoint, {x[2], y[0], y[2]});
+  // Absolute errors (x .108, .402, .083; y .097, .500, .108 — y2 ties x0 and is younger), no
+  // floor: x2, y0, x0 -> in input order x0, x2, y0.
+  options.ranking = otl::orf::MergeRanking::absolute;
+  const MergeResult absolute = run_merge({&forests[0], &forests[1]}, options);
+  REQUIRE(absolute.status == Status::ok);
+  check_trees(absolute.checkpoint, {x[0], x[2], y[0]});
+  // ... with the floor of 100: y0, x0 (older than y2 at the same error), y2.
+  options.min_age_samples = 100;
+  check_trees(run_merge({&forests[0], &forests[1]}, options).checkpoint, {x[0], y[0], y[2]});
   // A floor above every age: all rank by error alone, all counted as below it.
   options.min_age_samples = 10000;
   const MergeResult high_floor = run_merge({&forests[0], &forests[1]}, options);
   REQUIRE(high_floor.status == Status::ok);
   CHECK(high_floor.report.below_age_floor == 3U);
-  CHECK(high_floor.checkpoint == no_floor.checkpoint);
+  CHECK(high_floor.checkpoint == absolute.checkpoint);
 }
 
 TEST_CASE("fleet merge: mismatched classes, features, parameters or scaling give a clear status") {

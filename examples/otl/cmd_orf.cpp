@@ -719,9 +719,12 @@ void print_merge_problem(const Args& inputs, const std::vector<std::vector<std::
 int run_model_merge(const Args& args) {
   Options o;
   int exit_code = kExitOk;
-  if (!parse_options("model", args, {"out", "model-out", "trees", "memory-bytes", "min-age"}, o, exit_code)) {
+  if (!parse_options("model", args, {"out", "model-out", "trees", "memory-bytes", "min-age", "ranking"}, o,
+                     exit_code)) {
     return exit_code;
   }
+  const std::string ranking = o.text("ranking", "relative");
+  if (ranking != "relative" && ranking != "absolute") return usage_error("model", "--ranking wants relative or absolute");
   if (o.positional.empty() || o.find("out") == nullptr) {
     return usage_error("model", "merge expects A.ckpt [B.ckpt ...] --out MERGED.ckpt");
   }
@@ -737,6 +740,7 @@ int run_model_merge(const Args& args) {
   if (o.positional.size() > orf::kMaxMergeInputs) {
     return usage_error("model", "merge takes at most " + std::to_string(orf::kMaxMergeInputs) + " checkpoints");
   }
+  options.ranking = ranking == "absolute" ? orf::MergeRanking::absolute : orf::MergeRanking::relative_to_own_forest;
   options.num_trees = static_cast<std::uint32_t>(trees);
   options.memory_budget_bytes = budget;
   for (const char* key : {"out", "model-out"}) {
@@ -788,7 +792,7 @@ int run_model_merge(const Args& args) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return kExitFailure;
   }
-  std::printf("merged %u checkpoints into %u trees:", report.inputs, merged.config().num_trees);
+  std::printf("merged %u checkpoint(s) into %u trees:", report.inputs, merged.config().num_trees);
   for (std::size_t i = 0; i < inputs.size(); ++i) std::printf(" %s %u,", inputs[i].c_str(), report.chosen_from[i]);
   std::printf(" fresh %u\n", report.fresh);
   std::printf("candidates %u: %u duplicates skipped, %u did not fit the pools (%u by nodes, %u by leaf slots), "

@@ -5,3 +5,29 @@ otl_add_test(otl_orf_fleet_tests
   SOURCES test_orf_merge.cpp test_orf_golden.cpp
   LIBS otl::orf otl::alloc_counter)
 target_compile_definitions(otl_orf_fleet_tests PRIVATE OTL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
+
+# `otl model merge` end to end on the golden checkpoints (host builds with the otl tool):
+# a merge (the v2 copy of the same run is a duplicate of every v3 tree) and its read-back,
+# the refusal of a file that is no checkpoint, and misuse.
+if(TARGET otl AND NOT CMAKE_CROSSCOMPILING)
+  set(_merge_dir "${CMAKE_CURRENT_BINARY_DIR}/orf-merge-cli")
+  set(_golden "${PROJECT_SOURCE_DIR}/tests/data/golden")
+  file(MAKE_DIRECTORY "${_merge_dir}")
+  add_test(NAME otl_cli_model_merge
+           COMMAND otl model merge ${_golden}/checkpoint-v3.otlc ${_golden}/checkpoint-v2.otlc
+                   --out ${_merge_dir}/m.ckpt --model-out ${_merge_dir}/m.otlm)
+  set_tests_properties(otl_cli_model_merge PROPERTIES FIXTURES_SETUP orf_merged
+                       PASS_REGULAR_EXPRESSION "merged 2 checkpoint\\(s\\) into 6 trees: .*checkpoint-v3.otlc 6, .*checkpoint-v2.otlc 0, fresh 0")
+  add_test(NAME otl_cli_model_merge_verify COMMAND otl model verify ${_merge_dir}/m.ckpt)
+  add_test(NAME otl_cli_model_merge_verify_model COMMAND otl model verify ${_merge_dir}/m.otlm)
+  set_tests_properties(otl_cli_model_merge_verify otl_cli_model_merge_verify_model PROPERTIES
+                       FIXTURES_REQUIRED orf_merged PASS_REGULAR_EXPRESSION ": ok")
+  add_test(NAME otl_cli_model_merge_rejects_model
+           COMMAND otl model merge ${_golden}/checkpoint-v3.otlc ${_golden}/model-v1.otlm --out ${_merge_dir}/never.ckpt)
+  set_tests_properties(otl_cli_model_merge_rejects_model PROPERTIES
+                       PASS_REGULAR_EXPRESSION "model-v1.otlm: not a usable checkpoint \\(bad_magic\\)")
+  add_test(NAME otl_cli_model_merge_rejects_model_exit
+           COMMAND otl model merge ${_golden}/checkpoint-v3.otlc ${_golden}/model-v1.otlm --out ${_merge_dir}/never.ckpt)
+  add_test(NAME otl_cli_model_merge_needs_out COMMAND otl model merge ${_golden}/checkpoint-v3.otlc)
+  set_tests_properties(otl_cli_model_merge_rejects_model_exit otl_cli_model_merge_needs_out PROPERTIES WILL_FAIL TRUE)
+endif()

@@ -28,7 +28,24 @@ struct Candidate {
   std::uint32_t nodes;
   std::uint32_t leaves;
   bool chosen;
+  /// The smoothed error over the mean smoothed error of its forest's trees (1 with
+  /// MergeRanking::absolute).
+  double relative_error;
 };
+
+double smoothed_error(const Candidate& c) noexcept {
+  return (static_cast<double>(c.evidence_errors) + 1.0) / (static_cast<double>(c.evidence_samples) + 2.0);
+}
+
+/// Sets relative_error of one input's candidates (IEEE double: the same on every target).
+void relate_to_forest(Candidate* trees, std::uint32_t count, MergeRanking ranking) noexcept {
+  double sum = 0.0;
+  for (std::uint32_t t = 0; t < count; ++t) sum += smoothed_error(trees[t]);
+  const double mean = sum / static_cast<double>(count);
+  for (std::uint32_t t = 0; t < count; ++t) {
+    trees[t].relative_error = ranking == MergeRanking::absolute ? 1.0 : smoothed_error(trees[t]) / mean;
+  }
+}
 
 /// a * b as a 128-bit (hi, lo) pair, from 32-bit halves (no __int128 on 32-bit targets).
 struct Wide {
@@ -59,8 +76,9 @@ int compare_error(const Candidate& a, const Candidate& b) noexcept {
                  multiply(b.evidence_errors + 1U, a.evidence_samples + 2U));
 }
 
-/// The ranking: old enough before too young, then lower smoothed OOB error, then older, then
-/// input order, then tree order.  A strict total order, so the sort's result is unique.
+/// The ranking: old enough before too young, then lower relative error, then lower smoothed
+/// OOB error, then older, then input order, then tree order.  A strict total order, so the
+/// sort's result is unique.
 struct RanksBefore {
   const Candidate* candidates;
   std::uint64_t min_age;
@@ -70,6 +88,7 @@ struct RanksBefore {
     const bool a_old = a.age >= min_age;
     const bool b_old = b.age >= min_age;
     if (a_old != b_old) return a_old;
+    if (a.relative_error != b.relative_error) return a.relative_error < b.relative_error;
     const int error = compare_error(a, b);
     if (error != 0) return error < 0;
     if (a.age != b.age) return a.age > b.age;
@@ -280,7 +299,7 @@ bool duplicates_chosen(const Candidate* candidates, const std::uint32_t* chosen,
                        const Candidate& c) noexcept {
   for (std::uint32_t q = chosen_count; q > 0; --q) {
     const Candidate& d = candidates[chosen[q - 1U]];
-    if (d.age != c.age || compare_error(d, c) != 0) return false;
+    if (d.age != c.age || d.relative_error != c.relative_error || compare_error(d, c) != 0) return false;
     if (same_tree(d, c)) return true;
   }
   return false;
@@ -377,6 +396,7 @@ Status ForestMerge::merge(Span<const ConstByteSpan> inputs, const MergeOptions& 
     const std::uint64_t learned = input_.stats().samples_learned;
     samples_learned = learned > samples_learned ? learned : samples_learned;
     ForestMerger::list_trees(input_, i, candidates + static_cast<std::size_t>(i) * per_input);
+    relate_to_forest(candidates + static_cast<std::size_t>(i) * per_input, per_input, options.ranking);
   }
   report.problem_input = 0;
 

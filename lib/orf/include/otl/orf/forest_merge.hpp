@@ -36,10 +36,20 @@ enum class MergeProblem : std::uint8_t {
 /// Short, stable, lower-case name ("feature_scaling_differs"); never null.
 const char* to_string(MergeProblem problem) noexcept;
 
+/// What a candidate tree's out-of-bag error is compared by.
+enum class MergeRanking : std::uint8_t {
+  /// Its error divided by the mean error of the trees of its own forest (default): each
+  /// vehicle's errors are measured on its own stream, so this removes how hard that stream was.
+  relative_to_own_forest = 0,
+  /// Its error as it is.
+  absolute = 1,
+};
+
 struct MergeOptions {
+  MergeRanking ranking = MergeRanking::relative_to_own_forest;
   /// Trees that have learned fewer samples than this since they were planted rank after
   /// every older tree: their OOB error rests on too little evidence.
-  std::uint64_t min_age_samples = 1000;
+  std::uint64_t min_age_samples = 500;
   /// T of the merged forest; 0 = the inputs' num_trees.
   std::uint32_t num_trees = 0;
   /// memory_budget_bytes of the merged forest; 0 = the inputs' budget.
