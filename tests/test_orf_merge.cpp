@@ -36,7 +36,7 @@ struct Fleet {
     orf_test::OwnedForest base(config);
     orf_test::learn_all(base.forest, orf_test::mixed_scale(200, 6, 1));
     base_checkpoint = orf_test::checkpoint_bytes(base.forest);
-    for (std::uint64_t v = 0; v < 3; ++v) {
+    for (std::size_t v = 0; v < 3; ++v) {
       orf_test::OwnedForest vehicle(config);
       REQUIRE(vehicle.forest.restore_checkpoint(orf_test::view(base_checkpoint)) == Status::ok);
       orf_test::learn_all(vehicle.forest, orf_test::mixed_scale(300 + 200 * v, 6, 10 + v));
@@ -102,7 +102,7 @@ TreeOffsets tree_offsets(const Bytes& b, const ForestConfig& c) {
   const std::size_t leaf = 8 + 4 * c.num_classes + c.num_random_tests * (3 * c.num_projection_features + 2 + 8 * c.num_classes);
   for (std::uint32_t t = 0; t < c.num_trees; ++t) {
     o.at.push_back(at);
-    at += 80 + get(b, at + 72, 4) * node + get(b, at + 76, 4) * leaf;
+    at += 80 + static_cast<std::size_t>(get(b, at + 72, 4)) * node + static_cast<std::size_t>(get(b, at + 76, 4)) * leaf;
   }
   return o;
 }
@@ -112,6 +112,9 @@ orf_test::Samples two_class(std::size_t n, std::uint64_t seed) {
   for (std::uint32_t& label : s.labels) label %= 2U;
   return s;
 }
+
+/// Content CRC-32 (the stored one) of the merge of Fleet's three vehicles.
+constexpr std::uint32_t kMergedCheckpointCrc = 0x98aadb70U;
 
 constexpr std::size_t kOobSamples = 16;
 constexpr std::size_t kOobErrors = 24;
@@ -133,6 +136,8 @@ TEST_CASE("fleet merge: the same inputs give byte-identical outputs, and a valid
   CHECK(a.report.chosen == fleet.config.num_trees);
   CHECK(a.checkpoint == b.checkpoint);
   CHECK(a.model == b.model);
+  // The same bytes on every target (x86-64, aarch64, armhf: the ranking's doubles are IEEE).
+  CHECK(otl::crc32(ConstByteSpan(a.checkpoint.data(), a.checkpoint.size() - 4)) == kMergedCheckpointCrc);
   check_usable(a.checkpoint);
   otl::orf::CompactModel model;
   CHECK(model.open(orf_test::view(a.model)) == Status::ok);

@@ -137,7 +137,7 @@ Status read_configs(Span<const ConstByteSpan> inputs, ForestConfig* configs, Mer
 }
 
 /// Arena bytes for `trees` candidates and the two forests.
-std::uint64_t scratch_for(std::uint64_t trees, const ForestConfig& input, const ForestConfig& target) noexcept {
+std::uint64_t scratch_for(std::size_t trees, const ForestConfig& input, const ForestConfig& target) noexcept {
   return Arena::bytes_for<Candidate>(trees) + Arena::bytes_for<std::uint32_t>(trees) +
          Arena::bytes_for<std::uint32_t>(target.num_trees) +
          Arena::bytes_for<std::uint8_t>(Forest::required_bytes(input)) +
@@ -280,7 +280,8 @@ std::size_t ForestMerge::scratch_bytes(Span<const ConstByteSpan> inputs, const M
   if (read_configs(inputs, configs, report) != Status::ok) return 0;
   const ForestConfig target = target_config(configs[0], options);
   if (target.validate() != Status::ok) return 0;
-  const std::uint64_t bytes = scratch_for(static_cast<std::uint64_t>(configs[0].num_trees) * inputs.size(), configs[0], target);
+  // At most kMaxMergeInputs * kMaxTrees candidates: no overflow in size_t.
+  const std::uint64_t bytes = scratch_for(static_cast<std::size_t>(configs[0].num_trees) * inputs.size(), configs[0], target);
   return bytes < SIZE_MAX ? static_cast<std::size_t>(bytes) : 0U;
 }
 
