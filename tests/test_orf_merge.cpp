@@ -3,8 +3,13 @@
 #include <catch2/catch.hpp>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
+#include "otl/core/crc32.hpp"
+#include "otl/core/random.hpp"
 #include "otl/orf/compact_model.hpp"
 #include "otl/orf/forest_merge.hpp"
 #include "otl/test/alloc_counter.hpp"
@@ -113,8 +118,8 @@ orf_test::Samples two_class(std::size_t n, std::uint64_t seed) {
   return s;
 }
 
-/// Content CRC-32 (the stored one) of the merge of Fleet's three vehicles.
-constexpr std::uint32_t kMergedCheckpointCrc = 0x98aadb70U;
+/// Content CRC-32 (the stored one) of the merge in the cross-target test below.
+constexpr std::uint32_t kMergedCheckpointCrc = 0x3534f428U;
 
 constexpr std::size_t kOobSamples = 16;
 constexpr std::size_t kOobErrors = 24;
@@ -136,8 +141,6 @@ TEST_CASE("fleet merge: the same inputs give byte-identical outputs, and a valid
   CHECK(a.report.chosen == fleet.config.num_trees);
   CHECK(a.checkpoint == b.checkpoint);
   CHECK(a.model == b.model);
-  // The same bytes on every target (x86-64, aarch64, armhf: the ranking's doubles are IEEE).
-  CHECK(otl::crc32(ConstByteSpan(a.checkpoint.data(), a.checkpoint.size() - 4)) == kMergedCheckpointCrc);
   check_usable(a.checkpoint);
   otl::orf::CompactModel model;
   CHECK(model.open(orf_test::view(a.model)) == Status::ok);
@@ -404,4 +407,30 @@ TEST_CASE("fleet merge: merge() allocates nothing beyond the caller's arena") {
   CHECK(s == Status::ok);
   CHECK(allocations == 0U);
   CHECK(arena.used() <= scratch.size());
+}
+
+TEST_CASE("fleet merge: the same bytes on every target (from the golden checkpoint, integer-drawn data)") {
+  // mixed_scale() draws normals through libm, whose last bits differ between targets; these
+  // samples are uniform grid values from Pcg32 alone, so every target learns the same forests.
+  std::ifstream in(std::string(OTL_GOLDEN_DIR) + "/checkpoint-v3.otlc", std::ios::binary);
+  REQUIRE(in.good());
+  const Bytes golden((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ForestConfig config;
+  REQUIRE(otl::orf::Forest::read_checkpoint_config(orf_test::view(golden), config) == Status::ok);
+  std::vector<Bytes> vehicles;
+  for (std::uint64_t v = 0; v < 3; ++v) {
+    orf_test::OwnedForest vehicle(config);
+    REQUIRE(vehicle.forest.restore_checkpoint(orf_test::view(golden)) == Status::ok);
+    otl::Pcg32 rng(500 + v);
+    std::vector<float> x(config.num_features);
+    for (std::size_t i = 0; i < 300 + 100 * v; ++i) {
+      for (float& value : x) value = static_cast<float>(rng.uniform_u32(1024)) * 0.5F;
+      const std::uint32_t label = (x[0] > 256.0F ? 1U : 0U) + (x[1] > 300.0F ? 1U : 0U);
+      REQUIRE(vehicle.forest.update(otl::Span<const float>(x.data(), x.size()), label) == Status::ok);
+    }
+    vehicles.push_back(orf_test::checkpoint_bytes(vehicle.forest));
+  }
+  const MergeResult r = run_merge({&vehicles[0], &vehicles[1], &vehicles[2]});
+  REQUIRE(r.status == Status::ok);
+  CHECK(otl::crc32(ConstByteSpan(r.checkpoint.data(), r.checkpoint.size() - 4)) == kMergedCheckpointCrc);
 }
