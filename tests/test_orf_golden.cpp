@@ -154,7 +154,7 @@ TEST_CASE("golden checkpoint (format 3, current): restores, writes itself and th
   CHECK(orf_test::checkpoint_bytes(forest->forest) == bytes);
 }
 
-TEST_CASE("golden checkpoint (format 2, otl 0.2.0): still read; written again it is the format-3 golden") {
+TEST_CASE("golden checkpoint (format 2, otl 0.2.0): still read, and written again it is the format-3 golden") {
   const Bytes bytes = read_golden("checkpoint-v2.otlc");
   CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).version == 2U);
   const std::unique_ptr<orf_test::OwnedForest> forest = check_golden_checkpoint(bytes);
