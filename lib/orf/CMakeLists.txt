@@ -6,4 +6,6 @@ otl_add_module(orf
     src/compact_model.cpp
     src/checkpoint.cpp
     src/self_test.cpp
+    src/forest_merge.cpp
+    src/format_version.cpp
   DEPENDS otl::core)
