@@ -44,5 +44,6 @@ int run_features(const Args& args);
 int run_dataset(const Args& args);
 int run_synth(const Args& args);
 int run_replay(const Args& args);
+int run_view(const Args& args);
 
 }  // namespace otl::cli

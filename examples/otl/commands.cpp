@@ -187,6 +187,28 @@ const std::vector<Command>& commands() {
        kDatasetUsage, run_dataset, false},
       {"synth", "write a synthetic KITTI-format drive with ground truth and simulated detections",
        otl::synth::usage(), run_synth, false},
+      {"view", "bird's-eye picture (PNG) of one velodyne frame, with ground-truth and predicted boxes",
+       "usage: otl view FRAME.bin [--out FRAME.png] [--calib CALIB.txt [--labels FILE] [--predictions FILE]]\n"
+       "                [--frame N] [--shade intensity|height]\n"
+       "\n"
+       "Draws FRAME.bin (KITTI velodyne: float32 x y z reflectance) from above as otl replay's report does\n"
+       "(docs/report.md): x forward up, 0.1 m/px, 60 m ahead, 20 m behind, 40 m each side; range rings\n"
+       "every 10 m, labelled; a metre scale bar; a legend.  --out defaults to FRAME.png in the current\n"
+       "directory (the frame's name with .png).\n"
+       "  --calib FILE        KITTI calibration (object calib/NNNNNN.txt or tracking calib/SSSS.txt):\n"
+       "                      boxes are converted from the camera frame; draws the camera's field of view\n"
+       "  --labels FILE       ground truth, drawn dashed: KITTI object label_2 (15 columns) or tracking\n"
+       "                      label_02 (17 columns; the lines of frame N)\n"
+       "  --predictions FILE  predictions, drawn solid: KITTI object results (16 columns, e.g. otl replay's\n"
+       "                      export/kitti_object/data/NNNNNN.txt) or tracking results (18, e.g. tracks.txt)\n"
+       "  --frame N           the frame of a tracking file (default: the number FRAME.bin is named by)\n"
+       "  --shade             point grey from reflectance (default) or from height (-2..1 m)\n"
+       "Boxes are coloured by class (car blue, pedestrian red, cyclist green, other types yellow).\n"
+       "Bad input: file: what is wrong, exit 1.\n"
+       "example: otl view ../shared/data/kitti/tracking/training/velodyne/0000/000042.bin \\\n"
+       "           --calib ../shared/data/kitti/tracking/training/calib/0000.txt \\\n"
+       "           --labels ../shared/data/kitti/tracking/training/label_02/0000.txt --out frame42.png\n",
+       run_view, false},
   };
   return table;
 }

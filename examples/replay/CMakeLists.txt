@@ -10,7 +10,8 @@ add_library(otl_replay STATIC
   src/resume_state.cpp
   src/options.cpp
   src/replay.cpp
-  src/outputs.cpp)
+  src/outputs.cpp
+  src/frame_exports.cpp)
 add_library(otl::replay ALIAS otl_replay)
 target_include_directories(otl_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(otl_replay PUBLIC otl::pipeline otl::kitti otl::report otl::port_posix otl_build_info)

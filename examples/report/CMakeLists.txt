@@ -16,7 +16,8 @@ add_library(otl_report STATIC
   src/svg.cpp
   src/html.cpp
   src/progress.cpp
-  src/summary.cpp)
+  src/summary.cpp
+  src/exports.cpp)
 add_library(otl::report ALIAS otl_report)
 set_target_properties(otl_report PROPERTIES EXPORT_NAME report OUTPUT_NAME otl_report)
 target_include_directories(otl_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

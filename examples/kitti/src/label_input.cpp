@@ -1,5 +1,7 @@
 #include "otl/kitti/label_input.hpp"
 
+#include <cmath>
+
 #include "otl/label/classes.hpp"
 
 namespace otl::kitti {
@@ -21,6 +23,14 @@ std::int32_t class_id(DetectionClass cls) noexcept {
     case DetectionClass::other: break;
   }
   return label::kUnknownClass;
+}
+
+bool camera_fov_yaw(const label::CameraModel& camera, float& left_yaw_rad, float& right_yaw_rad) noexcept {
+  const float fx = camera.projection(0, 0);
+  if (!(fx > 0.0F)) return false;
+  left_yaw_rad = std::atan(camera.projection(0, 2) / fx);
+  right_yaw_rad = -std::atan((camera.image_width_px - camera.projection(0, 2)) / fx);
+  return true;
 }
 
 const char* kitti_type_name(std::int32_t class_id) noexcept {

@@ -147,19 +147,31 @@ std::string format_tracking_label(const Label& label) {
   return line;
 }
 
-std::string format_tracking_result(int frame, int track_id, const char* type, const otl::Box3& box, float score,
-                                   const Calibration& calibration) {
-  Label label;
-  set_label_box_from_velodyne(box, calibration, label);
-  if (!label::project_box(box, camera_model(calibration), 0.1F, label.box2)) label.box2 = otl::Box2{-1.0F, -1.0F, -1.0F, -1.0F};
-  const double alpha = std::remainder(label.rotation_y - std::atan2(label.location.x(), label.location.z()), 2.0 * M_PI);
+ResultFields result_fields(const otl::Box3& box, const Calibration& calibration) {
+  ResultFields out;
+  set_label_box_from_velodyne(box, calibration, out.label);
+  out.in_image = label::project_box(box, camera_model(calibration), 0.1F, out.label.box2);
+  if (!out.in_image) out.label.box2 = otl::Box2{-1.0F, -1.0F, -1.0F, -1.0F};
+  out.alpha_rad = std::remainder(out.label.rotation_y - std::atan2(out.label.location.x(), out.label.location.z()), 2.0 * M_PI);
+  out.label.alpha = static_cast<float>(out.alpha_rad);
+  return out;
+}
+
+std::string format_object_result(const char* type, const ResultFields& fields, float score) {
+  const Label& label = fields.label;
   char line[512];
-  std::snprintf(line, sizeof(line), "%d %d %s -1 -1 %.6f %.2f %.2f %.2f %.2f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n",
-                frame, track_id, type, alpha, static_cast<double>(label.box2.x1), static_cast<double>(label.box2.y1),
+  std::snprintf(line, sizeof(line), "%s -1 -1 %.6f %.2f %.2f %.2f %.2f %.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", type,
+                fields.alpha_rad, static_cast<double>(label.box2.x1), static_cast<double>(label.box2.y1),
                 static_cast<double>(label.box2.x2), static_cast<double>(label.box2.y2), label.dimensions.x(),
                 label.dimensions.y(), label.dimensions.z(), label.location.x(), label.location.y(), label.location.z(),
                 label.rotation_y, static_cast<double>(score));
   return line;
+}
+
+std::string format_tracking_result(int frame, int track_id, const char* type, const otl::Box3& box, float score,
+                                   const Calibration& calibration) {
+  return std::to_string(frame) + " " + std::to_string(track_id) + " " +
+         format_object_result(type, result_fields(box, calibration), score);
 }
 
 }  // namespace otl::kitti

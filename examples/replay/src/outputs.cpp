@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <map>
 
 #include "otl/report/html.hpp"
 #include "otl/report/summary.hpp"
 #include "otl/report/svg.hpp"
+#include "frame_exports.hpp"
 #include "run_state.hpp"
 
 namespace otl::replay::detail {
@@ -30,26 +33,48 @@ std::string fixed(double v, int digits = 3) {
   return b;
 }
 
+/// Held-out macro-F1 (solid) and accuracy (dashed) of every comparator, and the prequential
+/// scores, against the training frames processed: the one x axis both forests share (each
+/// learns its own number of samples from the same frames; the legend gives the totals).
 report::LineChart learning_chart(const RunSummary& s) {
   report::LineChart chart;
-  chart.title = "Held-out scores against samples learned";
-  chart.x_label = "samples learned";
+  chart.title = "Scores against training frames processed";
+  chart.x_label = "training frames processed";
   chart.y_label = "score";
   chart.fixed_y_range = true;
-  chart.width_px = 960;  // room for the legend
-  report::ChartSeries f1{"learned: macro-F1", {}, {}}, acc{"learned: accuracy", {}, {}},
-      tf1{"gt_balanced_teacher: macro-F1", {}, {}}, tacc{"gt_balanced_teacher: accuracy", {}, {}};
-  for (const CurvePoint& c : s.curve) {
-    f1.x.push_back(static_cast<double>(c.samples));
-    f1.y.push_back(c.macro_f1);
-    acc.x.push_back(static_cast<double>(c.samples));
-    acc.y.push_back(c.accuracy);
-    tf1.x.push_back(static_cast<double>(c.teacher_samples));
-    tf1.y.push_back(c.teacher_macro_f1);
-    tacc.x.push_back(static_cast<double>(c.teacher_samples));
-    tacc.y.push_back(c.teacher_accuracy);
+  chart.width_px = 720;
+  const std::string learned_n = std::to_string(s.curve.empty() ? 0 : s.curve.back().samples);
+  const std::string teacher_n = std::to_string(s.curve.empty() ? 0 : s.curve.back().teacher_samples);
+  struct Measure {
+    std::string name;
+    int colour;
+    double CurvePoint::*macro_f1;
+    double CurvePoint::*accuracy;
+  };
+  const Measure measures[] = {
+      {"learned, held-out (" + learned_n + " samples)", 0, &CurvePoint::macro_f1, &CurvePoint::accuracy},
+      {"gt_balanced_teacher, held-out (" + teacher_n + " samples)", 2, &CurvePoint::teacher_macro_f1,
+       &CurvePoint::teacher_accuracy},
+      {"learned, prequential (training clusters, before learning)", 1, &CurvePoint::prequential_macro_f1,
+       &CurvePoint::prequential_accuracy}};
+  for (const Measure& m : measures) {
+    report::ChartSeries f1{m.name + ": macro-F1", {}, {}, m.colour, false};
+    report::ChartSeries acc{m.name + ": accuracy", {}, {}, m.colour, true};
+    for (const CurvePoint& c : s.curve) {
+      f1.x.push_back(static_cast<double>(c.frames));
+      f1.y.push_back(c.*m.macro_f1);
+      acc.x.push_back(static_cast<double>(c.frames));
+      acc.y.push_back(c.*m.accuracy);
+    }
+    chart.series.push_back(f1);
+    chart.series.push_back(acc);
   }
-  chart.series = {f1, acc, tf1, tacc};
+  if (s.majority_class >= 0 && !s.curve.empty()) {  // a constant: the class is the training majority
+    const std::vector<double> x{static_cast<double>(s.curve.front().frames), static_cast<double>(s.curve.back().frames)};
+    chart.series.push_back(report::ChartSeries{"majority (always " + class_names()[static_cast<std::size_t>(s.majority_class)] +
+                                                   "), held-out: macro-F1",
+                                               x, std::vector<double>(2, report::macro_f1_present(s.majority)), 7, false});
+  }
   return chart;
 }
 
@@ -156,6 +181,98 @@ report::Json majority_json(const RunSummary& s) {
   return j;
 }
 
+std::string size_text(std::uintmax_t bytes) {
+  char b[32];
+  if (bytes < 1024U) {
+    std::snprintf(b, sizeof(b), "%ju B", bytes);
+  } else if (bytes < 1024U * 1024U) {
+    std::snprintf(b, sizeof(b), "%.1f kB", static_cast<double>(bytes) / 1024.0);
+  } else {
+    std::snprintf(b, sizeof(b), "%.1f MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  }
+  return b;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// What a file of the output directory holds (docs/replay.md "Output"), by its path there.
+std::string describe_output(const std::string& path) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir == detail::kObjectExportDir) return "KITTI object results (label_2 layout) of each training frame, for the KITTI object devkit";
+  if (dir == detail::kTrackingExportDir) return "KITTI tracking results of the sequence (tracks.txt), for the KITTI tracking devkit";
+  if (dir == detail::kCloudExportDir) return "the clusters' points with their predicted class, ASCII PCD v0.7 (pcl_viewer)";
+  std::string owner;
+  if (starts_with(dir, "comparators/perfect_camera")) owner = "perfect_camera: ";
+  if (starts_with(dir, "ablation/")) owner = "ablation " + dir.substr(9) + ": ";
+  if (name == "model.otl") return owner + "compact inference model (what an ECU flashes)";
+  if (name == "checkpoint.otl") return owner + "the forest's learning state (continue with --model-in)";
+  if (name == "teacher.otl") return owner + "checkpoint of the gt_balanced_teacher forest";
+  if (name == "resume.state") return owner + "progress and checkpoints for --resume";
+  if (name == "samples.libsvm") return owner + "every learned sample (otl orf-curve / orf-predict read it)";
+  if (name == "tracks.txt") return owner + "KITTI tracking results of the output tracks";
+  if (name == "metrics.json") return owner + "every number of this page, machine-readable";
+  if (name == "learning_curve.svg") return "scores against training frames (picture above)";
+  if (starts_with(name, "confusion_")) return "confusion matrix (picture above)";
+  if (starts_with(name, "bev_")) return "bird's-eye view (pictures above)";
+  return owner + "output file";
+}
+
+/// Every file under out (index.html aside), as links; a folder holding more than a few
+/// files (one a frame) is one row linking its first file.
+std::vector<report::HtmlReport::Link> output_links(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::vector<std::pair<std::string, std::uintmax_t>>> by_dir;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code e;
+    if (!it->is_regular_file(e)) continue;
+    const std::string rel = fs::relative(it->path(), out, e).generic_string();
+    if (e || rel == "index.html" || rel == "comparators/perfect_camera/index.html") continue;
+    by_dir[fs::path(rel).parent_path().generic_string()].emplace_back(rel, it->file_size(e));
+  }
+  constexpr std::size_t kListedPerFolder = 8;
+  std::vector<report::HtmlReport::Link> links;
+  for (auto& [dir, files] : by_dir) {
+    std::sort(files.begin(), files.end());
+    if (files.size() <= kListedPerFolder || dir.empty()) {
+      for (const auto& [rel, size] : files) links.push_back({rel, describe_output(rel), size_text(size)});
+      continue;
+    }
+    std::uintmax_t total = 0;
+    for (const auto& f : files) total += f.second;
+    links.push_back({files.front().first,
+                     describe_output(files.front().first) + "; " + std::to_string(files.size()) + " files, " +
+                         fs::path(files.front().first).filename().string() + " .. " +
+                         fs::path(files.back().first).filename().string() + " in " + dir + "/",
+                     size_text(total)});
+  }
+  return links;
+}
+
+/// The bird's-eye views in out: this run's and, after --resume, those drawn before the
+/// checkpoint (they are not redrawn), in frame order.
+std::vector<std::string> bev_pictures(const std::string& out, const std::vector<std::string>& drawn) {
+  std::vector<std::string> pictures = drawn;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(out, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (starts_with(name, "bev_") && ends_with(name, ".png")) pictures.push_back(name);
+  }
+  std::sort(pictures.begin(), pictures.end());
+  pictures.erase(std::unique(pictures.begin(), pictures.end()), pictures.end());
+  return pictures;
+}
+
+std::string source_text(const report::Json& source, const char* key) {
+  const report::Json* v = source.find(key);
+  return v != nullptr && v->is_string() ? v->as_string() : "?";
+}
+
 }  // namespace
 
 report::Json comparators_json(const RunSummary& main, const PerfectCamera& perfect_camera) {
@@ -183,6 +300,7 @@ report::Json summary_json(const RunSummary& s) {
   report::Json j = report::Json::object();
   j.set("wiring", pipeline::to_string(s.wiring)).set("frames", s.frames).set("frames_skipped", s.frames_skipped);
   j.set("interrupted", s.interrupted);
+  j.set("interrupted_after_frame", s.interrupted && s.last_frame >= 0 ? report::Json(s.last_frame) : report::Json(nullptr));
   report::Json learned_counts = report::Json::object();
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) learned_counts.set(class_names()[k], s.samples_learned[k]);
   j.set("samples_learned", learned_counts);
@@ -205,6 +323,7 @@ report::Json summary_json(const RunSummary& s) {
     p.set("frames", c.frames).set("samples", c.samples).set("accuracy", c.accuracy).set("macro_f1", c.macro_f1);
     p.set("teacher_samples", c.teacher_samples).set("teacher_accuracy", c.teacher_accuracy);
     p.set("teacher_macro_f1", c.teacher_macro_f1);
+    p.set("prequential_accuracy", c.prequential_accuracy).set("prequential_macro_f1", c.prequential_macro_f1);
     curve.push(p);
   }
   j.set("learning_curve", curve);
@@ -246,6 +365,14 @@ bool write_report(const std::string& out, const std::string& title, const report
     return false;
   }
   report::HtmlReport html(title);
+  html.set_subtitle("written by otl " + source_text(source, "otl_version") + " (commit " +
+                    source_text(source, "otl_commit") + ")");
+  if (main.interrupted) {
+    html.add_notice("Interrupted at frame " + (main.last_frame >= 0 ? std::to_string(main.last_frame) : std::string("-")) +
+                    ": " + std::to_string(main.frames) + " of " + std::to_string(main.train_frames) +
+                    " training frames processed, so every score below is of that part only. Continue with: otl "
+                    "replay --resume " + out);
+  }
   std::vector<std::pair<std::string, std::string>> src;
   for (std::size_t i = 0; i < source.size(); ++i) {
     const report::Json& v = source.value_at(i);
@@ -255,11 +382,14 @@ bool write_report(const std::string& out, const std::string& title, const report
   }
   src.emplace_back("peak RSS", std::to_string(peak_rss_kb) + " kB");
   html.add_key_values("Run", src);
-  for (const std::string& w : extra.warnings) html.add_paragraph("Warning: " + w);
+  for (const std::string& w : extra.warnings) html.add_notice("Warning: " + w);
   for (const std::string& n : extra.notes) html.add_paragraph("Note: " + n);
   add_comparators(html, main, extra.perfect_camera);
   add_scores(html, main);
-  html.add_image("Learning curve (held-out), paper Fig. 4 style", "learning_curve.svg");
+  html.add_image("Learning curve (paper Fig. 4 style): held-out macro-F1 (solid) and accuracy (dashed) of the learned "
+                 "forest and the gt_balanced_teacher, the prequential scores of the learned forest, and the majority "
+                 "baseline, against the training frames processed",
+                 "learning_curve.svg");
   html.add_image("Confusion matrix of the learned classifier", "confusion_learned.svg");
   html.add_image("Confusion matrix of the gt_balanced_teacher", "confusion_teacher.svg");
   if (!ablation.empty()) {
@@ -287,7 +417,12 @@ bool write_report(const std::string& out, const std::string& title, const report
     timing.push_back({fixed(report::percentile(main.stage_ms[st], 0.5)), fixed(report::percentile(main.stage_ms[st], 0.99))});
   }
   html.add_matrix("Time per frame, ms (file reading excluded)", "stage", {"median", "p99"}, stages, timing);
-  for (const std::string& picture : main.pictures) html.add_image("Bird's-eye view " + picture, picture);
+  for (const std::string& picture : bev_pictures(out, main.pictures)) {
+    html.add_image("Bird's-eye view " + picture +
+                       " (legend inside; solid boxes: predicted class, dashed: ground truth, fill: camera pseudo-label)",
+                   picture);
+  }
+  html.add_links("Files of this run (docs/replay.md)", output_links(out));
   return write_text(join(out, "index.html"), html.html(), error);
 }
 

@@ -28,6 +28,7 @@
 #include "otl/report/progress.hpp"
 #include "otl/report/summary.hpp"
 #include "otl/replay/resume_state.hpp"
+#include "frame_exports.hpp"
 #include "run_state.hpp"
 
 namespace otl::replay {
@@ -137,6 +138,7 @@ class Run {
   void teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying);
   void append_samples();
   void append_tracks(const kitti::Frame& f);
+  void export_objects(const kitti::Frame& f);
   void update_trails();
   void draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error);
   CurvePoint curve_point() const;
@@ -191,7 +193,13 @@ bool Run::prepare(std::string& error) {
       return false;
     }
   }
-  return !o_.resume || restore(error);
+  if (o_.resume && !restore(error)) return false;
+  // The export folders only once the run can start: a refused --model-in leaves OUT empty.
+  for (const char* dir : {detail::kObjectExportDir, detail::kTrackingExportDir, detail::kCloudExportDir}) {
+    if (main_ && !ec) std::filesystem::create_directories(join(out_, dir), ec);
+  }
+  if (ec) error = out_ + ": cannot create the export folders (" + ec.message() + ")";
+  return !ec;
 }
 
 /// --resume: the forests from their checkpoints, the scores that depend on the forest at the
@@ -225,9 +233,17 @@ bool Run::restore(std::string& error) {
   for (std::size_t i = 0; i < curve.size(); ++i) {  // check_progress: counts integral <= 2^53, scores in [0, 1]
     const report::Json& c = curve.at(i);
     const auto num = [&](const char* key) { return c.find(key)->as_double(); };
+    // The prequential scores are optional (null before the first prediction): anything but a
+    // score in [0, 1] leaves a gap in the curve rather than a wrong point.
+    const auto optional_score = [&](const char* key) {
+      const report::Json* v = c.find(key);
+      const double d = v != nullptr && v->is_number() ? v->as_double() : std::nan("");
+      return d >= 0.0 && d <= 1.0 ? d : std::nan("");
+    };
     s_.curve.push_back(CurvePoint{static_cast<std::uint64_t>(num("frames")), static_cast<std::uint64_t>(num("samples")),
                                   static_cast<std::uint64_t>(num("teacher_samples")), num("accuracy"),
-                                  num("macro_f1"), num("teacher_accuracy"), num("teacher_macro_f1")});
+                                  num("macro_f1"), num("teacher_accuracy"), num("teacher_macro_f1"),
+                                  optional_score("prequential_accuracy"), optional_score("prequential_macro_f1")});
   }
   return true;
 }
@@ -333,6 +349,18 @@ void Run::append_tracks(const kitti::Frame& f) {
   }
 }
 
+/// The frame's predictions as KITTI object results (an empty file when there are none: the
+/// devkit wants one file per frame).  A write failure is a warning: the run goes on.
+void Run::export_objects(const kitti::Frame& f) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.txt", f.index);
+  std::string error;
+  if (!write_text(join(join(out_, detail::kObjectExportDir), name), detail::object_results(pipeline_->p, *f.calibration),
+                  error)) {
+    std::fprintf(stderr, "warning: %s\n", error.c_str());
+  }
+}
+
 void Run::update_trails() {
   std::map<std::uint32_t, std::deque<Vec2f>> alive;
   for (const pipeline::TrackOutput& t : pipeline_->p.tracks()) {
@@ -367,13 +395,8 @@ void Run::draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error)
     }
     bev.tracks.push_back(track);
   }
-  const label::CameraModel& cam = lf.camera;
-  const float fx = cam.projection(0, 0);
-  if (fx > 0.0F) {
-    bev.draw_fov = true;
-    bev.fov_left_yaw_rad = std::atan(cam.projection(0, 2) / fx);
-    bev.fov_right_yaw_rad = -std::atan((cam.image_width_px - cam.projection(0, 2)) / fx);
-  }
+  bev.draw_fov = kitti::camera_fov_yaw(lf.camera, bev.fov_left_yaw_rad, bev.fov_right_yaw_rad);
+  bev.truth = detail::truth_boxes(f);
   bev.caption = train_.sequence.name + " frame " + std::to_string(f.index) + "  " + pipeline::to_string(o_.wiring);
   report::BevImage image;
   if (image.init(report::BevConfig{}) != Status::ok) return;
@@ -381,6 +404,12 @@ void Run::draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error)
   char name[32];
   std::snprintf(name, sizeof(name), "bev_%06d.png", f.index);
   if (image.write_png(join(out_, name), error)) s_.pictures.push_back(name);
+  std::snprintf(name, sizeof(name), "%06d.pcd", f.index);
+  std::string pcd_error;
+  if (!write_text(join(join(out_, detail::kCloudExportDir), name), report::pcd_ascii(detail::cluster_points(p)),
+                  pcd_error)) {
+    error += (error.empty() ? "" : "; ") + pcd_error;
+  }
 }
 
 CurvePoint Run::curve_point() const {
@@ -394,6 +423,10 @@ CurvePoint Run::curve_point() const {
   c.macro_f1 = report::macro_f1_present(learned);
   c.teacher_accuracy = report::accuracy(teacher);
   c.teacher_macro_f1 = report::macro_f1_present(teacher);
+  if (s_.prequential.total() > 0) {
+    c.prequential_accuracy = report::accuracy(s_.prequential);
+    c.prequential_macro_f1 = report::macro_f1_present(s_.prequential);
+  }
   return c;
 }
 
@@ -430,6 +463,7 @@ bool Run::save(bool finished, std::string& error) {
     point.set("frames", c.frames).set("samples", c.samples).set("teacher_samples", c.teacher_samples);
     point.set("accuracy", c.accuracy).set("macro_f1", c.macro_f1);
     point.set("teacher_accuracy", c.teacher_accuracy).set("teacher_macro_f1", c.teacher_macro_f1);
+    point.set("prequential_accuracy", c.prequential_accuracy).set("prequential_macro_f1", c.prequential_macro_f1);
     curve.push(point);
   }
   progress.set("curve", curve);
@@ -444,6 +478,8 @@ bool Run::save(bool finished, std::string& error) {
          write_bytes(join(out_, "teacher.otl"), teacher, error) && write_bytes(join(out_, "model.otl"), model, error) &&
          write_text(join(out_, "samples.libsvm"), samples_text_, error) &&
          write_text(join(out_, "tracks.txt"), tracks_text_, error) &&
+         (!main_ ||
+          write_text(join(join(out_, detail::kTrackingExportDir), train_.sequence.name + ".txt"), tracks_text_, error)) &&
          write_bytes(join(out_, kResumeFile), resume, error);
 }
 
@@ -473,6 +509,7 @@ void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
   if (!replaying) {  // a resumed run restored both texts up to the checkpoint
     append_samples();
     append_tracks(f);
+    if (main_) export_objects(f);
   }
   update_trails();
 }
@@ -533,6 +570,7 @@ int Run::execute(RunSummary& summary) {
   }
   collect_eval_rows();
   const std::size_t n = split_.train.size();
+  s_.train_frames = n;
   const std::size_t curve_every = std::max<std::size_t>(1, n / 10);
   report::ProgressReporter progress = report::ProgressReporter::for_stderr(main_ ? 10 : 0);
   for (std::size_t k = 0; k < n; ++k) {
@@ -547,11 +585,13 @@ int Run::execute(RunSummary& summary) {
       ++s_.frames_skipped;
       ++s_.status_counts["frames_skipped"];
       ++frames_done_;
+      s_.last_frame = train_.sequence.frames[split_.train[k]].index;
       continue;
     }
     const bool replaying = k < resume_frames_;
     process(k, lf, replaying);
     ++frames_done_;
+    s_.last_frame = train_.sequence.frames[split_.train[k]].index;
     if (!replaying) {
       if (std::find(picture_positions_.begin(), picture_positions_.end(), k) != picture_positions_.end()) {
         error.clear();

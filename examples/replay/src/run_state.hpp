@@ -3,6 +3,7 @@
 // outputs, and the summary the report is made from.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -35,6 +36,10 @@ struct CurvePoint {
   double macro_f1 = 0.0;
   double teacher_accuracy = 0.0;
   double teacher_macro_f1 = 0.0;
+  /// Prequential scores so far (each training cluster predicted before it was learned);
+  /// NaN before the first prediction, and in a state written before they were kept.
+  double prequential_accuracy = std::nan("");
+  double prequential_macro_f1 = std::nan("");
 };
 
 /// Everything a run produced that the report shows.
@@ -61,6 +66,8 @@ struct RunSummary {
   std::array<std::vector<double>, pipeline::StageTimes::kCount> stage_ms;
   std::vector<std::string> pictures;  ///< BEV PNGs, relative to the output directory
   bool interrupted = false;
+  std::uint64_t train_frames = 0;  ///< training frames the run was to process
+  std::int64_t last_frame = -1;    ///< number of the last frame processed (-1: none)
   bool has_truth = false;
   /// The learned forest's life (metrics.json "forest") and the pipeline's arena ("memory").
   std::uint64_t trees_replaced = 0;

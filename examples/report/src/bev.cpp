@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <stb_easy_font.h>
 
@@ -24,6 +25,7 @@ constexpr Rgb kUnclassified{150, 150, 150};
 constexpr Rgb kFovColour{200, 200, 255};
 constexpr Rgb kRingColour{45, 45, 55};
 constexpr Rgb kTextColour{235, 235, 235};
+constexpr Rgb kRingLabelColour{120, 120, 140};
 constexpr float kPseudoLabelFillAlpha = 0.45F;
 constexpr float kTrailAlphaOldest = 0.3F;
 
@@ -126,6 +128,8 @@ void BevImage::blend_pixel(int col, int row, Rgb c, float alpha) noexcept {
 }
 
 void BevImage::fill(Rgb c) noexcept {
+  reserved_.clear();
+  hidden_labels_ = 0;
   for (std::size_t i = 0; i + 2 < rgb_.size(); i += 3) {
     rgb_[i] = c.r;
     rgb_[i + 1] = c.g;
@@ -167,6 +171,27 @@ void BevImage::draw_line_m(Vec2f from_m, Vec2f to_m, Rgb c) noexcept {
   draw_line_px(to_pixel_f(from_m.x(), from_m.y()), to_pixel_f(to_m.x(), to_m.y()), c);
 }
 
+void BevImage::draw_dashed_line_px(Vec2f from, Vec2f to, Rgb c, float dash_px, float gap_px) noexcept {
+  if (!from.allFinite() || !to.allFinite() || !(dash_px > 0.0F) || !(gap_px >= 0.0F)) return;
+  if (!clip_segment(from, to, 0.0F, 0.0F, static_cast<float>(width()) - 0.001F, static_cast<float>(height()) - 0.001F)) {
+    return;
+  }
+  const Vec2f d = to - from;
+  const float length = d.norm();
+  if (!(length > 0.0F)) {
+    set_pixel(static_cast<int>(std::floor(from.x())), static_cast<int>(std::floor(from.y())), c);
+    return;
+  }
+  const int steps = static_cast<int>(std::ceil(length));
+  const float period = dash_px + gap_px;
+  for (int i = 0; i <= steps; ++i) {
+    const float along = static_cast<float>(i);
+    if (std::fmod(along, period) >= dash_px) continue;
+    const Vec2f p = from + (std::min(along, length) / length) * d;
+    set_pixel(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())), c);
+  }
+}
+
 // ---- text ----------------------------------------------------------------------------------
 
 int BevImage::draw_text(int col, int row, const std::string& text, Rgb c) {
@@ -205,6 +230,51 @@ int BevImage::text_width(const std::string& text) const {
 }
 
 int BevImage::text_height() const noexcept { return 8 * static_cast<int>(config_.text_scale); }
+
+void BevImage::reserve(const PixelRect& rect) { reserved_.push_back(rect); }
+
+bool BevImage::free_for_text(const PixelRect& rect) const noexcept {
+  if (rect.col < 0 || rect.row < 0 || rect.col + rect.width > static_cast<int>(width()) ||
+      rect.row + rect.height > static_cast<int>(height())) {
+    return false;
+  }
+  for (const PixelRect& taken : reserved_) {
+    if (taken.overlaps(rect)) return false;
+  }
+  return true;
+}
+
+bool BevImage::place_label(Vec2f anchor, const std::string& text, Rgb c) {
+  if (!anchor.allFinite() || std::fabs(anchor.x()) > 1e6F || std::fabs(anchor.y()) > 1e6F) {
+    ++hidden_labels_;
+    return false;
+  }
+  const int w = text_width(text);
+  const int h = text_height();
+  const int ax = static_cast<int>(std::floor(anchor.x()));
+  const int ay = static_cast<int>(std::floor(anchor.y()));
+  // (column, row) offsets of the text's top-left corner; near ones first, then further out.
+  for (const int reach : {4, 4 + h}) {
+    const int near_offsets[6][2] = {{reach, -h - reach / 2},     {reach, reach / 2},
+                                    {-reach - w, -h - reach / 2}, {-reach - w, reach / 2},
+                                    {-w / 2, -h - reach},         {-w / 2, reach}};
+    for (const auto& o : near_offsets) {
+      // One pixel of margin keeps neighbouring labels readable.
+      const PixelRect rect{ax + o[0] - 1, ay + o[1] - 1, w + 2, h + 2};
+      if (!free_for_text(rect)) continue;
+      if (reach > 4) {  // a leader line from the marker to the label's nearest corner
+        const float cx = static_cast<float>(o[0] < 0 ? ax + o[0] + w : ax + o[0]);
+        const float cy = static_cast<float>(o[1] < 0 ? ay + o[1] + h : ay + o[1]);
+        draw_line_px(anchor, Vec2f(cx, cy), c);
+      }
+      draw_text(ax + o[0], ay + o[1], text, c);
+      reserve(rect);
+      return true;
+    }
+  }
+  ++hidden_labels_;
+  return false;
+}
 
 // ---- frame content ---------------------------------------------------------------------------
 
@@ -252,14 +322,26 @@ void BevImage::fill_convex_polygon(const Vec2f* corners, int count, Rgb c, float
   }
 }
 
-void BevImage::draw_box(const BevBox& b) noexcept {
-  if (!b.box.center.allFinite() || !b.box.size.allFinite() || !finite(b.box.yaw_rad)) return;
+void BevImage::box_ring(const Box3& box, Vec2f ring[4]) const noexcept {
   Vec3f corners3[8];
-  b.box.corners(corners3);
+  box.corners(corners3);
   // Bottom face in drawing order: (-l,-w), (+l,-w), (+l,+w), (-l,+w).
   const int order[4] = {0, 1, 3, 2};
-  Vec2f ring[4];
   for (int i = 0; i < 4; ++i) ring[i] = to_pixel_f(corners3[order[i]].x(), corners3[order[i]].y());
+}
+
+void BevImage::draw_truth_box(const BevBox& b) noexcept {
+  if (!b.box.center.allFinite() || !b.box.size.allFinite() || !finite(b.box.yaw_rad)) return;
+  Vec2f ring[4];
+  box_ring(b.box, ring);
+  const Rgb outline = class_colour(b.predicted_class);  // kUnlabelled: the "unknown" yellow
+  for (int i = 0; i < 4; ++i) draw_dashed_line_px(ring[i], ring[(i + 1) % 4], outline, 3.0F, 3.0F);
+}
+
+void BevImage::draw_box(const BevBox& b) noexcept {
+  if (!b.box.center.allFinite() || !b.box.size.allFinite() || !finite(b.box.yaw_rad)) return;
+  Vec2f ring[4];
+  box_ring(b.box, ring);
   // A box a few metres across stays small in pixels; a hostile one is clipped to the image.
   if (b.pseudo_label != kUnlabelled) fill_convex_polygon(ring, 4, class_colour(b.pseudo_label), kPseudoLabelFillAlpha);
   const Rgb outline = b.predicted_class == kUnlabelled ? kUnclassified : class_colour(b.predicted_class);
@@ -285,7 +367,7 @@ void BevImage::draw_track(const BevTrack& t) {
   const Vec2f now = to_pixel_f(t.trail_m.back().x(), t.trail_m.back().y());
   if (!now.allFinite() || std::fabs(now.x()) > 1e6F || std::fabs(now.y()) > 1e6F) return;
   fill_rect(static_cast<int>(now.x()) - 2, static_cast<int>(now.y()) - 2, 5, 5, c);
-  draw_text(static_cast<int>(now.x()) + 4, static_cast<int>(now.y()) - text_height() - 2, std::to_string(t.id), c);
+  place_label(now, std::to_string(t.id), c);
 }
 
 void BevImage::draw_fov(float left_yaw_rad, float right_yaw_rad) noexcept {
@@ -312,6 +394,26 @@ void BevImage::draw_range_rings() noexcept {
   }
 }
 
+void BevImage::draw_range_ring_labels() {
+  if (config_.range_ring_step_m <= 0.0F) return;
+  // Up and to the right at 30 degrees from straight ahead: rarely where the road is.
+  const float dir_col = 0.5F;
+  const float dir_row = -0.8660254F;
+  const float far_m = std::hypot(static_cast<float>(width()), static_cast<float>(height())) * config_.metres_per_px;
+  for (float r_m = config_.range_ring_step_m; r_m <= far_m; r_m += config_.range_ring_step_m) {
+    const float r_px = r_m / config_.metres_per_px;
+    char text[32];
+    std::snprintf(text, sizeof text, "%g m", static_cast<double>(r_m));
+    const int col = static_cast<int>(std::floor(config_.ego_col_px + r_px * dir_col)) + 3;
+    const int row = static_cast<int>(std::floor(config_.ego_row_px + r_px * dir_row)) - text_height() / 2;
+    const PixelRect rect{col - 1, row - 1, text_width(text) + 2, text_height() + 2};
+    if (!free_for_text(rect)) continue;
+    fill_rect(rect.col, rect.row, rect.width, rect.height, kBevBackground, 0.7F);
+    draw_text(col, row, text, kRingLabelColour);
+    reserve(rect);
+  }
+}
+
 void BevImage::draw_ego() noexcept {
   const Box3 ego{Vec3f::Zero(), Vec3f(4.0F, 1.8F, 1.5F), 0.0F};  // a car-sized marker, heading +x
   BevBox marker;
@@ -320,41 +422,120 @@ void BevImage::draw_ego() noexcept {
   draw_box(marker);
 }
 
+namespace {
+
+struct LegendEntry {
+  Rgb colour;
+  const char* text;
+};
+constexpr std::size_t kLegendEntryCount = 6;
+const LegendEntry* legend_entries() {
+  static const LegendEntry entries[kLegendEntryCount] = {{class_colour(kCar), "car"},
+                                                          {class_colour(kPedestrian), "pedestrian"},
+                                                          {class_colour(kCyclist), "cyclist"},
+                                                          {class_colour(kUnlabelled), "unknown"},
+                                                          {kUnclassified, "not classified"},
+                                                          {kFovColour, "camera field of view"}};
+  return entries;
+}
+const char* const kLegendNotes[] = {"solid outline: predicted class", "dashed outline: ground truth",
+                                    "fill: camera pseudo-label", "square + id: track, line: trail",
+                                    "rings: range from the sensor"};
+constexpr int kLegendRows = static_cast<int>(kLegendEntryCount + sizeof kLegendNotes / sizeof kLegendNotes[0]);
+constexpr int kLegendLeft = 8;
+constexpr int kLegendTop = 8;
+
+}  // namespace
+
+PixelRect BevImage::legend_rect() const {
+  int widest = 0;
+  for (std::size_t i = 0; i < kLegendEntryCount; ++i) {
+    const LegendEntry& e = legend_entries()[i];
+    widest = std::max(widest, text_height() + 6 + text_width(e.text));
+  }
+  for (const char* note : kLegendNotes) widest = std::max(widest, text_width(note));
+  return PixelRect{kLegendLeft - 4, kLegendTop - 4, widest + 12, kLegendRows * (text_height() + 4) + 8};
+}
+
 void BevImage::draw_legend() {
-  struct Entry {
-    Rgb colour;
-    const char* text;
-  };
-  const Entry entries[] = {{class_colour(kCar), "car"},
-                           {class_colour(kPedestrian), "pedestrian"},
-                           {class_colour(kCyclist), "cyclist"},
-                           {class_colour(kUnlabelled), "unknown"},
-                           {kUnclassified, "not classified"},
-                           {kFovColour, "camera field of view"}};
-  const char* const notes[] = {"outline: predicted class", "fill: pseudo-label", "line + id: track"};
   const int line = text_height() + 4;
   const int swatch = text_height();
-  const int rows = static_cast<int>(sizeof entries / sizeof entries[0] + sizeof notes / sizeof notes[0]);
-  const int left = 8;
-  const int top = 8;
-  fill_rect(left - 4, top - 4, text_width("outline: predicted class") + 16, rows * line + 8, Rgb{0, 0, 0}, 0.6F);
-  int row = top;
-  for (const Entry& e : entries) {
-    fill_rect(left, row, swatch, swatch, e.colour);
-    draw_text(left + swatch + 6, row, e.text, kTextColour);
+  const PixelRect box = legend_rect();
+  fill_rect(box.col, box.row, box.width, box.height, Rgb{0, 0, 0}, 0.6F);
+  int row = kLegendTop;
+  for (std::size_t i = 0; i < kLegendEntryCount; ++i) {
+    const LegendEntry& e = legend_entries()[i];
+    fill_rect(kLegendLeft, row, swatch, swatch, e.colour);
+    draw_text(kLegendLeft + swatch + 6, row, e.text, kTextColour);
     row += line;
   }
-  for (const char* note : notes) {
-    draw_text(left, row, note, kTextColour);
+  for (const char* note : kLegendNotes) {
+    draw_text(kLegendLeft, row, note, kTextColour);
     row += line;
   }
 }
 
-void BevImage::draw_caption(const std::string& caption) {
-  if (caption.empty()) return;
+float BevImage::scale_bar_m() const noexcept {
+  const float wanted_m = static_cast<float>(width()) * config_.metres_per_px / 8.0F;
+  const float magnitude = std::pow(10.0F, std::floor(std::log10(wanted_m)));
+  float bar = magnitude;
+  for (const float m : {1.0F, 2.0F, 5.0F, 10.0F}) {
+    if (m * magnitude <= wanted_m * 1.5F) bar = m * magnitude;
+  }
+  return bar;
+}
+
+namespace {
+
+std::string metres_text(float m) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g m", static_cast<double>(m));
+  return text;
+}
+
+}  // namespace
+
+PixelRect BevImage::scale_bar_rect() const {
+  const int bar_px = static_cast<int>(std::lround(scale_bar_m() / config_.metres_per_px));
+  const int w = std::max(bar_px, text_width(metres_text(scale_bar_m()))) + 16;
+  const int h = text_height() + 20;
+  return PixelRect{static_cast<int>(width()) - w - 4, static_cast<int>(height()) - h - 4, w, h};
+}
+
+void BevImage::draw_scale_bar() {
+  const PixelRect box = scale_bar_rect();
+  fill_rect(box.col, box.row, box.width, box.height, Rgb{0, 0, 0}, 0.6F);
+  const int bar_px = static_cast<int>(std::lround(scale_bar_m() / config_.metres_per_px));
+  const int left = box.col + (box.width - bar_px) / 2;
+  const int y = box.row + box.height - 8;
+  fill_rect(left, y, bar_px, 2, kTextColour);
+  fill_rect(left, y - 5, 2, 7, kTextColour);
+  fill_rect(left + bar_px - 2, y - 5, 2, 7, kTextColour);
+  const std::string label = metres_text(scale_bar_m());
+  draw_text(box.col + (box.width - text_width(label)) / 2, box.row + 4, label, kTextColour);
+}
+
+namespace {
+
+/// The longest text the caption may gain ("  9999 ids not shown (no room)").
+constexpr const char* kHiddenSuffixRoom = "  9999 ids not shown (no room)";
+
+}  // namespace
+
+PixelRect BevImage::caption_rect(const std::string& caption) const {
   const int row = static_cast<int>(height()) - text_height() - 8;
-  fill_rect(4, row - 4, text_width(caption) + 8, text_height() + 8, Rgb{0, 0, 0}, 0.6F);
-  draw_text(8, row, caption, kTextColour);
+  return PixelRect{4, row - 4, text_width(caption + kHiddenSuffixRoom) + 8, text_height() + 8};
+}
+
+void BevImage::draw_caption(const std::string& caption) {
+  std::string text = caption;
+  if (hidden_labels_ > 0) {
+    text += "  " + std::to_string(std::min<std::size_t>(hidden_labels_, 9999)) + " ids not shown (no room)";
+  }
+  if (text.empty()) return;
+  const int row = static_cast<int>(height()) - text_height() - 8;
+  fill_rect(4, row - 4, text_width(text) + 8, text_height() + 8, Rgb{0, 0, 0}, 0.6F);
+  draw_text(8, row, text, kTextColour);
 }
 
 bool BevImage::encode_png(std::vector<std::uint8_t>& out) const {
@@ -372,13 +553,20 @@ bool BevImage::write_png(const std::string& path, std::string& error) const {
 
 void render(const BevFrame& frame, BevImage& image) {
   image.fill(kBevBackground);
+  // Text areas first, so no track id is written under them.
+  image.reserve(image.legend_rect());
+  image.reserve(image.scale_bar_rect());
+  image.reserve(image.caption_rect(frame.caption));
   image.draw_range_rings();
   image.draw_points(frame.points);
   if (frame.draw_fov) image.draw_fov(frame.fov_left_yaw_rad, frame.fov_right_yaw_rad);
+  for (const BevBox& b : frame.truth) image.draw_truth_box(b);
   for (const BevBox& b : frame.boxes) image.draw_box(b);
-  for (const BevTrack& t : frame.tracks) image.draw_track(t);
   image.draw_ego();
+  image.draw_range_ring_labels();
+  for (const BevTrack& t : frame.tracks) image.draw_track(t);
   image.draw_legend();
+  image.draw_scale_bar();
   image.draw_caption(frame.caption);
 }
 

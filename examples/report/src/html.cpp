@@ -31,6 +31,8 @@ void HtmlReport::add_heading(const std::string& text) { body_ += "<h2>" + html_e
 
 void HtmlReport::add_paragraph(const std::string& text) { body_ += "<p>" + html_escape(text) + "</p>\n"; }
 
+void HtmlReport::add_notice(const std::string& text) { body_ += "<p class=\"notice\">" + html_escape(text) + "</p>\n"; }
+
 namespace {
 
 std::string caption_tag(const std::string& caption) {
@@ -44,15 +46,15 @@ std::string cell(const char* tag, const std::string& text) {
 }  // namespace
 
 void HtmlReport::add_key_values(const std::string& caption, const std::vector<std::pair<std::string, std::string>>& rows) {
-  body_ += "<table class=\"numbers\">\n" + caption_tag(caption);
+  body_ += "<div class=\"scroll\"><table class=\"numbers\">\n" + caption_tag(caption);
   for (const auto& row : rows) body_ += "<tr>" + cell("th", row.first) + cell("td", row.second) + "</tr>\n";
-  body_ += "</table>\n";
+  body_ += "</table></div>\n";
 }
 
 void HtmlReport::add_matrix(const std::string& caption, const std::string& corner,
                             const std::vector<std::string>& column_names, const std::vector<std::string>& row_names,
                             const std::vector<std::vector<std::string>>& cells) {
-  body_ += "<table class=\"matrix\">\n" + caption_tag(caption) + "<tr>" + cell("th", corner);
+  body_ += "<div class=\"scroll\"><table class=\"matrix\">\n" + caption_tag(caption) + "<tr>" + cell("th", corner);
   for (const std::string& name : column_names) body_ += cell("th", name);
   body_ += "</tr>\n";
   for (std::size_t r = 0; r < cells.size(); ++r) {
@@ -60,7 +62,18 @@ void HtmlReport::add_matrix(const std::string& caption, const std::string& corne
     for (const std::string& value : cells[r]) body_ += cell("td", value);
     body_ += "</tr>\n";
   }
-  body_ += "</table>\n";
+  body_ += "</table></div>\n";
+}
+
+void HtmlReport::add_links(const std::string& caption, const std::vector<Link>& links) {
+  body_ += "<div class=\"scroll\"><table class=\"files\">\n" + caption_tag(caption) +
+           "<tr><th>file</th><th>size</th><th>what it holds</th></tr>\n";
+  for (const Link& link : links) {
+    const std::string href = html_escape(link.relative_path);
+    body_ += "<tr><td><a href=\"" + href + "\">" + href + "</a></td>" + cell("td", link.size) +
+             cell("td", link.description) + "</tr>\n";
+  }
+  body_ += "</table></div>\n";
 }
 
 void HtmlReport::add_image(const std::string& caption, const std::string& relative_path) {
@@ -72,16 +85,27 @@ void HtmlReport::add_image(const std::string& caption, const std::string& relati
 
 std::string HtmlReport::html() const {
   const std::string title = html_escape(title_);
-  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + title +
+  const std::string subtitle = subtitle_.empty() ? std::string() : "<p class=\"subtitle\">" + html_escape(subtitle_) + "</p>\n";
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" + title +
          "</title>\n<style>\n"
-         "body { font-family: sans-serif; margin: 2em; max-width: 1200px; }\n"
+         "body { font-family: sans-serif; margin: 1em; max-width: 1200px; }\n"
+         ".scroll { overflow-x: auto; max-width: 100%; }\n"
          "table { border-collapse: collapse; margin: 1em 0; }\n"
          "th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right; }\n"
-         "th { background: #f0f0f0; }\n caption { font-weight: bold; text-align: left; }\n"
-         "figure { display: inline-block; margin: 0.5em; vertical-align: top; }\n"
-         "img { max-width: 100%; border: 1px solid #ccc; }\n"
+         "td { white-space: pre-line; }\n"
+         "table.numbers td, table.files td { overflow-wrap: anywhere; }\n"
+         "table.matrix td { white-space: nowrap; }\n"
+         "table.files td { text-align: left; }\n"
+         "th { background: #f0f0f0; }\ncaption { font-weight: bold; text-align: left; }\n"
+         "h1 { overflow-wrap: anywhere; }\n"
+         "p { overflow-wrap: anywhere; }\n"
+         ".subtitle { color: #555; margin-top: -0.5em; }\n"
+         ".notice { border: 2px solid #c60; background: #fff3e0; padding: 0.5em; font-weight: bold; }\n"
+         "figure { display: inline-block; margin: 0.5em 0.5em 0.5em 0; max-width: 100%; vertical-align: top; }\n"
+         "img { max-width: 100%; height: auto; border: 1px solid #ccc; }\n"
          "</style>\n</head>\n<body>\n<h1>" +
-         title + "</h1>\n" + body_ + "</body>\n</html>\n";
+         title + "</h1>\n" + subtitle + body_ + "</body>\n</html>\n";
 }
 
 // ---- checking -------------------------------------------------------------------------------

@@ -92,13 +92,23 @@ std::string axes(const LineChart& chart, const Frame& f, const std::vector<doubl
   return out + "</g>\n";
 }
 
+const char* series_colour(const ChartSeries& s, std::size_t position) {
+  const std::size_t i = s.colour >= 0 ? static_cast<std::size_t>(s.colour) : position;
+  return kSeriesColours[i % kSeriesColourCount];
+}
+
+const char* dash_attribute(const ChartSeries& s) { return s.dashed ? " stroke-dasharray=\"6 4\"" : ""; }
+
 /// One polyline per run of finite points, plus a marker on every point.
 std::string series_path(const ChartSeries& s, const Frame& f, const char* colour) {
   std::string out = "<g class=\"series\" stroke=\"" + std::string(colour) + "\" fill=\"" + colour + "\">\n<title>" +
                     html_escape(s.name) + "</title>\n";
   std::string points;
   const auto flush = [&]() {
-    if (!points.empty()) out += "<polyline fill=\"none\" stroke-width=\"2\" points=\"" + points + "\"/>\n";
+    if (!points.empty()) {
+      out += "<polyline fill=\"none\" stroke-width=\"2\"" + std::string(dash_attribute(s)) + " points=\"" + points +
+             "\"/>\n";
+    }
     points.clear();
   };
   const std::size_t n = std::min(s.x.size(), s.y.size());
@@ -116,15 +126,49 @@ std::string series_path(const ChartSeries& s, const Frame& f, const char* colour
   return out + "</g>\n";
 }
 
-std::string legend(const LineChart& chart, const Frame& f) {
+/// Width a sans-serif 12 px text takes at most (a generous 7 px a character, so a
+/// browser's font never runs past the estimate).
+double text_width_px(const std::string& text) { return 7.0 * static_cast<double>(text.size()); }
+
+constexpr double kLegendRowPx = 20.0;
+constexpr double kLegendSamplePx = 26.0;  // the line sample before each name
+constexpr double kLegendGapPx = 18.0;
+constexpr double kLegendMarginPx = 14.0;
+
+struct LegendItem {
+  double x = 0.0;
+  int row = 0;
+};
+
+/// Entries left to right, wrapping to a new row when the next would pass the right margin.
+std::vector<LegendItem> legend_layout(const LineChart& chart) {
+  std::vector<LegendItem> items;
+  const double right = static_cast<double>(chart.width_px) - kLegendMarginPx;
+  double x = kLegendMarginPx;
+  int row = 0;
+  for (const ChartSeries& s : chart.series) {
+    const double w = kLegendSamplePx + text_width_px(s.name);
+    if (x > kLegendMarginPx && x + w > right) {
+      x = kLegendMarginPx;
+      ++row;
+    }
+    items.push_back(LegendItem{x, row});
+    x += w + kLegendGapPx;
+  }
+  return items;
+}
+
+int legend_rows(const std::vector<LegendItem>& items) { return items.empty() ? 0 : items.back().row + 1; }
+
+std::string legend(const LineChart& chart, const std::vector<LegendItem>& items, double top) {
   std::string out = "<g class=\"legend\">\n";
-  double y = f.top + 8.0;
   for (std::size_t i = 0; i < chart.series.size(); ++i) {
-    const char* colour = kSeriesColours[i % kSeriesColourCount];
-    out += "<rect x=\"" + fmt(f.right + 12.0) + "\" y=\"" + fmt(y - 9.0) + "\" width=\"12\" height=\"12\" fill=\"" +
-           colour + "\"/>\n";
-    out += text_at(f.right + 30.0, y + 1.0, chart.series[i].name, "start");
-    y += 20.0;
+    const ChartSeries& s = chart.series[i];
+    const char* colour = series_colour(s, i);
+    const double y = top + kLegendRowPx * static_cast<double>(items[i].row);
+    out += "<line x1=\"" + fmt(items[i].x) + "\" y1=\"" + fmt(y - 4.0) + "\" x2=\"" + fmt(items[i].x + 20.0) +
+           "\" y2=\"" + fmt(y - 4.0) + "\" stroke=\"" + colour + "\" stroke-width=\"3\"" + dash_attribute(s) + "/>\n";
+    out += text_at(items[i].x + kLegendSamplePx, y, s.name, "start");
   }
   return out + "</g>\n";
 }
@@ -163,10 +207,14 @@ std::string tick_label(double value, double step) {
 
 std::string line_chart_svg(const LineChart& chart) {
   Frame f;
-  f.right = static_cast<double>(chart.width_px) - 170.0;  // room for the legend
+  f.right = static_cast<double>(chart.width_px) - 24.0;
   f.bottom = static_cast<double>(chart.height_px) - 55.0;
   f.right = std::max(f.right, f.left + 10.0);
   f.bottom = std::max(f.bottom, f.top + 10.0);
+  const std::vector<LegendItem> items = legend_layout(chart);
+  const double legend_top = static_cast<double>(chart.height_px) + 6.0;
+  const auto height =
+      static_cast<std::uint32_t>(legend_top + kLegendRowPx * static_cast<double>(legend_rows(items)) + 4.0);
   const Range x = data_range(chart.series, true);
   const bool fixed_y = chart.fixed_y_range && chart.y_min < chart.y_max;
   const Range y = fixed_y ? Range{chart.y_min, chart.y_max} : data_range(chart.series, false);
@@ -178,12 +226,12 @@ std::string line_chart_svg(const LineChart& chart) {
   for (double t : yt) {
     if (t >= f.y.lo - 1e-9 && t <= f.y.hi + 1e-9) y_ticks.push_back(t);
   }
-  std::string out = svg_open(chart.width_px, chart.height_px);
+  std::string out = svg_open(chart.width_px, items.empty() ? chart.height_px : height);
   out += axes(chart, f, xt, y_ticks);
   for (std::size_t i = 0; i < chart.series.size(); ++i) {
-    out += series_path(chart.series[i], f, kSeriesColours[i % kSeriesColourCount]);
+    out += series_path(chart.series[i], f, series_colour(chart.series[i], i));
   }
-  out += legend(chart, f);
+  out += legend(chart, items, legend_top);
   return out + "</svg>\n";
 }
 

@@ -20,6 +20,12 @@ constexpr float kImageHeightPx = 375.0F;
 label::CameraModel camera_model(const Calibration& calibration, float image_width_px = kImageWidthPx,
                                 float image_height_px = kImageHeightPx);
 
+/// The camera's horizontal field of view in the LiDAR frame's x-y plane, as the yaw of its
+/// left and right edges from +x (counter-clockwise; the right one negative for a forward
+/// camera), from the focal length and principal point of the camera model.  False when the
+/// model has no focal length.
+bool camera_fov_yaw(const label::CameraModel& camera, float& left_yaw_rad, float& right_yaw_rad) noexcept;
+
 /// car -> 0, pedestrian -> 1, cyclist -> 2 (label::class ids); other -> label::kUnknownClass.
 std::int32_t class_id(DetectionClass cls) noexcept;
 

@@ -63,6 +63,23 @@ bool box_contains(const otl::Box3& box, const otl::Vec3f& p) noexcept;
 /// One label line in the tracking layout (for tools that write sample data).
 std::string format_tracking_label(const Label& label);
 
+/// The columns a KITTI result line derives from a velodyne-frame box: the 3D fields
+/// (set_label_box_from_velodyne), alpha = rotation_y - atan2(x, z) wrapped to [-pi, pi],
+/// and the image box (the box's projection into image_02, clipped to the image).
+/// in_image false: the box is not in front of the camera or outside the image; box2 is
+/// then -1 -1 -1 -1.
+struct ResultFields {
+  Label label;
+  double alpha_rad = 0.0;  ///< label.alpha before its rounding to float
+  bool in_image = false;
+};
+ResultFields result_fields(const otl::Box3& box, const Calibration& calibration);
+
+/// One KITTI object results line (the label_2 layout, 16 columns): "type -1 -1 alpha x1
+/// y1 x2 y2 h w l x y z ry score\n"; truncated and occluded are unknown to a LiDAR
+/// classifier and written -1 as the devkit expects of results.
+std::string format_object_result(const char* type, const ResultFields& fields, float score);
+
 /// One KITTI tracking results line for a velodyne-frame box: "frame id type -1 -1 alpha
 /// x1 y1 x2 y2 h w l x y z ry score\n" (the image box is the box's projection into image_02,
 /// clipped; -1 -1 -1 -1 when it is not in front of the camera).

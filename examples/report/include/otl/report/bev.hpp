@@ -1,10 +1,15 @@
 #pragma once
 // Bird's-eye-view raster of one frame: points, cluster boxes coloured by class, pseudo-label
-// fills, track ids and trails, the camera's field of view, range rings, a legend; written as
-// PNG (stb_image_write, atomic replace).  The image is in the LiDAR frame: x forward is up,
-// y left is left, the ego vehicle at a chosen pixel.  Host code.
+// fills, ground-truth boxes (dashed), track ids and trails, the camera's field of view,
+// labelled range rings, a metre scale bar, a legend; written as PNG (stb_image_write,
+// atomic replace).  The image is in the LiDAR frame: x forward is up, y left is left, the
+// ego vehicle at a chosen pixel.  Host code.
 //
-// The replay only fills BevFrame; render() draws everything in a fixed order.
+// The replay (and `otl view`) only fill BevFrame; render() draws everything in a fixed
+// order.  Text never overlaps other text: the legend, caption, scale bar and ring labels
+// reserve their rectangles first, then every track id takes the first free one of a few
+// positions around its marker (place_label); an id with no free position is left out and
+// counted (hidden_labels(), said in the caption).
 
 #include <cstdint>
 #include <string>
@@ -66,9 +71,23 @@ struct BevTrack {
   std::vector<Vec2f> trail_m;
 };
 
+/// A pixel rectangle [col, col + width) x [row, row + height).
+struct PixelRect {
+  int col = 0;
+  int row = 0;
+  int width = 0;
+  int height = 0;
+  bool overlaps(const PixelRect& o) const noexcept {
+    return col < o.col + o.width && o.col < col + width && row < o.row + o.height && o.row < row + height;
+  }
+};
+
 struct BevFrame {
   PointView points;
   std::vector<BevBox> boxes;
+  /// Ground-truth boxes (e.g. KITTI labels in the LiDAR frame), drawn dashed in the colour
+  /// of predicted_class (their true class; kUnlabelled: another type, yellow "unknown").
+  std::vector<BevBox> truth;
   std::vector<BevTrack> tracks;
   bool draw_fov = false;
   float fov_left_yaw_rad = 0.0F;   ///< left edge of the camera's view, from +x counter-clockwise
@@ -105,13 +124,41 @@ class BevImage {
   int text_width(const std::string& text) const;
   int text_height() const noexcept;
 
+  /// A dashed line (dash_px on, gap_px off) between pixel positions, clipped.
+  void draw_dashed_line_px(Vec2f from, Vec2f to, Rgb c, float dash_px = 5.0F, float gap_px = 4.0F) noexcept;
+
+  /// Marks rect as holding text: place_label keeps clear of it.  fill() forgets them all.
+  void reserve(const PixelRect& rect);
+  /// Writes text near anchor (pixels) at the first position of a fixed list (right-above,
+  /// right-below, left-above, left-below, above, below, then the same further out with a
+  /// leader line) that lies inside the image and overlaps no reserved rectangle; reserves
+  /// it.  False (and hidden_labels() + 1) when every position is taken.
+  bool place_label(Vec2f anchor, const std::string& text, Rgb c);
+  std::size_t hidden_labels() const noexcept { return hidden_labels_; }
+  const std::vector<PixelRect>& reserved() const noexcept { return reserved_; }
+
   void draw_points(PointView points) noexcept;
   void draw_box(const BevBox& box) noexcept;
+  /// The box's outline dashed in its predicted_class colour (yellow "unknown" for kUnlabelled).
+  void draw_truth_box(const BevBox& box) noexcept;
+  /// Trail, marker and id (through place_label).
   void draw_track(const BevTrack& track);
   void draw_fov(float left_yaw_rad, float right_yaw_rad) noexcept;
   void draw_range_rings() noexcept;
+  /// "10 m", "20 m" ... where each ring crosses the ray up and to the right of the ego
+  /// position (those inside the image); reserves them.
+  void draw_range_ring_labels();
   void draw_ego() noexcept;
+  /// Where the legend, the scale bar and the caption go (fixed corners).
+  PixelRect legend_rect() const;
+  PixelRect scale_bar_rect() const;
+  PixelRect caption_rect(const std::string& caption) const;
   void draw_legend();
+  /// A bar of a round length (1, 2 or 5 times a power of ten metres, about an eighth of the
+  /// image width) with end ticks and its length written above, bottom right.
+  void draw_scale_bar();
+  /// The bar's length in metres.
+  float scale_bar_m() const noexcept;
   void draw_caption(const std::string& caption);
 
   /// PNG bytes of the raster (false when the encoder fails).
@@ -121,12 +168,17 @@ class BevImage {
 
  private:
   void fill_convex_polygon(const Vec2f* corners, int count, Rgb c, float alpha) noexcept;
+  void box_ring(const Box3& box, Vec2f ring[4]) const noexcept;
+  bool free_for_text(const PixelRect& rect) const noexcept;
   BevConfig config_;
   std::vector<std::uint8_t> rgb_;
+  std::vector<PixelRect> reserved_;
+  std::size_t hidden_labels_ = 0;
 };
 
-/// Clears image and draws frame: rings, points, field of view, trails, boxes, ids, ego,
-/// legend, caption.
+/// Clears image and draws frame: rings, points, field of view, ground truth (dashed),
+/// boxes, trails, ego, then the text: legend, scale bar, ring labels, track ids (never
+/// overlapping), caption (with "N ids not shown" when some had no room).
 void render(const BevFrame& frame, BevImage& image);
 
 /// PNG bytes of any RGB raster (3 bytes a pixel); the BEV image and tests use it.

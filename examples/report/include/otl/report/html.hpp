@@ -1,6 +1,8 @@
 #pragma once
-// index.html for the replay: a title, numbers (key/value tables and small matrices) and
-// pictures (PNG/SVG by path relative to the HTML file).  All text is escaped.  The check
+// index.html for the replay: a title, numbers (key/value tables and small matrices),
+// pictures (PNG/SVG by path relative to the HTML file) and links to files.  All text is
+// escaped.  The page reads at 600 px: tables scroll inside their own box, long words
+// (paths) wrap, pictures shrink to the width.  The check
 // helpers read any HTML and list the files it references that do not exist, so a test can
 // assert "the report's pictures exist".  Host code.
 
@@ -17,8 +19,19 @@ class HtmlReport {
  public:
   explicit HtmlReport(std::string title);
 
+  /// A line under the title (e.g. the version and commit that wrote the page).
+  void set_subtitle(const std::string& text) { subtitle_ = text; }
   void add_heading(const std::string& text);
   void add_paragraph(const std::string& text);
+  /// A paragraph framed to stand out (a run that did not finish, a warning).
+  void add_notice(const std::string& text);
+  struct Link {
+    std::string relative_path;  ///< also the link's text
+    std::string description;
+    std::string size;           ///< e.g. "12.3 kB"; may be empty
+  };
+  /// A table of links to files beside the page (path, size, what it holds).
+  void add_links(const std::string& caption, const std::vector<Link>& links);
   /// A two-column table; the caption may be empty.
   void add_key_values(const std::string& caption, const std::vector<std::pair<std::string, std::string>>& rows);
   /// A matrix with row and column headers (cells[row][column]); corner is the top-left cell.
@@ -34,6 +47,7 @@ class HtmlReport {
 
  private:
   std::string title_;
+  std::string subtitle_;
   std::string body_;
   std::vector<std::string> images_;
 };

@@ -15,6 +15,8 @@ struct ChartSeries {
   std::string name;
   std::vector<double> x;  ///< same length as y; non-finite points leave a gap
   std::vector<double> y;
+  int colour = -1;        ///< index into the palette; -1: the series' position
+  bool dashed = false;    ///< a dashed line (e.g. a second measure of the same comparator)
 };
 
 struct LineChart {
@@ -23,13 +25,15 @@ struct LineChart {
   std::string y_label;
   std::vector<ChartSeries> series;
   std::uint32_t width_px = 720;
-  std::uint32_t height_px = 420;
+  std::uint32_t height_px = 420;  ///< the plot's height; the legend below adds its rows
   bool fixed_y_range = false;  ///< true: [y_min, y_max] (e.g. 0..1 for scores); false: from the data
   double y_min = 0.0;
   double y_max = 1.0;
 };
 
-/// Axes with ticks and labels, one polyline (with point markers) per series, a legend.
+/// Axes with ticks and labels, one polyline (with point markers) per series, and the legend
+/// below the plot inside the picture: entries flow into as many rows as the width needs
+/// (the SVG grows by those rows), so no entry is ever cut off.
 std::string line_chart_svg(const LineChart& chart);
 
 /// K x K heat map: cells shaded by the row-normalised count (the recall of the true class),
