@@ -282,3 +282,83 @@ TEST_CASE("encode_png_rgb refuses empty and oversized rasters", "[report][bev]")
   CHECK_FALSE(encode_png_rgb(rgb, 0, 1, out));
   CHECK_FALSE(encode_png_rgb(rgb, 70000, 1, out));
 }
+
+TEST_CASE("a ground-truth box is dashed in its class colour, other types in yellow", "[report][bev]") {
+  BevImage image = blank();
+  BevBox b;
+  b.box = Box3{Vec3f(20.0F, 5.0F, -1.0F), Vec3f(4.0F, 2.0F, 1.5F), 0.0F};  // rows 424..456 at cols 352, 368
+  b.predicted_class = kPedestrian;
+  image.draw_truth_box(b);
+  const Rgb red = class_colour(kPedestrian);
+  std::size_t on = 0;
+  std::size_t off = 0;
+  for (int row = 426; row <= 454; ++row) (image.pixel(352, row) == red ? on : off) += 1;
+  CHECK(on > 8);   // dashes ...
+  CHECK(off > 8);  // ... and gaps along the left edge
+  CHECK(image.pixel(360, 440) == kBevBackground);  // never filled
+  BevImage other = blank();
+  b.predicted_class = kUnlabelled;  // a Truck, Tram or Misc label
+  other.draw_truth_box(b);
+  CHECK(pixels_with(other, class_colour(kUnlabelled)) > 20);
+}
+
+TEST_CASE("track ids never overlap: crowded ids move aside or are counted as not shown", "[report][bev]") {
+  BevConfig c;
+  BevImage image;
+  REQUIRE(image.init(c) == Status::ok);
+  BevFrame frame;
+  // 60 tracks within a metre of each other, 20 m ahead: far more ids than fit around them.
+  for (std::uint32_t k = 0; k < 60; ++k) {
+    BevTrack t;
+    t.id = 100 + k;
+    t.class_id = k % 3;
+    t.trail_m = {Vec2f(20.0F + 0.1F * static_cast<float>(k % 8), 0.1F * static_cast<float>(k / 8))};
+    frame.tracks.push_back(t);
+  }
+  frame.caption = "crowd";
+  render(frame, image);
+  const std::vector<PixelRect>& taken = image.reserved();
+  for (std::size_t i = 0; i < taken.size(); ++i) {
+    for (std::size_t j = i + 1; j < taken.size(); ++j) {
+      INFO(i << " and " << j);
+      CHECK_FALSE(taken[i].overlaps(taken[j]));
+    }
+  }
+  const std::size_t rings = 6;  // 10 .. 60 m labels: the ray up-right leaves the image after 60 m
+  const std::size_t fixed = 3;  // legend, scale bar, caption
+  const std::size_t placed = taken.size() - fixed;
+  CHECK(placed <= rings + 60);
+  CHECK(image.hidden_labels() > 0);
+  CHECK(image.hidden_labels() + placed >= 60);  // every id is either placed or counted
+  // A lone track keeps its id next to its square (right, above), as before.
+  BevImage lone;
+  REQUIRE(lone.init(c) == Status::ok);
+  BevFrame one;
+  one.tracks.push_back(frame.tracks.front());
+  render(one, lone);
+  CHECK(lone.hidden_labels() == 0);
+}
+
+TEST_CASE("the scale bar has a round length and its pixels match it; rings are labelled", "[report][bev]") {
+  BevConfig c;  // 800 px at 0.1 m/px: 80 m wide, a 10 m bar of 100 px
+  BevImage image;
+  REQUIRE(image.init(c) == Status::ok);
+  CHECK(image.scale_bar_m() == 10.0F);
+  render(BevFrame{}, image);
+  const PixelRect box = image.scale_bar_rect();
+  const int row = box.row + box.height - 8;  // the bar's line
+  int lit = 0;
+  for (int col = box.col; col < box.col + box.width; ++col) lit += image.pixel(col, row).r > 200 ? 1 : 0;
+  CHECK(lit == 100);
+  c.metres_per_px = 0.05F;  // 40 m wide: a 5 m bar
+  REQUIRE(image.init(c) == Status::ok);
+  CHECK(image.scale_bar_m() == 5.0F);
+  // Ring labels were reserved next to the rings (10 m: 100 px up-right of the ego pixel).
+  BevImage rings;
+  REQUIRE(rings.init(BevConfig{}) == Status::ok);
+  rings.draw_range_ring_labels();
+  REQUIRE(!rings.reserved().empty());
+  const PixelRect first = rings.reserved().front();
+  CHECK(std::abs(first.col - (400 + 50 + 3)) <= 2);  // 10 m * sin 30 deg = 50 px right
+  CHECK(std::abs(first.row + first.height / 2 - (600 - 87)) <= 3);  // 10 m * cos 30 deg = 87 px up
+}

@@ -120,3 +120,33 @@ TEST_CASE("confusion heat map: counts class names shading", "[report][svg]") {
   CHECK(svg.find("fill=\"#ffffff\"") != std::string::npos);  // empty cells: white
   CHECK(test::is_well_formed_xml(confusion_svg(ConfusionMatrix(0), {}, ""), "svg", why));
 }
+
+TEST_CASE("line chart: the legend is inside the picture, in rows below the plot", "[report][svg]") {
+  LineChart chart = learning_curve();
+  chart.width_px = 600;
+  for (int k = 0; k < 6; ++k) {
+    chart.series.push_back(ChartSeries{"a rather long series name number " + std::to_string(k), {100, 400}, {0.2, 0.3},
+                                       k % 3, k % 2 == 1});
+  }
+  const std::string svg = line_chart_svg(chart);
+  std::string why;
+  CHECK(test::is_well_formed_xml(svg, "svg", why));
+  const std::size_t h_at = svg.find("height=\"");
+  const double height = std::stod(svg.substr(h_at + 8));
+  CHECK(height > static_cast<double>(chart.height_px));  // grown by the legend's rows
+  const std::size_t legend = svg.find("<g class=\"legend\">");
+  REQUIRE(legend != std::string::npos);
+  std::size_t entries = 0;
+  for (std::size_t at = svg.find("<text x=\"", legend); at != std::string::npos; at = svg.find("<text x=\"", at + 1)) {
+    const double x = std::stod(svg.substr(at + 9));
+    const double y = std::stod(svg.substr(svg.find("y=\"", at) + 3));
+    const std::size_t open = svg.find('>', at) + 1;
+    const std::string name = svg.substr(open, svg.find("</text>", open) - open);
+    CHECK(x + 7.0 * static_cast<double>(name.size()) <= 600.0);  // the end of the text is inside
+    CHECK(y > static_cast<double>(chart.height_px));             // below the plot and its x label
+    CHECK(y < height);
+    ++entries;
+  }
+  CHECK(entries == chart.series.size());
+  CHECK(occurrences(svg, "stroke-dasharray") == 2U * 3U);  // 3 dashed series: line + legend sample
+}

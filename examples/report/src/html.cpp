@@ -35,8 +35,10 @@ void HtmlReport::add_notice(const std::string& text) { body_ += "<p class=\"noti
 
 namespace {
 
+/// The table's caption as a paragraph before its scroll box, so a long caption wraps at the
+/// page's width instead of scrolling away with a wide table.
 std::string caption_tag(const std::string& caption) {
-  return caption.empty() ? std::string() : "<caption>" + html_escape(caption) + "</caption>\n";
+  return caption.empty() ? std::string() : "<p class=\"caption\">" + html_escape(caption) + "</p>\n";
 }
 
 std::string cell(const char* tag, const std::string& text) {
@@ -46,7 +48,7 @@ std::string cell(const char* tag, const std::string& text) {
 }  // namespace
 
 void HtmlReport::add_key_values(const std::string& caption, const std::vector<std::pair<std::string, std::string>>& rows) {
-  body_ += "<div class=\"scroll\"><table class=\"numbers\">\n" + caption_tag(caption);
+  body_ += caption_tag(caption) + "<div class=\"scroll\"><table class=\"numbers\">\n";
   for (const auto& row : rows) body_ += "<tr>" + cell("th", row.first) + cell("td", row.second) + "</tr>\n";
   body_ += "</table></div>\n";
 }
@@ -54,7 +56,7 @@ void HtmlReport::add_key_values(const std::string& caption, const std::vector<st
 void HtmlReport::add_matrix(const std::string& caption, const std::string& corner,
                             const std::vector<std::string>& column_names, const std::vector<std::string>& row_names,
                             const std::vector<std::vector<std::string>>& cells) {
-  body_ += "<div class=\"scroll\"><table class=\"matrix\">\n" + caption_tag(caption) + "<tr>" + cell("th", corner);
+  body_ += caption_tag(caption) + "<div class=\"scroll\"><table class=\"matrix\">\n<tr>" + cell("th", corner);
   for (const std::string& name : column_names) body_ += cell("th", name);
   body_ += "</tr>\n";
   for (std::size_t r = 0; r < cells.size(); ++r) {
@@ -66,7 +68,7 @@ void HtmlReport::add_matrix(const std::string& caption, const std::string& corne
 }
 
 void HtmlReport::add_links(const std::string& caption, const std::vector<Link>& links) {
-  body_ += "<div class=\"scroll\"><table class=\"files\">\n" + caption_tag(caption) +
+  body_ += caption_tag(caption) + "<div class=\"scroll\"><table class=\"files\">\n"
            "<tr><th>file</th><th>size</th><th>what it holds</th></tr>\n";
   for (const Link& link : links) {
     const std::string href = html_escape(link.relative_path);
@@ -96,8 +98,10 @@ std::string HtmlReport::html() const {
          "td { white-space: pre-line; }\n"
          "table.numbers td, table.files td { overflow-wrap: anywhere; }\n"
          "table.matrix td { white-space: nowrap; }\n"
-         "table.files td { text-align: left; }\n"
-         "th { background: #f0f0f0; }\ncaption { font-weight: bold; text-align: left; }\n"
+         "table.files td, table.files th { text-align: left; }\n"
+         "table.files td:nth-child(2) { white-space: nowrap; }\n"
+         "th { background: #f0f0f0; }\np.caption { font-weight: bold; margin: 1em 0 0 0; }\n"
+         ".scroll table { margin-top: 0.3em; }\n"
          "h1 { overflow-wrap: anywhere; }\n"
          "p { overflow-wrap: anywhere; }\n"
          ".subtitle { color: #555; margin-top: -0.5em; }\n"
