@@ -339,7 +339,7 @@ TEST_CASE("track ids never overlap: crowded ids move aside or are counted as not
   CHECK(lone.hidden_labels() == 0);
 }
 
-TEST_CASE("the scale bar has a round length and its pixels match it; rings are labelled", "[report][bev]") {
+TEST_CASE("the scale bar has a round length and its pixels match it, rings are labelled", "[report][bev]") {
   BevConfig c;  // 800 px at 0.1 m/px: 80 m wide, a 10 m bar of 100 px
   BevImage image;
   REQUIRE(image.init(c) == Status::ok);
