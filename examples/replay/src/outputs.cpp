@@ -368,7 +368,8 @@ bool write_report(const std::string& out, const std::string& title, const report
   html.set_subtitle("written by otl " + source_text(source, "otl_version") + " (commit " +
                     source_text(source, "otl_commit") + ")");
   if (main.interrupted) {
-    html.add_notice("Interrupted at frame " + (main.last_frame >= 0 ? std::to_string(main.last_frame) : std::string("-")) +
+    html.add_notice((main.last_frame >= 0 ? "Interrupted at frame " + std::to_string(main.last_frame)
+                                          : std::string("Interrupted before the first frame")) +
                     ": " + std::to_string(main.frames) + " of " + std::to_string(main.train_frames) +
                     " training frames processed, so every score below is of that part only. Continue with: otl "
                     "replay --resume " + out);
