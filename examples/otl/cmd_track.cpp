@@ -15,16 +15,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "ab3dmot_baseline.hpp"
 #include "command.hpp"
 #include "mot_eval.hpp"
 #include "otl/kitti/calibration.hpp"
+#include "otl/kitti/detections.hpp"
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/oxts.hpp"
@@ -45,6 +48,7 @@ struct Options {
   std::vector<std::string> detections;
   std::string format = "pointrcnn";
   std::string ego = "auto";  ///< auto (oxts when present), oxts, none
+  std::string tracker = "otl";  ///< otl (otl::track) or ab3dmot (the baseline, ab3dmot_baseline.hpp)
   std::string out;
   std::string evaluate;      ///< score this results file instead of tracking
   /// Per class (car, pedestrian, cyclist); NaN = the default of the measurement kind.
@@ -126,6 +130,7 @@ bool parse_options(const Args& args, Options& o, int& exit_code) {
     else if (a == "--measurements") ok = value(o.measurements);
     else if (a == "--detections") ok = value(v) && (o.detections.push_back(v), true);
     else if (a == "--format") ok = value(o.format);
+    else if (a == "--tracker") ok = value(o.tracker) && (o.tracker == "otl" || o.tracker == "ab3dmot");
     else if (a == "--out") ok = value(o.out);
     else if (a == "--evaluate") ok = value(o.evaluate);
     else if (a == "--ego") ok = value(o.ego) && (o.ego == "oxts" || o.ego == "none" || o.ego == "auto");
@@ -189,38 +194,34 @@ track::Measurement measurement_from_box(const otl::Box3& box, std::int32_t cls, 
   return m;
 }
 
-/// PointRCNN "frame,class,x1,y1,x2,y2,score,h,w,l,x,y,z,ry,alpha" 3D boxes (class 1 pedestrian,
-/// 2 car, 3 cyclist; location = bottom centre in the rectified camera frame, like labels).
+std::int32_t annotator_class(kitti::DetectionClass cls) {
+  switch (cls) {
+    case kitti::DetectionClass::car: return 0;
+    case kitti::DetectionClass::pedestrian: return 1;
+    case kitti::DetectionClass::cyclist: return 2;
+    default: return track::kUnknownClass;
+  }
+}
+
+/// The 3D boxes of a PointRCNN file (kitti::read_detections, the one range-checked parser of
+/// the format), velodyne frame, per frame.
 bool read_pointrcnn_boxes(const std::string& path, const kitti::Calibration& calib,
                           std::map<int, std::vector<track::Measurement>>& out, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
-    error = path + ": cannot open";
+  auto parsed = kitti::read_detections(path, kitti::DetectionFormat::pointrcnn);
+  if (!parsed) {
+    error = parsed.error().message;
     return false;
   }
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream ss(line);
-    double v[15];
-    for (double& x : v) {
-      if (!(ss >> x) || !std::isfinite(x)) {
-        error = path + ":" + std::to_string(line_no) + ": expected 15 numeric fields";
-        return false;
-      }
+  for (const auto& [frame_index, detections] : parsed.value()) {
+    auto& frame = out[frame_index];
+    for (const kitti::Detection& d : detections) {
+      kitti::Label label;
+      label.dimensions = Eigen::Vector3d(d.box3d.height_m, d.box3d.width_m, d.box3d.length_m);
+      label.location = Eigen::Vector3d(d.box3d.x_m, d.box3d.y_m, d.box3d.z_m);
+      label.rotation_y = d.box3d.rotation_y_rad;
+      frame.push_back(measurement_from_box(kitti::label_box_velodyne(label, calib), annotator_class(d.cls), d.score,
+                                           static_cast<std::uint32_t>(frame.size())));
     }
-    kitti::Label label;
-    label.dimensions = Eigen::Vector3d(v[7], v[8], v[9]);
-    label.location = Eigen::Vector3d(v[10], v[11], v[12]);
-    label.rotation_y = v[13];
-    const int cls_code = static_cast<int>(v[1]);
-    const std::int32_t cls = cls_code == 2 ? 0 : cls_code == 1 ? 1 : cls_code == 3 ? 2 : track::kUnknownClass;
-    auto& frame = out[static_cast<int>(v[0])];
-    frame.push_back(measurement_from_box(kitti::label_box_velodyne(label, calib), cls, static_cast<float>(v[6]),
-                                         static_cast<std::uint32_t>(frame.size())));
   }
   return true;
 }
@@ -232,13 +233,15 @@ struct OutputObject {
   float score = 1.0F;
 };
 
+float yaw_of(const otl::RigidTransform& pose) { return std::atan2(pose.rotation(1, 0), pose.rotation(0, 0)); }
+
 /// The tracker's outputs of this frame, back in the velodyne frame: filtered position, centre
 /// height, size and heading.
 std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl::RigidTransform* pose) {
   otl::StaticVector<track::TrackOutput, track::kMaxTracks> out;
   tracker.collect_output(out);
   const otl::RigidTransform to_sensor = pose != nullptr ? pose->inverse() : otl::RigidTransform{};
-  const float pose_yaw = pose != nullptr ? std::atan2(pose->rotation(1, 0), pose->rotation(0, 0)) : 0.0F;
+  const float pose_yaw = pose != nullptr ? yaw_of(*pose) : 0.0F;
   std::vector<OutputObject> objects;
   for (const track::TrackOutput& o : out) {
     OutputObject obj;
@@ -252,6 +255,44 @@ std::vector<OutputObject> frame_outputs(const track::Tracker& tracker, const otl
   }
   return objects;
 }
+
+/// The AB3DMOT baseline, one tracker per class as AB3DMOT runs (measurements of unknown class
+/// are not tracked); output ids are (baseline id) * 4 + class, so the classes never share one.
+struct Baseline {
+  ab3dmot::Tracker per_class[track::kScoredClassCount];
+
+  std::vector<OutputObject> step(const std::vector<track::Measurement>& meas, const otl::RigidTransform* pose,
+                                 const float (&min_score)[track::kScoredClassCount]) {
+    const float pose_yaw = pose != nullptr ? yaw_of(*pose) : 0.0F;
+    const otl::RigidTransform to_sensor = pose != nullptr ? pose->inverse() : otl::RigidTransform{};
+    std::vector<OutputObject> objects;
+    for (std::size_t c = 0; c < track::kScoredClassCount; ++c) {
+      std::vector<ab3dmot::Detection> detections;
+      for (const track::Measurement& m : meas) {
+        if (m.annotator_class != static_cast<std::int32_t>(c) || m.annotator_score < min_score[c]) continue;
+        ab3dmot::Detection d{m.box, m.annotator_score};
+        if (pose != nullptr) {
+          d.box.center = pose->apply(m.box.center);
+          d.box.yaw_rad = track::wrap_angle(m.box.yaw_rad + pose_yaw);
+        }
+        detections.push_back(d);
+      }
+      std::vector<ab3dmot::Output> out;
+      per_class[c].step(detections, out);
+      for (const ab3dmot::Output& o : out) {
+        OutputObject obj;
+        obj.id = o.id * 4U + static_cast<std::uint32_t>(c);
+        obj.box = o.box;
+        obj.box.center = to_sensor.apply(o.box.center);
+        obj.box.yaw_rad = track::wrap_angle(o.box.yaw_rad - pose_yaw);
+        obj.cls = static_cast<std::int32_t>(c);
+        obj.score = o.score;
+        objects.push_back(obj);
+      }
+    }
+    return objects;
+  }
+};
 
 /// Legacy CLEAR-MOT counting (see the file comment).
 struct LegacyCounts {
@@ -471,6 +512,13 @@ int run_track(const Args& args) {
     std::fprintf(stderr, "otl track: tracker init failed\n");
     return kExitFailure;
   }
+  // The baseline takes every detection unless --min-score is given (AB3DMOT's KITTI
+  // configuration has no score threshold).
+  std::unique_ptr<Baseline> baseline = o.tracker == "ab3dmot" ? std::make_unique<Baseline>() : nullptr;
+  float baseline_min_score[track::kScoredClassCount];
+  for (std::size_t c = 0; c < track::kScoredClassCount; ++c) {
+    baseline_min_score[c] = std::isnan(o.min_score[c]) ? -std::numeric_limits<float>::infinity() : o.min_score[c];
+  }
   LegacyCounts legacy;
   bool has_truth = false;
   std::set<std::uint32_t> ids;
@@ -498,8 +546,9 @@ int run_track(const Args& args) {
     in.sensor_to_world = pose;
     track::FrameReport report;
     const auto t0 = std::chrono::steady_clock::now();
-    const Status status = tracker.step(in, report);
-    const std::vector<OutputObject> outputs = frame_outputs(tracker, pose);
+    const Status status = baseline ? Status::ok : tracker.step(in, report);
+    const std::vector<OutputObject> outputs =
+        baseline ? baseline->step(meas, pose, baseline_min_score) : frame_outputs(tracker, pose);
     step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (status != Status::ok) {
       std::fprintf(stderr, "frame %d: %s (faults 0x%x)\n", frame.index, otl::to_string(status), report.faults);
@@ -524,8 +573,8 @@ int run_track(const Args& args) {
   std::sort(sorted.begin(), sorted.end());
   double total_ms = 0.0;
   for (const double t : step_ms) total_ms += t;
-  std::printf("frames %zu, output tracks %zu, ego %s; tracker step + output %.4f ms/frame mean, %.4f median\n",
-              seq.frames.size(), ids.size(), ego ? "oxts" : "none (sensor frame)",
+  std::printf("tracker %s, frames %zu, output tracks %zu, ego %s; tracker step + output %.4f ms/frame mean, %.4f median\n",
+              baseline ? "ab3dmot (baseline)" : "otl", seq.frames.size(), ids.size(), ego ? "oxts" : "none (sensor frame)",
               total_ms / static_cast<double>(step_ms.size()), sorted[sorted.size() / 2]);
   if (has_truth && legacy.gt > 0) {
     legacy.print();

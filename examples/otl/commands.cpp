@@ -131,12 +131,12 @@ const std::vector<Command>& commands() {
        "                 [--detections FILE ... --format pointrcnn] [--min-score CLASS=S ...]\n"
        "                 [--ego auto|oxts|none] [--out results.txt] [--evaluate results.txt]\n"
        "                 [--eval-classes car,pedestrian,cyclist] [--eval-iou 0.25,0.7] [--eval-distance 2]\n"
-       "                 [--eval-dontcare on|off] [--no-sweep]\n"
+       "                 [--eval-dontcare on|off] [--no-sweep] [--tracker otl|ab3dmot]\n"
        "\n"
        "Runs otl::track (default config) over the sequence.  gt-centres: the label_02 box centres in the\n"
        "velodyne frame are the measurements; detections: the 3D boxes of PointRCNN files (--detections\n"
        "repeatable: one file per class).  --min-score CLASS=S drops detections of CLASS (car, pedestrian,\n"
-       "cyclist) scored below S (default for PointRCNN: 1.0 each; gt-centres: none).  --ego: auto (default)\n"
+       "cyclist) scored below S (default for PointRCNN: 0.5 each; gt-centres and ab3dmot: none).  --ego: auto (default)\n"
        "tracks in a world frame from the oxts poses when the sequence has them, oxts requires them, none\n"
        "tracks in the sensor frame.  --out writes the KITTI tracking results format (frame id type -1 -1\n"
        "alpha x1 y1 x2 y2 h w l x y z ry score).  With labels present prints, per class with ground\n"
@@ -146,7 +146,10 @@ const std::vector<Command>& commands() {
        "px high ignored; MOTA, MOTP, IDS, FRAG, MT/PT/ML; sAMOTA, AMOTA, AMOTP over 40 recall steps and\n"
        "the best MOTA over those score thresholds) and the legacy centre-distance counts (every label,\n"
        "previous pairs kept first, then greedy).  --evaluate scores an existing results file instead of\n"
-       "tracking.  docs/design/track.md gives every rule.\n",
+       "tracking.  --tracker ab3dmot runs the baseline instead: the AB3DMOT algorithm (Weng et al. 2020,\n"
+       "3D Kalman filter + Hungarian on GIoU-3D >= -0.2, min_hits 3, max_age 2, one tracker per class)\n"
+       "re-implemented, with the same ego frame, output format and evaluation.\n"
+       "docs/design/track.md gives every rule.\n",
        run_track, false},
       {"replay", "replay a KITTI drive through the pipeline: learn on-line from the camera, evaluate, report",
        "usage: otl replay DIR [--sequence 0000] [--layout tracking|raw|auto]\n"

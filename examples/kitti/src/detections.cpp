@@ -75,6 +75,11 @@ Expected<Detection> parse_comma_line(const std::string& name, const detail::Text
   }
   if (pointrcnn) {
     if (!class_of_pointrcnn(second, out.cls)) return fields.error("unknown PointRCNN class " + std::to_string(second));
+    double b[8] = {};  // h, w, l, x, y, z, ry, alpha (alpha checked, not kept)
+    if (!fields.next_n(b, 8, "3D box")) return fields.last_error();
+    if (!(b[0] > 0.0 && b[1] > 0.0 && b[2] > 0.0)) return fields.error("3D box dimensions must be > 0");
+    out.has_box3d = true;
+    out.box3d = CameraBox3{b[0], b[1], b[2], b[3], b[4], b[5], b[6]};
     return out;
   }
   int coco = 0;
@@ -109,7 +114,12 @@ Expected<DetectionsByFrame> parse_kitti_detections(std::string_view text, const 
     }
     if (label.dont_care()) continue;
     const int label_frame = tracking ? label.frame : frame;
-    out[label_frame].push_back(Detection{label_frame, class_of_kitti(label.type), label.box2, label.score});
+    Detection d;
+    d.frame = label_frame;
+    d.cls = class_of_kitti(label.type);
+    d.box = label.box2;
+    d.score = label.score;
+    out[label_frame].push_back(d);
   }
   return out;
 }

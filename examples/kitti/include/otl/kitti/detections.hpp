@@ -8,6 +8,8 @@
 //              DontCare lines are skipped.
 //   pointrcnn  "frame,class,x1,y1,x2,y2,score,h,w,l,x,y,z,ry,alpha", class 1 pedestrian,
 //              2 car, 3 cyclist.  Scores are raw logits (may be negative): kept as they are.
+//              The 3D box (h, w, l > 0; bottom-centre location and rotation_y in the
+//              rectified camera frame, as in a KITTI label) is kept in Detection::box3d.
 //   yolov8     "frame,-1,x1,y1,x2,y2,score,class" with COCO ids: 0 person -> pedestrian,
 //              1 bicycle -> cyclist, 2 car -> car, any other id -> other.
 //   2d         "frame,x1,y1,x2,y2,score", one file per class (the 2D format of DeepFusionMOT /
@@ -16,7 +18,9 @@
 //
 // Errors: "path:3: 14 fields, expected 15 (pointrcnn); ..." (a wrong field count also lists
 // the field counts of every comma format), "path:3: unknown PointRCNN class 7",
-// "path:3: column 3 (x1): 'abc' is not a finite number".
+// "path:3: column 3 (x1): 'abc' is not a finite number", "path:3: column 2 (class): '1e12' is
+// not a finite number" (integer columns must be whole numbers in range),
+// "path:3: 3D box dimensions must be > 0".
 
 #include <array>
 #include <cstddef>
@@ -56,11 +60,20 @@ bool class_of_detector_name(std::string_view detector, DetectionClass& out) noex
 /// the whole name otherwise ("yolov8s_coco_filtered").
 std::string detector_family(const std::string& detector);
 
+/// A 3D box as the 3D fields of a KITTI label (rectified camera frame).
+struct CameraBox3 {
+  double height_m = 0.0, width_m = 0.0, length_m = 0.0;
+  double x_m = 0.0, y_m = 0.0, z_m = 0.0;  ///< bottom centre
+  double rotation_y_rad = 0.0;
+};
+
 struct Detection {
   int frame = 0;
   DetectionClass cls = DetectionClass::other;
   otl::Box2 box;  ///< image_02 pixels
   float score = 0.0F;
+  bool has_box3d = false;  ///< pointrcnn
+  CameraBox3 box3d;
 };
 
 using DetectionsByFrame = std::map<int, std::vector<Detection>>;
