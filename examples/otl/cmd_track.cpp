@@ -58,6 +58,7 @@ struct Options {
   double eval_distance_m = 2.0;
   bool eval_dont_care = true;
   bool sweep = true;
+  bool list_false_positives = false;  ///< --eval-list-fp: (frame, id) of every FP at the best MOTA
 };
 
 /// Default detection score thresholds of `otl track` for PointRCNN (raw logits), per class
@@ -143,6 +144,8 @@ bool parse_options(const Args& args, Options& o, int& exit_code) {
       o.eval_dont_care = v == "on";
     } else if (a == "--no-sweep") {
       o.sweep = false;
+    } else if (a == "--eval-list-fp") {
+      o.list_false_positives = true;
     } else {
       exit_code = usage_error(kName, "unknown argument " + a);
       return false;
@@ -411,6 +414,11 @@ void print_evaluation(const std::vector<mot::FrameRecords>& frames, const Option
       char best[64];
       std::snprintf(best, sizeof(best), "best MOTA, score >= %.3f:", s.best_threshold);
       print_counts(best, s.best, distance);
+      if (o.list_false_positives) {
+        std::printf("  false positives at the best MOTA (frame:id):");
+        for (const auto& [frame, id] : s.best.false_positive_records) std::printf(" %d:%d", frame, id);
+        std::printf("\n");
+      }
     }
   }
 }

@@ -131,7 +131,8 @@ const std::vector<Command>& commands() {
        "                 [--detections FILE ... --format pointrcnn] [--min-score CLASS=S ...]\n"
        "                 [--ego auto|oxts|none] [--out results.txt] [--evaluate results.txt]\n"
        "                 [--eval-classes car,pedestrian,cyclist] [--eval-iou 0.25,0.7] [--eval-distance 2]\n"
-       "                 [--eval-dontcare on|off] [--no-sweep] [--tracker otl|ab3dmot]\n"
+       "                 [--eval-dontcare on|off] [--no-sweep] [--eval-list-fp]\n"
+       "                 [--tracker otl|ab3dmot]\n"
        "\n"
        "Runs otl::track (default config) over the sequence.  gt-centres: the label_02 box centres in the\n"
        "velodyne frame are the measurements; detections: the 3D boxes of PointRCNN files (--detections\n"
@@ -146,7 +147,7 @@ const std::vector<Command>& commands() {
        "px high ignored; MOTA, MOTP, IDS, FRAG, MT/PT/ML; sAMOTA, AMOTA, AMOTP over 40 recall steps and\n"
        "the best MOTA over those score thresholds) and the legacy centre-distance counts (every label,\n"
        "previous pairs kept first, then greedy).  --evaluate scores an existing results file instead of\n"
-       "tracking.  --tracker ab3dmot runs the baseline instead: the AB3DMOT algorithm (Weng et al. 2020,\n"
+       "tracking; --eval-list-fp lists the false positives (frame:id) at the best MOTA.  --tracker ab3dmot runs the baseline instead: the AB3DMOT algorithm (Weng et al. 2020,\n"
        "3D Kalman filter + Hungarian on GIoU-3D >= -0.2, min_hits 3, max_age 2, one tracker per class)\n"
        "re-implemented, with the same ego frame, output format and evaluation.\n"
        "docs/design/track.md gives every rule.\n",

@@ -207,6 +207,7 @@ ClearMot evaluate(const std::vector<FrameRecords>& frames, const EvalOptions& op
         ++r.ignored_outputs;
       } else {
         ++r.fp;
+        r.false_positive_records.emplace_back(fr.frame, out.track_id);
       }
     }
   }

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <limits>
 #include <map>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,7 @@ struct ClearMot {
   std::size_t output_ids = 0;        ///< distinct output ids after the score filter
   double similarity_sum = 0.0;       ///< sum over TP of IoU (iou_3d) or distance in m (centre_distance)
   std::vector<double> tp_scores;     ///< the track score of every TP (threshold sweep)
+  std::vector<std::pair<int, int>> false_positive_records;  ///< (frame, output id) of every FP
   double smota_recall = 1.0;
 
   double mota() const noexcept;      ///< 1 - (FN + FP + IDS) / GT
