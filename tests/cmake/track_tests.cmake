@@ -24,3 +24,9 @@ if(TARGET otl_cli)
   otl_add_test(otl_track_eval_tests SOURCES test_track_eval.cpp LIBS otl_cli)
   otl_report_skips(otl_track_eval_tests)
 endif()
+
+# otl track beyond the tracker: the AB3DMOT baseline, the PointRCNN parser's bad input, the ego default.
+if(TARGET otl_cli)
+  otl_add_test(otl_track_cli_tests SOURCES test_track_cli.cpp LIBS otl_cli)
+  otl_report_skips(otl_track_cli_tests)
+endif()
