@@ -138,7 +138,7 @@ TEST_CASE("PointRCNN files: 3D boxes parsed, bad input is file:line and an error
   }
 }
 
-TEST_CASE("otl track: a bad PointRCNN file fails the run; --ego auto is the oxts world frame", "[track][kitti][data]") {
+TEST_CASE("otl track: a bad PointRCNN file fails the run, --ego auto is the oxts world frame", "[track][kitti][data]") {
   OTL_KITTI_DATA_OR_SKIP(data);
   const std::string training = data + "/tracking/training";
   const std::string detections = data + "/detections/tracking/training/pointrcnn_Car/0000.txt";
