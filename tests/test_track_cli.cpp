@@ -14,6 +14,7 @@
 #include "ab3dmot_baseline.hpp"
 #include "command.hpp"
 #include "otl/kitti/detections.hpp"
+#include "otl/kitti/labels.hpp"
 #include "test_kitti_support.hpp"
 
 using otl::cli::ab3dmot::Detection;
@@ -160,6 +161,23 @@ TEST_CASE("otl track: a bad PointRCNN file fails the run, --ego auto is the oxts
   CHECK(!by_default.empty());
   CHECK(by_default == oxts);
   CHECK(by_default != none);
+  // z survives the world frame and the way back: every output near a labelled car or van
+  // (bird's-eye centre <= 1 m) has its box bottom within 0.5 m of the label's (camera y; the
+  // old output set z = 0 in the world frame, i.e. at the sensor's height, ~0.9 m above a car's centre).
+  auto written = otl::kitti::parse_tracking_labels(by_default, "default.txt");
+  auto labels = otl::kitti::read_tracking_labels(training + "/label_02/0000.txt");
+  REQUIRE(written.ok());
+  REQUIRE(labels.ok());
+  std::size_t compared = 0;
+  for (const otl::kitti::Label& o : written.value()) {
+    for (const otl::kitti::Label& g : labels.value()) {
+      if (g.frame != o.frame || g.dont_care()) continue;
+      if (std::hypot(g.location.x() - o.location.x(), g.location.z() - o.location.z()) > 1.0) continue;
+      ++compared;
+      CHECK(std::fabs(g.location.y() - o.location.y()) < 0.5);
+    }
+  }
+  CHECK(compared > 100);
   // The baseline runs on the same input and writes results too.
   CHECK(!run({"--tracker", "ab3dmot"}, scratch.path() + "/ab3dmot.txt").empty());
 }
