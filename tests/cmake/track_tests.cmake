@@ -2,7 +2,7 @@
 otl_add_test(otl_track_tests
   SOURCES
     test_track_models.cpp test_track_filter.cpp test_track_tracker.cpp test_track_scenarios.cpp
-    test_track_faults.cpp
+    test_track_faults.cpp test_track_output_rules.cpp
   LIBS otl::track otl::alloc_counter)
 target_include_directories(otl_track_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/track/src)
 otl_report_skips(otl_track_tests)
@@ -23,4 +23,10 @@ endif()
 if(TARGET otl_cli)
   otl_add_test(otl_track_eval_tests SOURCES test_track_eval.cpp LIBS otl_cli)
   otl_report_skips(otl_track_eval_tests)
+endif()
+
+# otl track beyond the tracker: the AB3DMOT baseline, the PointRCNN parser's bad input, the ego default.
+if(TARGET otl_cli)
+  otl_add_test(otl_track_cli_tests SOURCES test_track_cli.cpp LIBS otl_cli)
+  otl_report_skips(otl_track_cli_tests)
 endif()
