@@ -21,6 +21,7 @@ TEST_CASE("Arena aligns, bounds and reports", "[core][arena]") {
   CHECK(arena.allocate_bytes(1, 3) == nullptr);                  // not a power of two
   arena.reset();
   CHECK(arena.used() == 0);
+  CHECK(arena.allocate_bytes(1, 2 * otl::Arena::kBufferAlignment) == nullptr);  // beyond the buffer contract
   CHECK(otl::Arena::bytes_for<double>(2) == 16 + 7);
   otl::Arena empty;
   CHECK(empty.allocate<int>(1) == nullptr);

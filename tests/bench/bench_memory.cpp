@@ -1,10 +1,11 @@
 // The per-module memory table (issue 15): for each pipeline preset, the arena bytes each
-// module's init() takes with the sub-config the pipeline gives it (Pipeline::init), stated by
-// the module's required_bytes() and measured by running its init() in a buffer of exactly
-// that size.  The pipeline's own buffers (preprocessed cloud, cluster records, annotations,
-// measurements, track outputs, votes) are the rest of Pipeline::required_bytes; the whole
-// pipeline is then initialised in exactly Pipeline::required_bytes.  Exits 1 when an init()
-// fails, takes more than its module states, or the rows do not add up.
+// module's init() takes with the sub-config the pipeline gives it (Pipeline::init).  A
+// module's required_bytes() is its own init() run against a counting arena; this program
+// checks it by running that init() in a real buffer of exactly that size (it must succeed
+// and take every byte) and of one byte less (it must fail).  The pipeline's own buffers
+// (preprocessed cloud, feature rows, cluster records, annotations, measurements, track
+// outputs, votes) are the rest of Pipeline::required_bytes; the whole pipeline is checked
+// the same way.  Exits 1 when a check fails.
 // docs/benchmarks.md § memory.  `--smoke` (ctest): the same run, output unchanged.
 #include <cstdio>
 #include <memory>
@@ -23,11 +24,15 @@ struct Row {
   std::size_t used;  ///< measured arena.used() after init(); 0 = not measured separately
 };
 
-/// Runs init(arena) in a buffer of exactly `required` bytes; returns the bytes it took, or
-/// SIZE_MAX when it failed.
+/// Runs init(arena) in a buffer (malloc-aligned) of exactly `required` bytes; returns the
+/// bytes it took, or SIZE_MAX when it failed or when it also succeeded in one byte less.
 template <class Init>
 std::size_t measure(std::size_t required, Init&& init) {
+  // Both buffers live until the end: the second init() forgets what the first one bound.
+  std::vector<unsigned char> short_buffer(required > 0 ? required - 1 : 0);
   std::vector<unsigned char> buffer(required);
+  Arena short_arena(short_buffer.data(), short_buffer.size());
+  if (required > 0 && init(short_arena) == Status::ok) return SIZE_MAX;
   Arena arena(buffer.data(), buffer.size());
   return init(arena) == Status::ok ? arena.used() : SIZE_MAX;
 }
@@ -69,8 +74,6 @@ bool table(const char* preset, const pipeline::PipelineConfig& c) {
         const Status s = batches[0].init(a, batch, f);
         return s != Status::ok ? s : batches[1].init(a, batch, f);
       }));
-  n = Arena::bytes_for<float>(clusters * f);
-  add("feature rows", n, 0);
   const std::size_t total = pipeline::Pipeline::required_bytes(c);
   std::size_t listed = 0;
   for (const Row& r : rows) listed += r.required;
@@ -88,13 +91,14 @@ bool table(const char* preset, const pipeline::PipelineConfig& c) {
       ok = false;
     } else if (r.used != 0) {
       std::snprintf(used, sizeof used, "%zu", r.used);
-      ok = ok && r.used <= r.required;
+      ok = ok && r.used == r.required;
     }
     std::printf("| %s | %zu | %.2f | %s | %.1f %% |\n", r.name, r.required, mib(r.required), used,
                 100.0 * static_cast<double>(r.required) / static_cast<double>(total));
   }
   std::printf("| **pipeline** | **%zu** | **%.2f** | %zu | 100 %% |\n", total, mib(total), whole_used);
-  if (!ok) std::printf("%s: an init() failed or took more than its required_bytes\n", preset);
+  ok = ok && whole_used == total;
+  if (!ok) std::printf("%s: an init() failed, took other than its required_bytes or fitted in one byte less\n", preset);
   return ok;
 }
 

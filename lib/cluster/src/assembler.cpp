@@ -53,11 +53,8 @@ float ring_tolerance(const ClusterConfig& config, std::uint32_t ring) noexcept {
 }
 
 std::size_t Assembler::required_bytes(const ClusterConfig& config) noexcept {
-  const std::size_t n = config.max_input_points;
-  const std::size_t k = config.max_clusters;
-  return 3 * Arena::bytes_for<std::uint32_t>(n) + 6 * Arena::bytes_for<std::uint32_t>(k) +
-         4 * Arena::bytes_for<float>(k) + Arena::bytes_for<Vec2f>(GeometryScratch::points_for(n)) +
-         Arena::bytes_for<std::uint64_t>(GeometryScratch::keys_for(n));
+  Assembler probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -80,6 +77,7 @@ Status Assembler::init(const ClusterConfig& config, Arena& arena) noexcept {
   group_sy_ = arena.allocate<float>(k);
   scratch_.points = arena.allocate<Vec2f>(GeometryScratch::points_for(n));
   scratch_.keys = arena.allocate<std::uint64_t>(GeometryScratch::keys_for(n));
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (label_size_ == nullptr || label_piece_ == nullptr || component_first_ == nullptr || piece_parent_ == nullptr || piece_count_ == nullptr ||
       piece_first_ == nullptr || group_n_ == nullptr || piece_output_ == nullptr || cursor_ == nullptr ||
       piece_cx_ == nullptr || piece_cy_ == nullptr || group_sx_ == nullptr || group_sy_ == nullptr ||

@@ -9,13 +9,15 @@ std::size_t CellHash::slot_count(std::size_t max_entries) noexcept {
 }
 
 std::size_t CellHash::required_bytes(std::size_t max_entries) noexcept {
-  return Arena::bytes_for<Slot>(slot_count(max_entries));
+  CellHash probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(arena, max_entries); });
 }
 
 Status CellHash::init(Arena& arena, std::size_t max_entries) noexcept {
   if (max_entries == 0 || max_entries >= kNotFound / 4) return Status::invalid_argument;
   const std::size_t slots = slot_count(max_entries);
   slots_ = arena.allocate<Slot>(slots);
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (slots_ == nullptr) return Status::capacity_exceeded;
   for (std::size_t s = 0; s < slots; ++s) slots_[s] = Slot{0, 0, 0};  // generation 0: empty
   full_slots_ = static_cast<std::uint32_t>(slots);

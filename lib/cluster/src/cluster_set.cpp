@@ -3,7 +3,8 @@
 namespace otl::cluster {
 
 std::size_t ClusterSet::required_bytes(std::size_t max_clusters, std::size_t max_indices) noexcept {
-  return Arena::bytes_for<Cluster>(max_clusters) + Arena::bytes_for<std::uint32_t>(max_indices);
+  ClusterSet probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(arena, max_clusters, max_indices); });
 }
 
 Status ClusterSet::init(Arena& arena, std::size_t max_clusters, std::size_t max_indices) noexcept {
@@ -13,6 +14,7 @@ Status ClusterSet::init(Arena& arena, std::size_t max_clusters, std::size_t max_
   if (clusters_.init(arena, max_clusters) != Status::ok || indices_.init(arena, max_indices) != Status::ok) {
     return Status::capacity_exceeded;
   }
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   clear();
   initialized_ = true;
   return Status::ok;

@@ -3,8 +3,8 @@
 namespace otl::cluster {
 
 std::size_t Clusterer::required_bytes(const ClusterConfig& config) noexcept {
-  return config.method == Method::kdtree ? KdTreeClusterer::required_bytes(config)
-                                         : GridClusterer::required_bytes(config);
+  Clusterer probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status Clusterer::init(const ClusterConfig& config, Arena& arena) noexcept {

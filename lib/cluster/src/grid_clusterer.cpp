@@ -42,13 +42,8 @@ float gap(float v, float lo, float hi) noexcept {
 }  // namespace
 
 std::size_t GridClusterer::required_bytes(const ClusterConfig& config) noexcept {
-  const std::size_t n = config.max_input_points;
-  return detail::Assembler::required_bytes(config) + Arena::bytes_for<std::uint32_t>(n) +
-         2 * Arena::bytes_for<std::uint64_t>(n) + Arena::bytes_for<std::uint32_t>(n) +
-         Arena::bytes_for<std::uint8_t>(n) +
-         Arena::bytes_for<std::uint32_t>(std::size_t{kMaxPasses} << kMaxDigitBits) + Arena::bytes_for<float>(2 * n) +
-         Arena::bytes_for<std::uint64_t>(n) + Arena::bytes_for<std::uint32_t>(n + 1) +
-         Arena::bytes_for<std::uint32_t>(n) + Arena::bytes_for<CellBox>(n);
+  GridClusterer probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -69,6 +64,7 @@ Status GridClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
   cell_start_ = arena.allocate<std::uint32_t>(n + 1);
   parent_ = arena.allocate<std::uint32_t>(n);
   cell_box_ = arena.allocate<CellBox>(n);
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (label_ == nullptr || key_[0] == nullptr || key_[1] == nullptr || admitted_index_ == nullptr || admitted_ring_ == nullptr ||
       histogram_ == nullptr || sorted_xy_ == nullptr || cell_key_ == nullptr || cell_start_ == nullptr ||
       parent_ == nullptr || cell_box_ == nullptr) {

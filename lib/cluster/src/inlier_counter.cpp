@@ -19,8 +19,8 @@ void add_range(float c, float lo, float hi, float& sum_lo, float& sum_hi) noexce
 }  // namespace
 
 std::size_t InlierCounter::required_bytes(std::size_t max_points) noexcept {
-  const std::size_t blocks = (max_points + kBlock - 1) / kBlock;
-  return 3 * Arena::bytes_for<float>(max_points) + Arena::bytes_for<Box>(blocks);
+  InlierCounter probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(arena, max_points); });
 }
 
 Status InlierCounter::init(Arena& arena, std::size_t max_points) noexcept {
@@ -28,6 +28,7 @@ Status InlierCounter::init(Arena& arena, std::size_t max_points) noexcept {
   y_ = arena.allocate<float>(max_points);
   z_ = arena.allocate<float>(max_points);
   boxes_ = arena.allocate<Box>((max_points + kBlock - 1) / kBlock);
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (x_ == nullptr || y_ == nullptr || z_ == nullptr || boxes_ == nullptr) return Status::capacity_exceeded;
   max_points_ = static_cast<std::uint32_t>(max_points);
   return Status::ok;

@@ -3,9 +3,8 @@
 namespace otl::cluster {
 
 std::size_t KdTreeClusterer::required_bytes(const ClusterConfig& config) noexcept {
-  const std::size_t n = config.max_input_points;
-  return detail::Assembler::required_bytes(config) + 5 * Arena::bytes_for<std::uint32_t>(n) +
-         Arena::bytes_for<float>(2 * n) + Arena::bytes_for<std::uint8_t>(n);
+  KdTreeClusterer probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status KdTreeClusterer::init(const ClusterConfig& config, Arena& arena) noexcept {
@@ -22,6 +21,7 @@ Status KdTreeClusterer::init(const ClusterConfig& config, Arena& arena) noexcept
   scratch_.queue = arena.allocate<std::uint32_t>(n);
   scratch_.found = arena.allocate<std::uint32_t>(n);
   scratch_.covered = arena.allocate<std::uint8_t>(n);
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (labels_ == nullptr || ring_order_ == nullptr || local_label_ == nullptr || xy_ == nullptr ||
       scratch_.queue == nullptr || scratch_.found == nullptr || scratch_.covered == nullptr) {
     return Status::capacity_exceeded;

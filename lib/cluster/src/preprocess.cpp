@@ -87,10 +87,8 @@ std::uint32_t compact(VectorRef<PointXYZI>& points, std::uint32_t* remap, Keep&&
 }  // namespace
 
 std::size_t Preprocessor::required_bytes(const PreprocessConfig& config) noexcept {
-  const std::size_t n = config.max_input_points;
-  const std::size_t v = config.cloud_capacity();
-  return detail::VoxelGrid::required_bytes(v) + detail::InlierCounter::required_bytes(v) +
-         Arena::bytes_for<std::uint32_t>(n) + 2 * Arena::bytes_for<std::uint32_t>(v);
+  Preprocessor probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept {
@@ -103,6 +101,7 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
   voxel_of_ = arena.allocate<std::uint32_t>(n);
   step_ = arena.allocate<std::uint32_t>(v);
   tail_ = arena.allocate<std::uint32_t>(v);
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (voxel_of_ == nullptr || step_ == nullptr || tail_ == nullptr) return Status::capacity_exceeded;
   min_normal_z_ = detail::deterministic_cos(config.ground_max_tilt_rad);
   initialized_ = true;

@@ -49,9 +49,8 @@ std::size_t VoxelGrid::slot_count(std::size_t entries) noexcept {
 }
 
 std::size_t VoxelGrid::required_bytes(std::size_t max_voxels) noexcept {
-  const std::size_t n = max_voxels;
-  return Arena::bytes_for<std::uint32_t>(slot_count(2 * n)) + Arena::bytes_for<std::uint64_t>(n) +
-         Arena::bytes_for<PointXYZI>(n) + Arena::bytes_for<Vec4f>(n) + Arena::bytes_for<std::uint32_t>(n);
+  VoxelGrid probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(arena, max_voxels); });
 }
 
 Status VoxelGrid::init(Arena& arena, std::size_t max_voxels) noexcept {
@@ -62,6 +61,7 @@ Status VoxelGrid::init(Arena& arena, std::size_t max_voxels) noexcept {
   voxel_ref_ = arena.allocate<PointXYZI>(max_points);
   voxel_sum_ = arena.allocate<Vec4f>(max_points);
   voxel_count_ = arena.allocate<std::uint32_t>(max_points);
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (slots_ == nullptr || voxel_key_ == nullptr || voxel_ref_ == nullptr || voxel_sum_ == nullptr ||
       voxel_count_ == nullptr) {
     return Status::capacity_exceeded;

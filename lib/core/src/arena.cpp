@@ -5,7 +5,12 @@
 namespace otl {
 
 void* Arena::allocate_bytes(std::size_t bytes, std::size_t alignment) noexcept {
-  if (alignment == 0 || (alignment & (alignment - 1)) != 0) return nullptr;
+  if (alignment == 0 || (alignment & (alignment - 1)) != 0 || alignment > kBufferAlignment) return nullptr;
+  if (counting_) {  // the padding a kBufferAlignment-aligned base would need here
+    const std::size_t padding = (alignment - used_ % alignment) % alignment;
+    used_ = (used_ > SIZE_MAX - padding || bytes > SIZE_MAX - padding - used_) ? SIZE_MAX : used_ + padding + bytes;
+    return nullptr;
+  }
   const std::uintptr_t base = reinterpret_cast<std::uintptr_t>(base_);  // NOLINT: alignment arithmetic
   const std::uintptr_t current = base + used_;
   const std::uintptr_t aligned = (current + (alignment - 1)) & ~(static_cast<std::uintptr_t>(alignment) - 1);

@@ -45,7 +45,7 @@ Status BoundedIndexPool::init(Arena& arena, std::size_t capacity) noexcept {
   Index* next = arena.allocate<Index>(capacity);
   if (next == nullptr && capacity > 0) {
     rebind(nullptr, 0);
-    return Status::capacity_exceeded;
+    return arena.is_counting() ? Status::ok : Status::capacity_exceeded;
   }
   rebind(next, capacity);
   return Status::ok;

@@ -75,8 +75,8 @@ float reference_integer_iou(const Box2& projected, const Box2& detection) noexce
 }
 
 std::size_t Annotator::required_bytes(const AnnotatorConfig& config) noexcept {
-  return Arena::bytes_for<Candidate>(config.max_candidates) + Arena::bytes_for<std::uint32_t>(config.max_detections) +
-         Arena::bytes_for<std::uint8_t>(config.max_detections);
+  Annotator probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status Annotator::init(const AnnotatorConfig& config, Arena& arena) noexcept {
@@ -88,6 +88,7 @@ Status Annotator::init(const AnnotatorConfig& config, Arena& arena) noexcept {
       detection_taken_.init(arena, config.max_detections) != Status::ok) {
     return Status::capacity_exceeded;
   }
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   config_ = config;
   stats_ = AnnotatorStats{};
   initialized_ = true;

@@ -42,9 +42,8 @@ Status DiscriminatorConfig::validate() const noexcept {
 }
 
 std::size_t Discriminator::required_bytes(const DiscriminatorConfig& config) noexcept {
-  const std::size_t pending = std::size_t{config.max_tracks} * config.max_pending_per_track;
-  return Arena::bytes_for<TrackState>(config.max_tracks) + Arena::bytes_for<PendingSample>(pending) +
-         Arena::bytes_for<float>(pending * config.feature_count);
+  Discriminator probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(config, arena); });
 }
 
 Status Discriminator::init(const DiscriminatorConfig& config, Arena& arena) noexcept {
@@ -53,8 +52,11 @@ Status Discriminator::init(const DiscriminatorConfig& config, Arena& arena) noex
   if (valid != Status::ok) return valid;
   const std::size_t pending = std::size_t{config.max_tracks} * config.max_pending_per_track;
   if (tracks_.init(arena, config.max_tracks) != Status::ok || pending_.init(arena, pending) != Status::ok ||
-      pending_features_.init(arena, pending * config.feature_count) != Status::ok ||
-      tracks_.resize(tracks_.capacity()) != Status::ok || pending_.resize(pending_.capacity()) != Status::ok ||
+      pending_features_.init(arena, pending * config.feature_count) != Status::ok) {
+    return Status::capacity_exceeded;
+  }
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
+  if (tracks_.resize(tracks_.capacity()) != Status::ok || pending_.resize(pending_.capacity()) != Status::ok ||
       pending_features_.resize(pending_features_.capacity()) != Status::ok) {
     return Status::capacity_exceeded;
   }

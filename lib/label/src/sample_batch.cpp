@@ -5,18 +5,19 @@
 namespace otl::label {
 
 std::size_t SampleBatch::required_bytes(std::uint32_t capacity, std::uint32_t feature_count) noexcept {
-  return Arena::bytes_for<SampleInfo>(capacity) +
-         Arena::bytes_for<float>(std::size_t{capacity} * std::size_t{feature_count});
+  SampleBatch probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(arena, capacity, feature_count); });
 }
 
 Status SampleBatch::init(Arena& arena, std::uint32_t capacity, std::uint32_t feature_count) noexcept {
   feature_count_ = 0;
   if (capacity == 0 || feature_count == 0) return Status::invalid_argument;
   if (infos_.init(arena, capacity) != Status::ok ||
-      features_.init(arena, std::size_t{capacity} * std::size_t{feature_count}) != Status::ok ||
-      features_.resize(features_.capacity()) != Status::ok) {
+      features_.init(arena, std::size_t{capacity} * std::size_t{feature_count}) != Status::ok) {
     return Status::capacity_exceeded;
   }
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
+  if (features_.resize(features_.capacity()) != Status::ok) return Status::capacity_exceeded;
   feature_count_ = feature_count;
   return Status::ok;
 }

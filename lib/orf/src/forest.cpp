@@ -31,46 +31,17 @@ std::uint64_t leaves_per_tree(const ForestConfig& c, std::uint64_t slots) noexce
   return 2U * fair < kMaxLeavesPerTree ? 2U * fair : kMaxLeavesPerTree;
 }
 
-/// Arena::bytes_for<T>(count) in 64 bits (no wrap on 32-bit targets for any budget).
+/// The pools of `slots` shared leaf slots (each tree's node pool follows from them).
+ForestPools pools_for(const ForestConfig& c, std::uint64_t slots) noexcept {
+  return ForestPools{static_cast<std::uint32_t>(slots), static_cast<std::uint32_t>(2U * leaves_per_tree(c, slots) - 1U)};
+}
+
+/// count objects from arena (a 64-bit count beyond size_t cannot fit: the request saturates).
+/// True when granted, which a counting arena always does.
 template <class T>
-std::uint64_t bytes_of(std::uint64_t count) noexcept {
-  return count * sizeof(T) + alignof(T) - 1U;
-}
-
-/// Every array init() takes, in init()'s order, for `slots` shared leaf slots.
-std::uint64_t forest_bytes(const ForestConfig& c, std::uint64_t slots) noexcept {
-  const std::uint64_t leaves = leaves_per_tree(c, slots);
-  const std::uint64_t nodes = 2U * leaves - 1U;
-  const std::uint64_t tests = slots * c.num_random_tests;
-  const std::uint64_t projected = tests * c.num_projection_features;
-  return bytes_of<Tree>(c.num_trees) + 6U * bytes_of<float>(c.num_features) + bytes_of<std::uint8_t>(nodes) +
-         bytes_of<std::uint32_t>(leaves) + c.num_trees * bytes_of<detail::Node>(nodes) +
-         bytes_of<detail::LeafHead>(slots) + bytes_of<std::uint32_t>(slots * c.num_classes) +
-         bytes_of<std::uint16_t>(projected) + bytes_of<float>(projected) + bytes_of<float>(tests) +
-         bytes_of<std::uint32_t>(tests * 2U * c.num_classes) + bytes_of<IndexPoolRef::Index>(slots);
-}
-
-ForestPools derive_pools(const ForestConfig& c) noexcept {
-  if (!fields_valid(c)) return ForestPools{};
-  std::uint64_t lo = c.num_trees;  // every tree needs its root's slot
-  std::uint64_t hi = c.num_trees * kMaxLeavesPerTree;
-  const std::uint64_t fits_in = c.memory_budget_bytes < SIZE_MAX ? c.memory_budget_bytes : SIZE_MAX;
-  if (forest_bytes(c, lo) > fits_in) return ForestPools{};
-  while (lo < hi) {  // forest_bytes grows with the slot count: the largest that fits
-    const std::uint64_t mid = lo + (hi - lo + 1U) / 2U;
-    if (forest_bytes(c, mid) <= fits_in) {
-      lo = mid;
-    } else {
-      hi = mid - 1U;
-    }
-  }
-  return ForestPools{static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(2U * leaves_per_tree(c, lo) - 1U)};
-}
-
-template <class T>
-bool take(Arena& arena, T*& out, std::size_t count) noexcept {
-  out = arena.allocate<T>(count);
-  return out != nullptr;
+bool take(Arena& arena, T*& out, std::uint64_t count) noexcept {
+  out = arena.allocate<T>(count < SIZE_MAX ? static_cast<std::size_t>(count) : SIZE_MAX);
+  return out != nullptr || arena.is_counting();
 }
 
 /// Tree stream t never collides with the forest's own stream (Pcg32::kDefaultStream).
@@ -79,7 +50,7 @@ std::uint64_t tree_stream(std::size_t t) noexcept { return static_cast<std::uint
 }  // namespace
 
 Status ForestConfig::validate() const noexcept {
-  return derive_pools(*this).leaf_slots != 0 ? Status::ok : Status::invalid_config;
+  return Forest::pools(*this).leaf_slots != 0 ? Status::ok : Status::invalid_config;
 }
 
 bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
@@ -94,33 +65,54 @@ bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
          !(b.replacement_max_oob_error < a.replacement_max_oob_error) && a.seed == b.seed;
 }
 
-ForestPools Forest::pools(const ForestConfig& c) noexcept { return derive_pools(c); }
+ForestPools Forest::pools(const ForestConfig& c) noexcept {
+  if (!fields_valid(c)) return ForestPools{};
+  std::uint64_t lo = c.num_trees;  // every tree needs its root's slot
+  std::uint64_t hi = c.num_trees * kMaxLeavesPerTree;
+  const std::uint64_t fits_in = c.memory_budget_bytes < SIZE_MAX ? c.memory_budget_bytes : SIZE_MAX;
+  if (storage_bytes(c, pools_for(c, lo)) > fits_in) return ForestPools{};
+  while (lo < hi) {  // the storage grows with the slot count: the largest that fits
+    const std::uint64_t mid = lo + (hi - lo + 1U) / 2U;
+    if (storage_bytes(c, pools_for(c, mid)) <= fits_in) {
+      lo = mid;
+    } else {
+      hi = mid - 1U;
+    }
+  }
+  return pools_for(c, lo);
+}
 
 std::uint64_t Forest::budget_for_leaf_slots(const ForestConfig& c, std::uint32_t leaf_slots) noexcept {
   if (!fields_valid(c) || leaf_slots < c.num_trees || leaf_slots > c.num_trees * kMaxLeavesPerTree) return 0;
-  return forest_bytes(c, leaf_slots);
+  const std::uint64_t bytes = storage_bytes(c, pools_for(c, leaf_slots));
+  return bytes != UINT64_MAX ? bytes : 0U;
+}
+
+std::uint64_t Forest::storage_bytes(const ForestConfig& c, const ForestPools& p) noexcept {
+  Forest probe;
+  Arena counter = Arena::counting();
+  (void)probe.take_storage(c, p, counter);
+  return counter.used() != SIZE_MAX ? counter.used() : UINT64_MAX;
 }
 
 std::size_t Forest::required_bytes(const ForestConfig& c) noexcept {
-  const ForestPools p = derive_pools(c);
-  return p.leaf_slots != 0 ? static_cast<std::size_t>(forest_bytes(c, p.leaf_slots)) : 0U;
+  Forest probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(c, arena); });
 }
 
-Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
-  initialized_ = false;
-  const ForestPools p = derive_pools(config);
-  if (p.leaf_slots == 0) return Status::invalid_config;
-  const std::size_t used_before = arena.used();
-  const std::size_t f = config.num_features;
-  const std::size_t slots = p.leaf_slots;
-  const std::size_t tests = slots * config.num_random_tests;
-  const std::size_t projected = tests * config.num_projection_features;
+bool Forest::take_storage(const ForestConfig& config, const ForestPools& p, Arena& arena) noexcept {
+  const std::uint64_t f = config.num_features;
+  const std::uint64_t slots = p.leaf_slots;
+  const std::uint64_t tests = slots * config.num_random_tests;
+  const std::uint64_t projected = tests * config.num_projection_features;
+  const bool counting = arena.is_counting();
   bool ok = take(arena, trees_, config.num_trees) && take(arena, feature_min_, f) && take(arena, feature_max_, f) &&
             take(arena, offset_, f) && take(arena, scale_, f) && take(arena, draw_lo_, f) && take(arena, draw_hi_, f) &&
             take(arena, visit_scratch_, p.nodes_per_tree) && take(arena, slot_map_, (p.nodes_per_tree + 1U) / 2U);
   for (std::size_t t = 0; ok && t < config.num_trees; ++t) {
-    Tree* tree = ::new (static_cast<void*>(trees_ + t)) Tree();
-    ok = take(arena, tree->nodes, p.nodes_per_tree);
+    detail::Node* nodes = nullptr;
+    ok = take(arena, nodes, p.nodes_per_tree);
+    if (!counting && ok) (::new (static_cast<void*>(trees_ + t)) Tree())->nodes = nodes;
   }
   detail::LeafHead* heads = nullptr;
   std::uint32_t* label_counts = nullptr;
@@ -131,8 +123,30 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   ok = ok && take(arena, heads, slots) && take(arena, label_counts, slots * config.num_classes) &&
        take(arena, test_features, projected) && take(arena, test_weights, projected) &&
        take(arena, test_thresholds, tests) && take(arena, test_counts, tests * 2U * config.num_classes) &&
-       slots_.init(arena, slots) == Status::ok;
-  if (!ok) return Status::capacity_exceeded;
+       slots_.init(arena, static_cast<std::size_t>(slots)) == Status::ok;
+  if (!ok || counting) return ok;
+  for (std::size_t t = 0; t < config.num_trees; ++t) {  // every tree's leaves live in the shared arrays
+    Tree& tree = trees_[t];
+    tree.slots = &slots_;
+    tree.max_nodes = p.nodes_per_tree;
+    tree.leaves = heads;
+    tree.label_counts = label_counts;
+    tree.test_features = test_features;
+    tree.test_weights = test_weights;
+    tree.test_thresholds = test_thresholds;
+    tree.test_counts = test_counts;
+  }
+  return true;
+}
+
+Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
+  initialized_ = false;
+  const ForestPools p = pools(config);
+  if (p.leaf_slots == 0) return Status::invalid_config;
+  const std::size_t used_before = arena.used();
+  if (!take_storage(config, p, arena)) return Status::capacity_exceeded;
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
+  const std::size_t f = config.num_features;
   config_ = config;
   pools_ = p;
   footprint_ = arena.used() - used_before;
@@ -145,17 +159,8 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   refresh_scaling();
   const TreeContext context{&config_, draw_lo_, draw_hi_};
   for (std::size_t t = 0; t < config.num_trees; ++t) {
-    Tree& tree = trees_[t];
-    tree.slots = &slots_;
-    tree.max_nodes = p.nodes_per_tree;
-    tree.leaves = heads;
-    tree.label_counts = label_counts;
-    tree.test_features = test_features;
-    tree.test_weights = test_weights;
-    tree.test_thresholds = test_thresholds;
-    tree.test_counts = test_counts;
-    tree.rng.seed_with(config.seed, tree_stream(t));
-    detail::plant_root(tree, context);
+    trees_[t].rng.seed_with(config.seed, tree_stream(t));
+    detail::plant_root(trees_[t], context);
   }
   initialized_ = true;
   return Status::ok;

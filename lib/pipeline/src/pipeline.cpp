@@ -42,20 +42,8 @@ const char* stage_name(std::size_t stage) noexcept {
 }
 
 std::size_t Pipeline::required_bytes(const PipelineConfig& c) noexcept {
-  const std::size_t f = c.forest.num_features;
-  const std::size_t clusters = c.cluster.max_clusters;
-  const std::size_t tracks = c.tracker.max_tracks;
-  const std::uint32_t batch = c.discriminator.max_samples_per_frame;
-  return cluster::Preprocessor::required_bytes(c.preprocess) + cluster::Clusterer::required_bytes(c.cluster) +
-         cluster::ClusterSet::required_bytes(clusters, c.cluster.max_input_points) +
-         label::Annotator::required_bytes(c.annotator) + track::Tracker::required_bytes(c.tracker) +
-         label::Discriminator::required_bytes(c.discriminator) + orf::Forest::required_bytes(c.forest) +
-         2 * label::SampleBatch::required_bytes(batch, c.forest.num_features) +
-         Arena::bytes_for<PointXYZI>(c.preprocess.max_input_points) + Arena::bytes_for<ClusterOutput>(clusters) +
-         Arena::bytes_for<float>(clusters * f) + Arena::bytes_for<label::Annotation>(clusters) +
-         Arena::bytes_for<track::Measurement>(clusters) + Arena::bytes_for<track::TrackOutput>(tracks) +
-         Arena::bytes_for<TrackOutput>(tracks) + 2 * Arena::bytes_for<std::uint32_t>(tracks) +
-         Arena::bytes_for<float>(tracks * kK) + Arena::bytes_for<std::uint32_t>(clusters);
+  Pipeline probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(c, arena, nullptr); });
 }
 
 Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock) noexcept {
@@ -93,6 +81,7 @@ Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock)
   for (const Status s : parts) {
     if (s != Status::ok) return s == Status::invalid_config ? s : Status::capacity_exceeded;
   }
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   feature_rows_.resize(clusters * f);
   slot_ids_.resize(tracks);
   slot_votes_.resize(tracks * kK);

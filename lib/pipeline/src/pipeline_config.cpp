@@ -45,7 +45,7 @@ PipelineConfig PipelineConfig::ecu() noexcept {
   // is what follows the voxel grid, by what a sweep leaves: 45-63 k voxels of 0.1 m (cap
   // 72 Ki), 9-22 k points after the z clip and the ground removal for the clusterer (cap
   // 32 Ki, KITTI 0000's largest is 25 982; a larger cloud is clustered up to it and flagged
-  // kFramePointsCapped), 512 clusters, and the forest's pool: 1.5 MiB (1 114 leaf slots)
+  // kFramePointsCapped), 512 clusters, and the forest's pool: 1.5 MiB (1 115 leaf slots)
   // instead of 32 MiB; the 300-frame synthetic drive grows 1 044 leaves, a longer drive fills
   // it and then refuses splits (counted) and relies on tree replacement to regrow.
   PipelineConfig c;

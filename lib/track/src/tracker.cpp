@@ -64,10 +64,8 @@ MotionModel Track::dominant_model() const noexcept {
 }
 
 std::size_t Tracker::required_bytes(const TrackerConfig& c) noexcept {
-  return Arena::bytes_for<Track>(c.max_tracks) + Arena::bytes_for<IndexPoolRef::Index>(c.max_tracks) +
-         Arena::bytes_for<Vec2f>(c.max_measurements) + Arena::bytes_for<std::uint32_t>(c.max_measurements) +
-         Arena::bytes_for<std::uint8_t>(c.max_measurements) + Arena::bytes_for<std::uint32_t>(c.max_tracks) +
-         Arena::bytes_for<Vec2f>(c.max_tracks) + Arena::bytes_for<std::uint8_t>(c.max_tracks);
+  Tracker probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(c, arena); });
 }
 
 Status Tracker::init(const TrackerConfig& config, Arena& arena) noexcept {
@@ -79,7 +77,6 @@ Status Tracker::init(const TrackerConfig& config, Arena& arena) noexcept {
   }
   config_ = config;
   const bool storage_ok = tracks_.init(arena, config.max_tracks) == Status::ok &&
-                          tracks_.resize(config.max_tracks) == Status::ok &&
                           slots_.init(arena, config.max_tracks) == Status::ok &&
                           positions_.init(arena, config.max_measurements) == Status::ok &&
                           source_.init(arena, config.max_measurements) == Status::ok &&
@@ -88,6 +85,8 @@ Status Tracker::init(const TrackerConfig& config, Arena& arena) noexcept {
                           unique_positions_.init(arena, config.max_tracks) == Status::ok &&
                           redundant_.init(arena, config.max_tracks) == Status::ok;
   if (!storage_ok) return Status::capacity_exceeded;
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
+  if (tracks_.resize(config.max_tracks) != Status::ok) return Status::capacity_exceeded;
   const float var_z = config.measurement_sigma_m * config.measurement_sigma_m;
   r_ = MeasCov::Identity() * var_z;
   p0_ = StateCov::Zero();

@@ -6,15 +6,30 @@
 // such module states its need as required_bytes(config)) and owns it: a static array on
 // the ECU, a std::vector on the host.  Nothing is ever freed piecemeal; reset() releases
 // everything at once.
+//
+// required_bytes() is not written by hand: it runs the module's own init() against a
+// counting arena (Arena::counting(), bytes_taken_by()), which hands out no memory and
+// only adds up what each request would take.  init() takes all its storage first and
+// returns Status::ok right there when arena.is_counting() (docs/conventions.md, "Memory").
+// The count is exact for a buffer aligned to Arena::kBufferAlignment (what malloc and
+// operator new return; alignas(otl::Arena::kBufferAlignment) for a static array): such a
+// buffer of exactly required_bytes() bytes holds the module, one byte less does not.  A
+// buffer at an arbitrary address needs up to kBufferAlignment - 1 bytes more.
 
 #include <cstddef>
 #include <cstdint>
 #include <new>
 
+#include "otl/core/status.hpp"
+
 namespace otl {
 
 class Arena {
  public:
+  /// The largest alignment lib/ asks an arena for, and the buffer alignment at which
+  /// required_bytes() is exact.
+  static constexpr std::size_t kBufferAlignment = alignof(std::max_align_t);
+
   Arena() noexcept = default;
   Arena(void* buffer, std::size_t bytes) noexcept
       : base_(static_cast<unsigned char*>(buffer)), capacity_(buffer != nullptr ? bytes : 0) {}
@@ -22,21 +37,29 @@ class Arena {
   Arena(const Arena&) = delete;
   Arena& operator=(const Arena&) = delete;
 
+  /// An arena without a buffer that grants every request in its count and returns nullptr:
+  /// used() is then what the same requests take from a buffer aligned to kBufferAlignment
+  /// (SIZE_MAX once the sum overflows).
+  static Arena counting() noexcept { return Arena(Counting{}); }
+  bool is_counting() const noexcept { return counting_; }
+
   /// Uninitialised room for count objects of type T, aligned for T; nullptr when it does
-  /// not fit (the shortfall is added to failed_bytes()).
+  /// not fit (the shortfall is added to failed_bytes()) and always from a counting arena.
   template <class T>
   T* allocate(std::size_t count) noexcept {
+    static_assert(alignof(T) <= kBufferAlignment, "required_bytes() would depend on the buffer's address");
     if (count > (SIZE_MAX / sizeof(T))) {
-      failed_bytes_ = SIZE_MAX;
+      if (counting_) used_ = SIZE_MAX;
+      failed_bytes_ = counting_ ? failed_bytes_ : SIZE_MAX;
       return nullptr;
     }
     return static_cast<T*>(allocate_bytes(count * sizeof(T), alignof(T)));
   }
 
-  /// Uninitialised bytes with the given power-of-two alignment, or nullptr.
+  /// Uninitialised bytes with the given power-of-two alignment (<= kBufferAlignment), or nullptr.
   void* allocate_bytes(std::size_t bytes, std::size_t alignment) noexcept;
 
-  /// Bytes handed out so far, alignment padding included.
+  /// Bytes handed out (or, counting, granted) so far, alignment padding included.
   std::size_t used() const noexcept { return used_; }
   std::size_t capacity() const noexcept { return capacity_; }
   std::size_t remaining() const noexcept { return capacity_ - used_; }
@@ -48,18 +71,32 @@ class Arena {
     failed_bytes_ = 0;
   }
 
-  /// Worst-case bytes to reserve for count objects of T taken from an arena (payload plus
-  /// the padding its alignment can cost); modules add these up in required_bytes().
+  /// Worst-case bytes for count objects of T at any position in an arena (payload plus the
+  /// padding its alignment can cost): for a caller's own arrays placed in an arena beside
+  /// modules.  Modules never add these up; their required_bytes() counts their init().
   template <class T>
   static constexpr std::size_t bytes_for(std::size_t count) noexcept {
     return count * sizeof(T) + alignof(T) - 1;
   }
 
  private:
+  struct Counting {};
+  explicit Arena(Counting) noexcept : capacity_(SIZE_MAX), counting_(true) {}
+
   unsigned char* base_ = nullptr;
   std::size_t capacity_ = 0;
   std::size_t used_ = 0;
   std::size_t failed_bytes_ = 0;
+  bool counting_ = false;
 };
+
+/// The arena bytes init(arena) takes: init run against Arena::counting().  Every module's
+/// required_bytes() is this around its own init(); 0 when init fails (an invalid config),
+/// SIZE_MAX when the count overflows size_t.
+template <class Init>
+std::size_t bytes_taken_by(Init&& init) noexcept {
+  Arena counter = Arena::counting();
+  return init(counter) == Status::ok ? counter.used() : 0;
+}
 
 }  // namespace otl

@@ -122,11 +122,11 @@ class BoundedRingBuffer : public RingBufferRef<T> {
   BoundedRingBuffer() noexcept = default;
   ~BoundedRingBuffer() { destroy(); }
 
-  /// Takes capacity default-constructed slots from arena.
+  /// Takes capacity default-constructed slots from arena (none, and ok, from a counting arena).
   Status init(Arena& arena, std::size_t capacity) noexcept {
     destroy();
     T* slots = arena.allocate<T>(capacity);
-    if (slots == nullptr && capacity > 0) return Status::capacity_exceeded;
+    if (slots == nullptr && capacity > 0) return arena.is_counting() ? Status::ok : Status::capacity_exceeded;
     for (std::size_t i = 0; i < capacity; ++i) ::new (static_cast<void*>(slots + i)) T();
     owned_ = slots;
     owned_count_ = capacity;

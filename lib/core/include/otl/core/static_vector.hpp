@@ -166,13 +166,14 @@ class BoundedVector : public VectorRef<T> {
   ~BoundedVector() { this->clear(); }
 
   /// Takes capacity elements of storage from arena; Status::capacity_exceeded (and a
-  /// zero-capacity vector) when the arena has not enough room left.
+  /// zero-capacity vector) when the arena has not enough room left.  From a counting arena:
+  /// ok and a zero-capacity vector.
   Status init(Arena& arena, std::size_t capacity) noexcept {
     this->clear();
     T* storage = arena.allocate<T>(capacity);
     if (storage == nullptr && capacity > 0) {
       this->rebind(nullptr, 0);
-      return Status::capacity_exceeded;
+      return arena.is_counting() ? Status::ok : Status::capacity_exceeded;
     }
     this->rebind(storage, capacity);
     return Status::ok;

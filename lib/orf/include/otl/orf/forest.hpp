@@ -69,7 +69,7 @@ class Forest {
   Forest(const Forest&) = delete;
   Forest& operator=(const Forest&) = delete;
 
-  /// Arena bytes init() takes for config (worst case alignment padding included; at most
+  /// Arena bytes init() takes for config (its init() run against a counting arena; at most
   /// config.memory_budget_bytes); 0 for an invalid config.
   static std::size_t required_bytes(const ForestConfig& config) noexcept;
   /// The pools config.memory_budget_bytes buys: the most leaf slots whose forest fits.
@@ -133,6 +133,11 @@ class Forest {
  private:
   friend struct detail::CheckpointCodec;
 
+  /// Takes (and binds to the trees) every array of a forest with pools p, in one fixed
+  /// order: init()'s storage, and through a counting arena what pools() sizes by.
+  bool take_storage(const ForestConfig& config, const ForestPools& p, Arena& arena) noexcept;
+  /// Bytes take_storage() takes from an aligned buffer; UINT64_MAX beyond size_t.
+  static std::uint64_t storage_bytes(const ForestConfig& config, const ForestPools& p) noexcept;
   Status check_sample(Span<const float> features) const noexcept;
   void learn_range(const float* x, bool first) noexcept;
   void refresh_scaling() noexcept;
