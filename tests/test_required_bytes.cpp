@@ -1,8 +1,8 @@
 // required_bytes() of every module is its own init() run against a counting arena
 // (otl/core/arena.hpp).  For several configs of each module: a malloc-aligned buffer of
-// exactly required_bytes() holds it and init() takes every byte; one byte less fails
-// cleanly (capacity_exceeded, not initialised); a buffer at the worst address needs at most
-// Arena::kBufferAlignment - 1 bytes more.  The counting arena itself: exact padding,
+// exactly required_bytes() holds it and init() takes every byte (at the worst malloc phase);
+// one byte less fails cleanly there (capacity_exceeded, not initialised); a buffer at the
+// worst address needs at most Arena::kBufferAlignment - 1 bytes more.  The counting arena itself: exact padding,
 // nullptr, saturation.
 #include <catch2/catch.hpp>
 
@@ -16,29 +16,45 @@ using namespace otl;
 
 namespace {
 
-/// Checks the contract on a fresh object per run; `init(object, arena)`.
+unsigned char* align_up(unsigned char* p) {
+  const std::uintptr_t misalignment = reinterpret_cast<std::uintptr_t>(p) % Arena::kBufferAlignment;
+  return misalignment == 0 ? p : p + (Arena::kBufferAlignment - misalignment);
+}
+
+/// Checks the contract on a fresh object per run, at every address phase malloc may give
+/// (one on 64-bit hosts, two on 32-bit ARM); `init(object, arena)`.
 template <class Module, class Init>
 void check_exact(std::size_t required, Init&& init) {
   REQUIRE(required > 0);
   REQUIRE(required != SIZE_MAX);
-  {  // exactly required_bytes: fits, takes all of it
-    std::vector<unsigned char> buffer(required);
-    Arena arena(buffer.data(), buffer.size());
-    auto module = std::make_unique<Module>();
-    CHECK(init(*module, arena) == Status::ok);
-    CHECK(arena.used() == required);
-    CHECK(arena.failed_bytes() == 0);
+  std::vector<unsigned char> storage(required + 2 * Arena::kBufferAlignment);
+  unsigned char* aligned = align_up(storage.data());
+  std::size_t most = 0;
+  bool one_less_fails = false;
+  for (std::size_t phase = 0; phase < Arena::kPhases; ++phase) {
+    unsigned char* base = aligned + phase * Arena::kMallocAlignment;
+    {  // exactly required_bytes: fits
+      Arena arena(base, required);
+      auto module = std::make_unique<Module>();
+      CHECK(init(*module, arena) == Status::ok);
+      CHECK(arena.failed_bytes() == 0);
+      most = arena.used() > most ? arena.used() : most;
+    }
+    {  // one byte less: refused (at the worst phase), nothing initialised
+      Arena arena(base, required - 1);
+      auto module = std::make_unique<Module>();
+      const Status s = init(*module, arena);
+      if (s != Status::ok) {
+        CHECK(s == Status::capacity_exceeded);
+        CHECK_FALSE(module->initialized());
+        one_less_fails = true;
+      }
+    }
   }
-  {  // one byte less: refused, nothing initialised
-    std::vector<unsigned char> buffer(required - 1);
-    Arena arena(buffer.data(), buffer.size());
-    auto module = std::make_unique<Module>();
-    CHECK(init(*module, arena) == Status::capacity_exceeded);
-    CHECK_FALSE(module->initialized());
-  }
+  CHECK(most == required);  // and at the worst phase init() takes every byte
+  CHECK(one_less_fails);
   {  // any address: kBufferAlignment - 1 more is enough (the worst start is one past aligned)
-    std::vector<unsigned char> buffer(required + 2 * Arena::kBufferAlignment);
-    Arena arena(buffer.data() + 1, required + Arena::kBufferAlignment - 1);
+    Arena arena(aligned + 1, required + Arena::kBufferAlignment - 1);
     auto module = std::make_unique<Module>();
     CHECK(init(*module, arena) == Status::ok);
   }

@@ -7,6 +7,7 @@
 // outputs, votes) are the rest of Pipeline::required_bytes; the whole pipeline is checked
 // the same way.  Exits 1 when a check fails.
 // docs/benchmarks.md § memory.  `--smoke` (ctest): the same run, output unchanged.
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -24,17 +25,28 @@ struct Row {
   std::size_t used;  ///< measured arena.used() after init(); 0 = not measured separately
 };
 
-/// Runs init(arena) in a buffer (malloc-aligned) of exactly `required` bytes; returns the
-/// bytes it took, or SIZE_MAX when it failed or when it also succeeded in one byte less.
+/// Runs init(arena) in a buffer of exactly `required` bytes at every address phase malloc
+/// may give (one on 64-bit hosts); returns the most it took, or SIZE_MAX when it failed
+/// somewhere or when one byte less sufficed at every phase.
 template <class Init>
 std::size_t measure(std::size_t required, Init&& init) {
-  // Both buffers live until the end: the second init() forgets what the first one bound.
-  std::vector<unsigned char> short_buffer(required > 0 ? required - 1 : 0);
-  std::vector<unsigned char> buffer(required);
-  Arena short_arena(short_buffer.data(), short_buffer.size());
-  if (required > 0 && init(short_arena) == Status::ok) return SIZE_MAX;
-  Arena arena(buffer.data(), buffer.size());
-  return init(arena) == Status::ok ? arena.used() : SIZE_MAX;
+  // The storage lives until the end: a later init() forgets what an earlier one bound.
+  std::vector<unsigned char> storage(required + 2 * Arena::kBufferAlignment);
+  const std::uintptr_t misalignment = reinterpret_cast<std::uintptr_t>(storage.data()) % Arena::kBufferAlignment;
+  unsigned char* aligned = storage.data() + (misalignment == 0 ? 0 : Arena::kBufferAlignment - misalignment);
+  std::size_t most = 0;
+  bool one_less_fails = required == 0;
+  for (std::size_t phase = 0; phase < Arena::kPhases; ++phase) {
+    unsigned char* base = aligned + phase * Arena::kMallocAlignment;
+    if (required > 0) {
+      Arena short_arena(base, required - 1);
+      one_less_fails = one_less_fails || init(short_arena) != Status::ok;
+    }
+    Arena arena(base, required);
+    if (init(arena) != Status::ok) return SIZE_MAX;
+    most = arena.used() > most ? arena.used() : most;
+  }
+  return one_less_fails ? most : SIZE_MAX;
 }
 
 double mib(std::size_t bytes) { return static_cast<double>(bytes) / (1024.0 * 1024.0); }

@@ -6,9 +6,8 @@ namespace otl {
 
 void* Arena::allocate_bytes(std::size_t bytes, std::size_t alignment) noexcept {
   if (alignment == 0 || (alignment & (alignment - 1)) != 0 || alignment > kBufferAlignment) return nullptr;
-  if (counting_) {  // the padding a kBufferAlignment-aligned base would need here
-    const std::size_t padding = (alignment - used_ % alignment) % alignment;
-    used_ = (used_ > SIZE_MAX - padding || bytes > SIZE_MAX - padding - used_) ? SIZE_MAX : used_ + padding + bytes;
+  if (counting_) {
+    count_request(bytes, alignment);
     return nullptr;
   }
   const std::uintptr_t base = reinterpret_cast<std::uintptr_t>(base_);  // NOLINT: alignment arithmetic
@@ -22,6 +21,19 @@ void* Arena::allocate_bytes(std::size_t bytes, std::size_t alignment) noexcept {
   }
   used_ += padding + bytes;
   return base_ + (used_ - bytes);
+}
+
+void Arena::count_request(std::size_t bytes, std::size_t alignment) noexcept {
+  // Each phase p is a buffer starting at p * kMallocAlignment modulo kBufferAlignment: the
+  // padding this request needs there, then the bytes; used() is the largest take.
+  used_ = 0;
+  for (std::size_t p = 0; p < kPhases; ++p) {
+    std::size_t& end = phase_end_[p];
+    const std::size_t padding = (alignment - end % alignment) % alignment;
+    end = (end > SIZE_MAX - padding || bytes > SIZE_MAX - padding - end) ? SIZE_MAX : end + padding + bytes;
+    const std::size_t taken = end == SIZE_MAX ? SIZE_MAX : end - p * kMallocAlignment;
+    used_ = taken > used_ ? taken : used_;
+  }
 }
 
 }  // namespace otl

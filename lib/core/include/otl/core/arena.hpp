@@ -11,10 +11,12 @@
 // counting arena (Arena::counting(), bytes_taken_by()), which hands out no memory and
 // only adds up what each request would take.  init() takes all its storage first and
 // returns Status::ok right there when arena.is_counting() (docs/conventions.md, "Memory").
-// The count is exact for a buffer aligned to Arena::kBufferAlignment (what malloc and
-// operator new return; alignas(otl::Arena::kBufferAlignment) for a static array): such a
-// buffer of exactly required_bytes() bytes holds the module, one byte less does not.  A
-// buffer at an arbitrary address needs up to kBufferAlignment - 1 bytes more.
+// The count holds for any buffer aligned like malloc's (alignof(std::max_align_t): malloc,
+// operator new, std::vector storage) or more (alignas(otl::Arena::kBufferAlignment) for a
+// static array): such a buffer of exactly required_bytes() bytes holds the module, and one
+// byte less does not at the worst such address (where malloc's alignment is below the 16
+// bytes lib/ asks for, the count is the larger of the phases it may have).  A buffer at an
+// arbitrary address needs up to kBufferAlignment - 1 bytes more.
 
 #include <cstddef>
 #include <cstdint>
@@ -26,9 +28,12 @@ namespace otl {
 
 class Arena {
  public:
-  /// The largest alignment lib/ asks an arena for, and the buffer alignment at which
-  /// required_bytes() is exact.
-  static constexpr std::size_t kBufferAlignment = alignof(std::max_align_t);
+  /// The largest alignment lib/ asks an arena for (Eigen's fixed-size vectors).
+  static constexpr std::size_t kBufferAlignment = 16;
+  /// What malloc guarantees; a counting arena follows every phase of it modulo kBufferAlignment.
+  static constexpr std::size_t kMallocAlignment =
+      alignof(std::max_align_t) < kBufferAlignment ? alignof(std::max_align_t) : kBufferAlignment;
+  static constexpr std::size_t kPhases = kBufferAlignment / kMallocAlignment;
 
   Arena() noexcept = default;
   Arena(void* buffer, std::size_t bytes) noexcept
@@ -38,8 +43,8 @@ class Arena {
   Arena& operator=(const Arena&) = delete;
 
   /// An arena without a buffer that grants every request in its count and returns nullptr:
-  /// used() is then what the same requests take from a buffer aligned to kBufferAlignment
-  /// (SIZE_MAX once the sum overflows).
+  /// used() is then the most the same requests take from a malloc-aligned buffer (SIZE_MAX
+  /// once the sum overflows).
   static Arena counting() noexcept { return Arena(Counting{}); }
   bool is_counting() const noexcept { return counting_; }
 
@@ -49,7 +54,7 @@ class Arena {
   T* allocate(std::size_t count) noexcept {
     static_assert(alignof(T) <= kBufferAlignment, "required_bytes() would depend on the buffer's address");
     if (count > (SIZE_MAX / sizeof(T))) {
-      if (counting_) used_ = SIZE_MAX;
+      if (counting_) count_request(SIZE_MAX, 1);
       failed_bytes_ = counting_ ? failed_bytes_ : SIZE_MAX;
       return nullptr;
     }
@@ -81,13 +86,17 @@ class Arena {
 
  private:
   struct Counting {};
-  explicit Arena(Counting) noexcept : capacity_(SIZE_MAX), counting_(true) {}
+  explicit Arena(Counting) noexcept : capacity_(SIZE_MAX), counting_(true) {
+    for (std::size_t p = 0; p < kPhases; ++p) phase_end_[p] = p * kMallocAlignment;
+  }
+  void count_request(std::size_t bytes, std::size_t alignment) noexcept;
 
   unsigned char* base_ = nullptr;
   std::size_t capacity_ = 0;
   std::size_t used_ = 0;
   std::size_t failed_bytes_ = 0;
   bool counting_ = false;
+  std::size_t phase_end_[kPhases] = {};  // counting: the end address from each possible start phase
 };
 
 /// The arena bytes init(arena) takes: init run against Arena::counting().  Every module's
