@@ -177,7 +177,7 @@ bool number_option(const char* command, const Options& o, const std::string& nam
 const std::vector<std::string> kForestOptions = {"trees",    "depth",  "tests", "projection", "counter", "epochs",
                                                  "nodes",    "seed",   "score", "scaling",    "classes", "features",
                                                  "min-gain", "memory-bytes", "warmup", "replace-interval",
-                                                 "replace-oob-error"};
+                                                 "replace-oob-error", "replay", "replay-updates"};
 
 std::vector<std::string> with_forest_options(std::vector<std::string> extra) {
   extra.insert(extra.end(), kForestOptions.begin(), kForestOptions.end());
@@ -198,7 +198,9 @@ bool forest_config(const char* command, const Options& o, ForestConfig& c, int& 
                           {"classes", &c.num_classes},
                           {"features", &c.num_features},
                           {"warmup", &c.scaling_warmup_samples},
-                          {"replace-interval", &c.replacement_interval_samples}};
+                          {"replace-interval", &c.replacement_interval_samples},
+                          {"replay", &c.replay_capacity_samples},
+                          {"replay-updates", &c.replay_updates_per_sample}};
   for (const Field& f : fields) {
     std::uint64_t v = *f.value;
     if (!number_option(command, o, f.name, v, exit_code)) return false;

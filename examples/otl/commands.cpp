@@ -101,6 +101,8 @@ const std::vector<Command>& commands() {
        "              --memory-bytes 33554432 (or --nodes N: N nodes per tree on average) --seed 2021\n"
        "              --score gain|reference --scaling per-feature|common --classes 3 --features 61\n"
        "              --min-gain 0 --warmup 50 --replace-interval 1000 (0: off) --replace-oob-error 0.5\n"
+       "              --replay M --replay-updates R (replay buffer of the last M samples, R of them\n"
+       "              learned again after each new one; 0 0: off)\n"
        "\n"
        "Streams the training samples in file order; after every step evaluates on the test set\n"
        "(accuracy, macro-F1, confusion); repeats with seeds seed..seed+seeds-1 and prints mean +- std\n"

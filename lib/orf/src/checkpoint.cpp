@@ -18,6 +18,12 @@ constexpr std::uint32_t kCheckpointMagic = 0x434C544FU;  // "OTLC" in file order
 constexpr std::uint16_t kCheckpointVersion = 2;  // 1: fixed per-tree pools, no replacement (refused)
 constexpr std::size_t kFramingBytes = 16;  // magic, version, reserved, total size
 constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8 + 8 + 4 + 4;
+/// Bit 0 of the config's flags word (formerly reserved, 0): the replay buffer is on; its two
+/// config fields follow the config and its state the trees.  A forest without it writes the
+/// version-2 bytes it always wrote.
+constexpr std::uint16_t kFlagReplay = 1U;
+constexpr std::size_t kReplayConfigBytes = 2 * 4;
+constexpr std::size_t kReplayStateBytes = 4 + 4 + 16 + 8;
 constexpr std::size_t kStatCount = 9;
 constexpr std::size_t kTreeHeaderBytes = 16 + 6 * 8 + 2 * 4 + 2 * 4;
 constexpr std::uint8_t kNodeReferenced = 1U;
@@ -44,11 +50,16 @@ void write_config(ByteWriter& w, const ForestConfig& c) noexcept {
   w.write_f32(c.min_gain);
   w.write_u8(static_cast<std::uint8_t>(c.score_formula));
   w.write_u8(static_cast<std::uint8_t>(c.feature_scaling));
-  w.write_u16(0);
+  const bool replay = c.replay_capacity_samples != 0;
+  w.write_u16(replay ? kFlagReplay : 0U);
   w.write_u64(c.seed);
   w.write_u64(c.memory_budget_bytes);
   w.write_f32(c.replacement_max_oob_error);
   w.write_u32(c.replacement_interval_samples);
+  if (replay) {
+    w.write_u32(c.replay_capacity_samples);
+    w.write_u32(c.replay_updates_per_sample);
+  }
 }
 
 void read_config(ByteReader& r, ForestConfig& c) noexcept {
@@ -69,7 +80,14 @@ void read_config(ByteReader& r, ForestConfig& c) noexcept {
   r.read_u32(c.replacement_interval_samples);
   c.score_formula = static_cast<ScoreFormula>(formula);
   c.feature_scaling = static_cast<FeatureScaling>(scaling);
-  if (reserved != 0) c.num_classes = 0;  // fails validate(): reserved bits must be zero
+  c.replay_capacity_samples = 0;
+  c.replay_updates_per_sample = 0;
+  if ((reserved & kFlagReplay) != 0U) {
+    r.read_u32(c.replay_capacity_samples);
+    r.read_u32(c.replay_updates_per_sample);
+    if (c.replay_capacity_samples == 0) c.num_classes = 0;  // a set flag with the buffer off: damage
+  }
+  if ((reserved & ~kFlagReplay) != 0U) c.num_classes = 0;  // fails validate(): reserved bits must be zero
 }
 
 void write_rng(ByteWriter& w, const Pcg32& rng) noexcept {
@@ -166,6 +184,9 @@ struct CheckpointCodec {
   static std::size_t size(const Forest& f) noexcept {
     const ForestConfig& c = f.config_;
     std::size_t n = kFramingBytes + kConfigBytes + 16U + 8U * kStatCount + 8U * c.num_features + 4U;
+    if (c.replay_capacity_samples != 0) {
+      n += kReplayConfigBytes + kReplayStateBytes + static_cast<std::size_t>(f.replay_count_) * (4U * c.num_features + 1U);
+    }
     for (std::size_t t = 0; t < c.num_trees; ++t) {
       const Tree& tree = f.trees_[t];
       n += kTreeHeaderBytes + tree.node_count * node_record_bytes(c) + tree.leaf_count * leaf_record_bytes(c);
@@ -178,6 +199,53 @@ struct CheckpointCodec {
                             s.splits, s.splits_refused, s.oob_samples, s.oob_errors, s.trees_replaced}) {
       w.write_u64(v);
     }
+  }
+
+  /// The replay buffer: fill, next row, its generator, the replay count, then the rows held
+  /// (oldest first is not needed: rows are stored in buffer order) and their labels.
+  static void write_replay(ByteWriter& w, const Forest& f) noexcept {
+    w.write_u32(f.replay_count_);
+    w.write_u32(f.replay_next_);
+    write_rng(w, f.replay_rng_);
+    w.write_u64(f.stats_.replays);
+    const std::size_t values = static_cast<std::size_t>(f.replay_count_) * f.config_.num_features;
+    for (std::size_t i = 0; i < values; ++i) w.write_f32(f.replay_rows_[i]);
+    for (std::uint32_t i = 0; i < f.replay_count_; ++i) w.write_u8(f.replay_labels_[i]);
+  }
+
+  static bool read_replay(ByteReader& r, Forest& f, bool apply) noexcept {
+    const ForestConfig& c = f.config_;
+    std::uint32_t count = 0;
+    std::uint32_t next = 0;
+    std::uint64_t replays = 0;
+    r.read_u32(count);
+    r.read_u32(next);
+    bool ok = read_rng(r, f.replay_rng_, apply);
+    r.read_u64(replays);
+    // A ring fills from row 0: until it is full the next row is the fill.
+    ok = ok && count <= c.replay_capacity_samples && next < c.replay_capacity_samples &&
+         (count == c.replay_capacity_samples || next == count) && replays <= kMaxPlausibleCount &&
+         records_fit(count, 4U * c.num_features + 1U, r.remaining());
+    if (!ok) return false;
+    const std::size_t values = static_cast<std::size_t>(count) * c.num_features;
+    for (std::size_t i = 0; i < values; ++i) {
+      float v = 0.0F;
+      r.read_f32(v);
+      ok = ok && std::isfinite(v);
+      if (apply) f.replay_rows_[i] = v;
+    }
+    for (std::uint32_t i = 0; i < count; ++i) {
+      std::uint8_t label = 0;
+      r.read_u8(label);
+      ok = ok && label < c.num_classes;
+      if (apply) f.replay_labels_[i] = label;
+    }
+    if (apply) {
+      f.replay_count_ = count;
+      f.replay_next_ = next;
+      f.stats_.replays = replays;
+    }
+    return ok;
   }
 
   static void write_tree(ByteWriter& w, const Tree& tree, const ForestConfig& c) noexcept {
@@ -232,6 +300,7 @@ struct CheckpointCodec {
     for (std::size_t i = 0; i < f.config_.num_features; ++i) w.write_f32(f.feature_min_[i]);
     for (std::size_t i = 0; i < f.config_.num_features; ++i) w.write_f32(f.feature_max_[i]);
     for (std::size_t t = 0; t < f.config_.num_trees; ++t) write_tree(w, f.trees_[t], f.config_);
+    if (f.config_.replay_capacity_samples != 0) write_replay(w, f);
     w.write_u32(crc32(w.written()));
     if (w.status() != Status::ok) return w.status();
     written = w.size();
@@ -460,6 +529,7 @@ struct CheckpointCodec {
     for (std::size_t t = 0; ok && t < f.config_.num_trees; ++t) {
       ok = read_tree(r, bytes, f, f.trees_[t], stats, totals, apply);
     }
+    if (ok && f.config_.replay_capacity_samples != 0) ok = read_replay(r, f, apply);
     if (r.status() != Status::ok || r.remaining() != 0U) return Status::corrupt_data;
     // The forest's counters are the trees' (every split, refusal and replacement is counted
     // in both; a sample is out of bag for the forest when it is for at least one tree).

@@ -21,6 +21,8 @@ bool fields_valid(const ForestConfig& c) noexcept {
          c.counter_threshold >= 1 && !std::isnan(c.min_gain) && c.scaling_warmup_samples >= 1 &&
          c.replacement_max_oob_error >= 0.0F && c.replacement_max_oob_error <= 1.0F &&
          (c.score_formula == ScoreFormula::information_gain || c.score_formula == ScoreFormula::reference) &&
+         c.replay_capacity_samples <= kMaxReplaySamples && c.replay_updates_per_sample <= kMaxReplayUpdates &&
+         (c.replay_capacity_samples == 0) == (c.replay_updates_per_sample == 0) &&
          (c.feature_scaling == FeatureScaling::per_feature || c.feature_scaling == FeatureScaling::common);
 }
 
@@ -46,6 +48,8 @@ bool take(Arena& arena, T*& out, std::uint64_t count) noexcept {
 
 /// Tree stream t never collides with the forest's own stream (Pcg32::kDefaultStream).
 std::uint64_t tree_stream(std::size_t t) noexcept { return static_cast<std::uint64_t>(t) + 1U; }
+/// The replay buffer's stream: beyond every tree's (t + 1 <= kMaxTrees).
+constexpr std::uint64_t kReplayStream = std::uint64_t{1} << 32;
 
 }  // namespace
 
@@ -62,7 +66,9 @@ bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
          a.feature_scaling == b.feature_scaling && a.scaling_warmup_samples == b.scaling_warmup_samples &&
          a.replacement_interval_samples == b.replacement_interval_samples &&
          !(a.replacement_max_oob_error < b.replacement_max_oob_error) &&
-         !(b.replacement_max_oob_error < a.replacement_max_oob_error) && a.seed == b.seed;
+         !(b.replacement_max_oob_error < a.replacement_max_oob_error) &&
+         a.replay_capacity_samples == b.replay_capacity_samples &&
+         a.replay_updates_per_sample == b.replay_updates_per_sample && a.seed == b.seed;
 }
 
 ForestPools Forest::pools(const ForestConfig& c) noexcept {
@@ -124,6 +130,10 @@ bool Forest::take_storage(const ForestConfig& config, const ForestPools& p, Aren
        take(arena, test_features, projected) && take(arena, test_weights, projected) &&
        take(arena, test_thresholds, tests) && take(arena, test_counts, tests * 2U * config.num_classes) &&
        slots_.init(arena, static_cast<std::size_t>(slots)) == Status::ok;
+  const std::uint64_t replay = config.replay_capacity_samples;
+  replay_rows_ = nullptr;
+  replay_labels_ = nullptr;
+  if (replay > 0) ok = ok && take(arena, replay_rows_, replay * f) && take(arena, replay_labels_, replay);
   if (!ok || counting) return ok;
   for (std::size_t t = 0; t < config.num_trees; ++t) {  // every tree's leaves live in the shared arrays
     Tree& tree = trees_[t];
@@ -152,6 +162,9 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   footprint_ = arena.used() - used_before;
   stats_ = ForestStats{};
   rng_.seed_with(config.seed);
+  replay_rng_.seed_with(config.seed, kReplayStream);
+  replay_count_ = 0;
+  replay_next_ = 0;
   for (std::size_t i = 0; i < f; ++i) {
     feature_min_[i] = 0.0F;
     feature_max_[i] = 0.0F;
@@ -242,7 +255,28 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
   if (stats_.samples_learned == config_.scaling_warmup_samples) refresh_scaling();
   float scaled[kMaxFeatures];
   scale(features.data(), scaled);
+  learn_scaled(scaled, label, rng_, true);
+  if (config_.replay_capacity_samples != 0) keep_and_replay(features.data(), label);
+  return Status::ok;
+}
 
+void Forest::keep_and_replay(const float* x, std::uint32_t label) noexcept {
+  const std::size_t f_count = config_.num_features;
+  float* row = replay_rows_ + static_cast<std::size_t>(replay_next_) * f_count;
+  for (std::size_t f = 0; f < f_count; ++f) row[f] = x[f];
+  replay_labels_[replay_next_] = static_cast<std::uint8_t>(label);
+  replay_next_ = replay_next_ + 1U == config_.replay_capacity_samples ? 0U : replay_next_ + 1U;
+  if (replay_count_ < config_.replay_capacity_samples) ++replay_count_;
+  float scaled[kMaxFeatures];
+  for (std::uint32_t r = 0; r < config_.replay_updates_per_sample; ++r) {
+    const std::uint32_t pick = replay_rng_.uniform_u32(replay_count_);
+    scale(replay_rows_ + static_cast<std::size_t>(pick) * f_count, scaled);
+    learn_scaled(scaled, replay_labels_[pick], replay_rng_, false);
+    ++stats_.replays;
+  }
+}
+
+void Forest::learn_scaled(const float* scaled, std::uint32_t label, Pcg32& draws, bool fresh) noexcept {
   const TreeContext context{&config_, draw_lo_, draw_hi_};
   float oob_votes[kMaxClasses] = {};
   bool any_oob = false;
@@ -254,7 +288,7 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
     const std::size_t count = config_.num_trees - start < kChunk ? config_.num_trees - start : kChunk;
     std::uint32_t visits[kChunk];
     std::uint32_t leaves[kChunk];
-    for (std::size_t i = 0; i < count; ++i) visits[i] = rng_.poisson(1.0);
+    for (std::size_t i = 0; i < count; ++i) visits[i] = draws.poisson(1.0);
     for (std::size_t i = 0; i < count; i += detail::kLeafBatch) {
       const std::size_t batch = count - i < detail::kLeafBatch ? count - i : detail::kLeafBatch;
       detail::find_leaves(trees_ + start + i, batch, config_.num_projection_features, scaled, leaves + i);
@@ -264,7 +298,7 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
     }
     for (std::size_t i = 0; i < count; ++i) {
       Tree& tree = trees_[start + i];
-      if (visits[i] == 0) {
+      if (visits[i] == 0 && fresh) {
         detail::add_leaf_vote(tree, leaves[i], config_.num_classes, oob_votes);
         const bool wrong = detail::leaf_label(tree, leaves[i], config_.num_classes) != label;
         ++tree.oob_samples;
@@ -280,11 +314,10 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
         if (outcome == detail::UpdateOutcome::split) ++stats_.splits;
         if (outcome == detail::UpdateOutcome::refused_pool_full) ++stats_.splits_refused;  // learned all the same
       }
-      age_and_replace(tree);
+      if (fresh) age_and_replace(tree);
     }
   }
   if (any_oob) account_oob(oob_votes, label);  // skipped when no tree is out of bag (Q20)
-  return Status::ok;
 }
 
 void Forest::age_and_replace(Tree& tree) noexcept {

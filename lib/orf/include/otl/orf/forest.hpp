@@ -40,6 +40,7 @@ struct ForestStats {
   std::uint64_t oob_samples = 0;               ///< samples with at least one out-of-bag tree
   std::uint64_t oob_errors = 0;                ///< of those, misclassified by the out-of-bag trees' soft vote
   std::uint64_t trees_replaced = 0;            ///< trees discarded and regrown (temporal knowledge weighting)
+  std::uint64_t replays = 0;                   ///< buffered samples learned again (replay buffer)
 
   /// Samples given to update() and not learned: the refused ones (a full pool never loses one).
   std::uint64_t samples_lost() const noexcept { return rejected_non_finite + rejected_bad_label + rejected_bad_size; }
@@ -85,7 +86,8 @@ class Forest {
   const ForestConfig& config() const noexcept { return config_; }
 
   /// Learns one sample (features.size() == F, label < K), one online pass, then applies
-  /// the tree replacement rule.  ok, also when a full pool refused a split (the sample was
+  /// the tree replacement rule; with the replay buffer on, keeps the sample in it and learns
+  /// replay_updates_per_sample buffered samples again.  ok, also when a full pool refused a split (the sample was
   /// learned; counted in stats().splits_refused); invalid_argument (F mismatch or label >= K)
   /// and non_finite_input are refused and counted in stats(); not_initialized.
   Status update(Span<const float> features, std::uint32_t label) noexcept;
@@ -143,6 +145,10 @@ class Forest {
   void refresh_scaling() noexcept;
   void scale(const float* x, float* scaled) const noexcept;
   void account_oob(const float* oob_votes, std::uint32_t label) noexcept;
+  /// One visit round of every tree (k ~ Poisson(1) visits each, drawn from `draws`); a fresh
+  /// sample also feeds the out-of-bag counters and ages the trees, a replayed one does not.
+  void learn_scaled(const float* scaled, std::uint32_t label, Pcg32& draws, bool fresh) noexcept;
+  void keep_and_replay(const float* x, std::uint32_t label) noexcept;
   void age_and_replace(detail::Tree& tree) noexcept;
 
   ForestConfig config_{};
@@ -159,6 +165,11 @@ class Forest {
   float* draw_hi_ = nullptr;
   std::uint8_t* visit_scratch_ = nullptr;  // checkpoint validation: one byte per node of a tree
   std::uint32_t* slot_map_ = nullptr;      // checkpoint restore: a tree's file slot -> pool slot
+  float* replay_rows_ = nullptr;           // replay buffer: capacity rows of F raw features (ring)
+  std::uint8_t* replay_labels_ = nullptr;
+  std::uint32_t replay_count_ = 0;         // rows held (<= capacity)
+  std::uint32_t replay_next_ = 0;          // row the next sample overwrites
+  Pcg32 replay_rng_{0};                    // which rows are replayed and their Poisson visits
   ForestStats stats_{};
   std::size_t footprint_ = 0;
 };

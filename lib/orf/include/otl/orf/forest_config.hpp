@@ -66,6 +66,14 @@ struct ForestConfig {
   std::uint32_t replacement_interval_samples = 1000;
   /// Largest OOB error rate (0..1) a tree may have over an interval and be kept.
   float replacement_max_oob_error = 0.5F;
+  /// Replay buffer (issue 15 item 8; docs/design/orf.md, "Replay buffer"): the last
+  /// replay_capacity_samples learned samples are kept on board (raw features + label, taken
+  /// from the memory budget), and after each new sample update() learns
+  /// replay_updates_per_sample of them again, drawn uniformly from the buffer with a seeded
+  /// stream of their own: the paper's repeated training of each batch, spread evenly over the
+  /// stream.  0 and 0 = off (default: a pure online pass, 1 + R times cheaper per sample).
+  std::uint32_t replay_capacity_samples = 0;
+  std::uint32_t replay_updates_per_sample = 0;
   /// Seed of every random choice (bagging, shuffles, tests).
   std::uint64_t seed = 2021;
 

@@ -28,6 +28,14 @@
 #ifndef OTL_ORF_MAX_RANDOM_TESTS
 #define OTL_ORF_MAX_RANDOM_TESTS 256
 #endif
+#ifndef OTL_ORF_MAX_REPLAY_SAMPLES
+/// Largest replay buffer (samples).
+#define OTL_ORF_MAX_REPLAY_SAMPLES 65536
+#endif
+#ifndef OTL_ORF_MAX_REPLAY_UPDATES
+/// Most replayed samples learned after each new one.
+#define OTL_ORF_MAX_REPLAY_UPDATES 64
+#endif
 
 namespace otl::orf {
 
@@ -37,6 +45,8 @@ constexpr std::size_t kMaxClasses = OTL_ORF_MAX_CLASSES;
 constexpr std::size_t kMaxProjectionFeatures = OTL_ORF_MAX_PROJECTION_FEATURES;
 constexpr std::size_t kMaxTrees = OTL_ORF_MAX_TREES;
 constexpr std::size_t kMaxRandomTests = OTL_ORF_MAX_RANDOM_TESTS;
+constexpr std::size_t kMaxReplaySamples = OTL_ORF_MAX_REPLAY_SAMPLES;
+constexpr std::size_t kMaxReplayUpdates = OTL_ORF_MAX_REPLAY_UPDATES;
 /// Depth is stored in one byte; the model reader's traversal stack has this many entries.
 constexpr std::size_t kMaxDepth = 255;
 
