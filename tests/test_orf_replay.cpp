@@ -47,7 +47,7 @@ TEST_CASE("replay buffer: validated, its memory in required_bytes and inside the
   CHECK(f.arena.used() == f.buffer.size());
 }
 
-TEST_CASE("replay buffer: each sample costs 1 + R learning rounds, counted; learning is deterministic", "[orf][replay]") {
+TEST_CASE("replay buffer: each sample costs 1 + R learning rounds, counted, and learning is deterministic", "[orf][replay]") {
   const orf_test::Samples s = orf_test::mixed_scale(300, 61, 5);
   const ForestConfig c = replay_config(50, 4);
   orf_test::OwnedForest a(c);
@@ -102,7 +102,7 @@ TEST_CASE("replay buffer: allocation-free per sample", "[orf][replay]") {
   CHECK(f.forest.stats().replays == 300U * 8U);
 }
 
-TEST_CASE("replay buffer: a checkpoint carries the buffer; the restored forest continues identically",
+TEST_CASE("replay buffer: a checkpoint carries the buffer, the restored forest continues identically",
           "[orf][replay][checkpoint]") {
   const orf_test::Samples s = orf_test::mixed_scale(400, 61, 8);
   const ForestConfig c = replay_config(64, 3);
