@@ -21,6 +21,8 @@ bool fields_valid(const ForestConfig& c) noexcept {
          c.counter_threshold >= 1 && !std::isnan(c.min_gain) && c.scaling_warmup_samples >= 1 &&
          c.replacement_max_oob_error >= 0.0F && c.replacement_max_oob_error <= 1.0F &&
          (c.score_formula == ScoreFormula::information_gain || c.score_formula == ScoreFormula::reference) &&
+         c.replay_capacity_samples <= kMaxReplaySamples && c.replay_updates_per_sample <= kMaxReplayUpdates &&
+         (c.replay_capacity_samples == 0) == (c.replay_updates_per_sample == 0) &&
          (c.feature_scaling == FeatureScaling::per_feature || c.feature_scaling == FeatureScaling::common);
 }
 
@@ -31,55 +33,28 @@ std::uint64_t leaves_per_tree(const ForestConfig& c, std::uint64_t slots) noexce
   return 2U * fair < kMaxLeavesPerTree ? 2U * fair : kMaxLeavesPerTree;
 }
 
-/// Arena::bytes_for<T>(count) in 64 bits (no wrap on 32-bit targets for any budget).
+/// The pools of `slots` shared leaf slots (each tree's node pool follows from them).
+ForestPools pools_for(const ForestConfig& c, std::uint64_t slots) noexcept {
+  return ForestPools{static_cast<std::uint32_t>(slots), static_cast<std::uint32_t>(2U * leaves_per_tree(c, slots) - 1U)};
+}
+
+/// count objects from arena (a 64-bit count beyond size_t cannot fit: the request saturates).
+/// True when granted, which a counting arena always does.
 template <class T>
-std::uint64_t bytes_of(std::uint64_t count) noexcept {
-  return count * sizeof(T) + alignof(T) - 1U;
-}
-
-/// Every array init() takes, in init()'s order, for `slots` shared leaf slots.
-std::uint64_t forest_bytes(const ForestConfig& c, std::uint64_t slots) noexcept {
-  const std::uint64_t leaves = leaves_per_tree(c, slots);
-  const std::uint64_t nodes = 2U * leaves - 1U;
-  const std::uint64_t tests = slots * c.num_random_tests;
-  const std::uint64_t projected = tests * c.num_projection_features;
-  return bytes_of<Tree>(c.num_trees) + 6U * bytes_of<float>(c.num_features) + bytes_of<std::uint8_t>(nodes) +
-         bytes_of<std::uint32_t>(leaves) + c.num_trees * bytes_of<detail::Node>(nodes) +
-         bytes_of<detail::LeafHead>(slots) + bytes_of<std::uint32_t>(slots * c.num_classes) +
-         bytes_of<std::uint16_t>(projected) + bytes_of<float>(projected) + bytes_of<float>(tests) +
-         bytes_of<std::uint32_t>(tests * 2U * c.num_classes) + bytes_of<IndexPoolRef::Index>(slots);
-}
-
-ForestPools derive_pools(const ForestConfig& c) noexcept {
-  if (!fields_valid(c)) return ForestPools{};
-  std::uint64_t lo = c.num_trees;  // every tree needs its root's slot
-  std::uint64_t hi = c.num_trees * kMaxLeavesPerTree;
-  const std::uint64_t fits_in = c.memory_budget_bytes < SIZE_MAX ? c.memory_budget_bytes : SIZE_MAX;
-  if (forest_bytes(c, lo) > fits_in) return ForestPools{};
-  while (lo < hi) {  // forest_bytes grows with the slot count: the largest that fits
-    const std::uint64_t mid = lo + (hi - lo + 1U) / 2U;
-    if (forest_bytes(c, mid) <= fits_in) {
-      lo = mid;
-    } else {
-      hi = mid - 1U;
-    }
-  }
-  return ForestPools{static_cast<std::uint32_t>(lo), static_cast<std::uint32_t>(2U * leaves_per_tree(c, lo) - 1U)};
-}
-
-template <class T>
-bool take(Arena& arena, T*& out, std::size_t count) noexcept {
-  out = arena.allocate<T>(count);
-  return out != nullptr;
+bool take(Arena& arena, T*& out, std::uint64_t count) noexcept {
+  out = arena.allocate<T>(count < SIZE_MAX ? static_cast<std::size_t>(count) : SIZE_MAX);
+  return out != nullptr || arena.is_counting();
 }
 
 /// Tree stream t never collides with the forest's own stream (Pcg32::kDefaultStream).
 std::uint64_t tree_stream(std::size_t t) noexcept { return static_cast<std::uint64_t>(t) + 1U; }
+/// The replay buffer's stream: beyond every tree's (t + 1 <= kMaxTrees).
+constexpr std::uint64_t kReplayStream = std::uint64_t{1} << 32;
 
 }  // namespace
 
 Status ForestConfig::validate() const noexcept {
-  return derive_pools(*this).leaf_slots != 0 ? Status::ok : Status::invalid_config;
+  return Forest::pools(*this).leaf_slots != 0 ? Status::ok : Status::invalid_config;
 }
 
 bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
@@ -91,36 +66,59 @@ bool operator==(const ForestConfig& a, const ForestConfig& b) noexcept {
          a.feature_scaling == b.feature_scaling && a.scaling_warmup_samples == b.scaling_warmup_samples &&
          a.replacement_interval_samples == b.replacement_interval_samples &&
          !(a.replacement_max_oob_error < b.replacement_max_oob_error) &&
-         !(b.replacement_max_oob_error < a.replacement_max_oob_error) && a.seed == b.seed;
+         !(b.replacement_max_oob_error < a.replacement_max_oob_error) &&
+         a.replay_capacity_samples == b.replay_capacity_samples &&
+         a.replay_updates_per_sample == b.replay_updates_per_sample && a.seed == b.seed;
 }
 
-ForestPools Forest::pools(const ForestConfig& c) noexcept { return derive_pools(c); }
+ForestPools Forest::pools(const ForestConfig& c) noexcept {
+  if (!fields_valid(c)) return ForestPools{};
+  std::uint64_t lo = c.num_trees;  // every tree needs its root's slot
+  std::uint64_t hi = c.num_trees * kMaxLeavesPerTree;
+  const std::uint64_t fits_in = c.memory_budget_bytes < SIZE_MAX ? c.memory_budget_bytes : SIZE_MAX;
+  if (storage_bytes(c, pools_for(c, lo)) > fits_in) return ForestPools{};
+  while (lo < hi) {  // the storage grows with the slot count: the largest that fits
+    const std::uint64_t mid = lo + (hi - lo + 1U) / 2U;
+    if (storage_bytes(c, pools_for(c, mid)) <= fits_in) {
+      lo = mid;
+    } else {
+      hi = mid - 1U;
+    }
+  }
+  return pools_for(c, lo);
+}
 
 std::uint64_t Forest::budget_for_leaf_slots(const ForestConfig& c, std::uint32_t leaf_slots) noexcept {
   if (!fields_valid(c) || leaf_slots < c.num_trees || leaf_slots > c.num_trees * kMaxLeavesPerTree) return 0;
-  return forest_bytes(c, leaf_slots);
+  const std::uint64_t bytes = storage_bytes(c, pools_for(c, leaf_slots));
+  return bytes != UINT64_MAX ? bytes : 0U;
+}
+
+std::uint64_t Forest::storage_bytes(const ForestConfig& c, const ForestPools& p) noexcept {
+  Forest probe;
+  Arena counter = Arena::counting();
+  (void)probe.take_storage(c, p, counter);
+  return counter.used() != SIZE_MAX ? counter.used() : UINT64_MAX;
 }
 
 std::size_t Forest::required_bytes(const ForestConfig& c) noexcept {
-  const ForestPools p = derive_pools(c);
-  return p.leaf_slots != 0 ? static_cast<std::size_t>(forest_bytes(c, p.leaf_slots)) : 0U;
+  Forest probe;
+  return bytes_taken_by([&](Arena& arena) { return probe.init(c, arena); });
 }
 
-Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
-  initialized_ = false;
-  const ForestPools p = derive_pools(config);
-  if (p.leaf_slots == 0) return Status::invalid_config;
-  const std::size_t used_before = arena.used();
-  const std::size_t f = config.num_features;
-  const std::size_t slots = p.leaf_slots;
-  const std::size_t tests = slots * config.num_random_tests;
-  const std::size_t projected = tests * config.num_projection_features;
+bool Forest::take_storage(const ForestConfig& config, const ForestPools& p, Arena& arena) noexcept {
+  const std::uint64_t f = config.num_features;
+  const std::uint64_t slots = p.leaf_slots;
+  const std::uint64_t tests = slots * config.num_random_tests;
+  const std::uint64_t projected = tests * config.num_projection_features;
+  const bool counting = arena.is_counting();
   bool ok = take(arena, trees_, config.num_trees) && take(arena, feature_min_, f) && take(arena, feature_max_, f) &&
             take(arena, offset_, f) && take(arena, scale_, f) && take(arena, draw_lo_, f) && take(arena, draw_hi_, f) &&
             take(arena, visit_scratch_, p.nodes_per_tree) && take(arena, slot_map_, (p.nodes_per_tree + 1U) / 2U);
   for (std::size_t t = 0; ok && t < config.num_trees; ++t) {
-    Tree* tree = ::new (static_cast<void*>(trees_ + t)) Tree();
-    ok = take(arena, tree->nodes, p.nodes_per_tree);
+    detail::Node* nodes = nullptr;
+    ok = take(arena, nodes, p.nodes_per_tree);
+    if (!counting && ok) (::new (static_cast<void*>(trees_ + t)) Tree())->nodes = nodes;
   }
   detail::LeafHead* heads = nullptr;
   std::uint32_t* label_counts = nullptr;
@@ -131,20 +129,13 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
   ok = ok && take(arena, heads, slots) && take(arena, label_counts, slots * config.num_classes) &&
        take(arena, test_features, projected) && take(arena, test_weights, projected) &&
        take(arena, test_thresholds, tests) && take(arena, test_counts, tests * 2U * config.num_classes) &&
-       slots_.init(arena, slots) == Status::ok;
-  if (!ok) return Status::capacity_exceeded;
-  config_ = config;
-  pools_ = p;
-  footprint_ = arena.used() - used_before;
-  stats_ = ForestStats{};
-  rng_.seed_with(config.seed);
-  for (std::size_t i = 0; i < f; ++i) {
-    feature_min_[i] = 0.0F;
-    feature_max_[i] = 0.0F;
-  }
-  refresh_scaling();
-  const TreeContext context{&config_, draw_lo_, draw_hi_};
-  for (std::size_t t = 0; t < config.num_trees; ++t) {
+       slots_.init(arena, static_cast<std::size_t>(slots)) == Status::ok;
+  const std::uint64_t replay = config.replay_capacity_samples;
+  replay_rows_ = nullptr;
+  replay_labels_ = nullptr;
+  if (replay > 0) ok = ok && take(arena, replay_rows_, replay * f) && take(arena, replay_labels_, replay);
+  if (!ok || counting) return ok;
+  for (std::size_t t = 0; t < config.num_trees; ++t) {  // every tree's leaves live in the shared arrays
     Tree& tree = trees_[t];
     tree.slots = &slots_;
     tree.max_nodes = p.nodes_per_tree;
@@ -154,8 +145,35 @@ Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
     tree.test_weights = test_weights;
     tree.test_thresholds = test_thresholds;
     tree.test_counts = test_counts;
-    tree.rng.seed_with(config.seed, tree_stream(t));
-    detail::plant_root(tree, context);
+  }
+  return true;
+}
+
+Status Forest::init(const ForestConfig& config, Arena& arena) noexcept {
+  initialized_ = false;
+  const ForestPools p = pools(config);
+  if (p.leaf_slots == 0) return Status::invalid_config;
+  const std::size_t used_before = arena.used();
+  if (!take_storage(config, p, arena)) return Status::capacity_exceeded;
+  if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
+  const std::size_t f = config.num_features;
+  config_ = config;
+  pools_ = p;
+  footprint_ = arena.used() - used_before;
+  stats_ = ForestStats{};
+  rng_.seed_with(config.seed);
+  replay_rng_.seed_with(config.seed, kReplayStream);
+  replay_count_ = 0;
+  replay_next_ = 0;
+  for (std::size_t i = 0; i < f; ++i) {
+    feature_min_[i] = 0.0F;
+    feature_max_[i] = 0.0F;
+  }
+  refresh_scaling();
+  const TreeContext context{&config_, draw_lo_, draw_hi_};
+  for (std::size_t t = 0; t < config.num_trees; ++t) {
+    trees_[t].rng.seed_with(config.seed, tree_stream(t));
+    detail::plant_root(trees_[t], context);
   }
   initialized_ = true;
   return Status::ok;
@@ -237,7 +255,28 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
   if (stats_.samples_learned == config_.scaling_warmup_samples) refresh_scaling();
   float scaled[kMaxFeatures];
   scale(features.data(), scaled);
+  learn_scaled(scaled, label, rng_, true);
+  if (config_.replay_capacity_samples != 0) keep_and_replay(features.data(), label);
+  return Status::ok;
+}
 
+void Forest::keep_and_replay(const float* x, std::uint32_t label) noexcept {
+  const std::size_t f_count = config_.num_features;
+  float* row = replay_rows_ + static_cast<std::size_t>(replay_next_) * f_count;
+  for (std::size_t f = 0; f < f_count; ++f) row[f] = x[f];
+  replay_labels_[replay_next_] = static_cast<std::uint8_t>(label);
+  replay_next_ = replay_next_ + 1U == config_.replay_capacity_samples ? 0U : replay_next_ + 1U;
+  if (replay_count_ < config_.replay_capacity_samples) ++replay_count_;
+  float scaled[kMaxFeatures];
+  for (std::uint32_t r = 0; r < config_.replay_updates_per_sample; ++r) {
+    const std::uint32_t pick = replay_rng_.uniform_u32(replay_count_);
+    scale(replay_rows_ + static_cast<std::size_t>(pick) * f_count, scaled);
+    learn_scaled(scaled, replay_labels_[pick], replay_rng_, false);
+    ++stats_.replays;
+  }
+}
+
+void Forest::learn_scaled(const float* scaled, std::uint32_t label, Pcg32& draws, bool fresh) noexcept {
   const TreeContext context{&config_, draw_lo_, draw_hi_};
   float oob_votes[kMaxClasses] = {};
   bool any_oob = false;
@@ -249,7 +288,7 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
     const std::size_t count = config_.num_trees - start < kChunk ? config_.num_trees - start : kChunk;
     std::uint32_t visits[kChunk];
     std::uint32_t leaves[kChunk];
-    for (std::size_t i = 0; i < count; ++i) visits[i] = rng_.poisson(1.0);
+    for (std::size_t i = 0; i < count; ++i) visits[i] = draws.poisson(1.0);
     for (std::size_t i = 0; i < count; i += detail::kLeafBatch) {
       const std::size_t batch = count - i < detail::kLeafBatch ? count - i : detail::kLeafBatch;
       detail::find_leaves(trees_ + start + i, batch, config_.num_projection_features, scaled, leaves + i);
@@ -259,7 +298,7 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
     }
     for (std::size_t i = 0; i < count; ++i) {
       Tree& tree = trees_[start + i];
-      if (visits[i] == 0) {
+      if (visits[i] == 0 && fresh) {
         detail::add_leaf_vote(tree, leaves[i], config_.num_classes, oob_votes);
         const bool wrong = detail::leaf_label(tree, leaves[i], config_.num_classes) != label;
         ++tree.oob_samples;
@@ -275,11 +314,10 @@ Status Forest::update(Span<const float> features, std::uint32_t label) noexcept 
         if (outcome == detail::UpdateOutcome::split) ++stats_.splits;
         if (outcome == detail::UpdateOutcome::refused_pool_full) ++stats_.splits_refused;  // learned all the same
       }
-      age_and_replace(tree);
+      if (fresh) age_and_replace(tree);
     }
   }
   if (any_oob) account_oob(oob_votes, label);  // skipped when no tree is out of bag (Q20)
-  return Status::ok;
 }
 
 void Forest::age_and_replace(Tree& tree) noexcept {
