@@ -63,7 +63,7 @@ void check_same_as_uninterrupted(const std::string& reference, const std::string
     if (key == "timing_ms" || key == "peak_rss_kb") continue;
     INFO("metrics.json " << key);
     CHECK(b.key_at(i) == key);
-    CHECK(b.value_at(i) == a.value_at(i));
+    CHECK(without_peak_rss(b.value_at(i)) == without_peak_rss(a.value_at(i)));  // also in prequential_windows
   }
 }
 

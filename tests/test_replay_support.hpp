@@ -168,6 +168,21 @@ inline const otl::report::Json& at(const otl::report::Json& j, const std::string
   return *node;
 }
 
+/// j without its "peak_rss_kb" members at any depth (what depends on the process, not the run).
+inline otl::report::Json without_peak_rss(const otl::report::Json& j) {
+  if (j.is_array()) {
+    otl::report::Json out = otl::report::Json::array();
+    for (std::size_t i = 0; i < j.size(); ++i) out.push(without_peak_rss(j.at(i)));
+    return out;
+  }
+  if (!j.is_object()) return j;
+  otl::report::Json out = otl::report::Json::object();
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (j.key_at(i) != "peak_rss_kb") out.set(j.key_at(i), without_peak_rss(j.value_at(i)));
+  }
+  return out;
+}
+
 /// A number of metrics.json at a dotted path.
 inline double num(const otl::report::Json& j, const std::string& path) { return at(j, path).as_double(); }
 

@@ -61,7 +61,7 @@ TEST_CASE("options: every bad input names its option", "[synth][cli]") {
   CHECK(parse({"--out", "d", "--agents", "cars=3,trucks=2"}).find("unknown kind 'trucks'") != std::string::npos);
   CHECK(parse({"--out", "d", "--agents", "cars"}).find("KEY=COUNT") != std::string::npos);
   CHECK(parse({"--out", "d", "--agents", "cars=-1"}).find("'cars'") != std::string::npos);
-  CHECK(parse({"--out", "d", "--agents", "cars=501"}).find("'cars'") != std::string::npos);
+  CHECK(parse({"--out", "d", "--agents", "cars=20001"}).find("'cars'") != std::string::npos);
   CHECK(parse({"--out", "d", "--detector", "yolo"}).find("paper, perfect or none") != std::string::npos);
   CHECK(parse({"--out", "d", "--dropout", "1.5"}).find("dropout_probability") != std::string::npos);
   CHECK(parse({"--out", "d", "--ego-speed", "fast"}).find("not a number") != std::string::npos);

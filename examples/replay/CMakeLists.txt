@@ -5,6 +5,7 @@ if(NOT TARGET otl::report)
 endif()
 add_library(otl_replay STATIC
   src/source.cpp
+  src/synthetic_source.cpp
   src/evaluation.cpp
   src/teacher.cpp
   src/resume_state.cpp
@@ -13,5 +14,5 @@ add_library(otl_replay STATIC
   src/outputs.cpp)
 add_library(otl::replay ALIAS otl_replay)
 target_include_directories(otl_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(otl_replay PUBLIC otl::pipeline otl::kitti otl::report otl::port_posix otl_build_info)
+target_link_libraries(otl_replay PUBLIC otl::pipeline otl::kitti otl::synth otl::report otl::port_posix otl_build_info)
 otl_apply_flags(otl_replay)

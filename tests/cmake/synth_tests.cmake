@@ -3,7 +3,7 @@
 if(TARGET otl_synth)
   set(_synth_sources
     test_synth_trig.cpp test_synth_geometry.cpp test_synth_scene.cpp test_synth_camera.cpp
-    test_synth_detector.cpp test_synth_output.cpp test_synth_cli.cpp
+    test_synth_detector.cpp test_synth_output.cpp test_synth_cli.cpp test_synth_domain.cpp
     ${PROJECT_SOURCE_DIR}/examples/otl/cmd_synth.cpp)
   set(_synth_libs otl::synth)
   if(TARGET otl_kitti)

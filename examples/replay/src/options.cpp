@@ -7,6 +7,7 @@
 
 #include "otl/kitti/detections.hpp"
 #include "otl/replay/replay.hpp"
+#include "otl/synth/options.hpp"
 
 namespace otl::replay {
 namespace {
@@ -108,6 +109,15 @@ bool apply(const std::string& a, const std::string& v, ReplayOptions& o) {
   if (a == "--checkpoint-every") return parse_count(v, 0, 100000000, o.checkpoint_every);
   if (a == "--pictures") return parse_count(v, 0, 1000, o.pictures);
   if (a == "--crash-after-frames") return parse_count(v, 1, 100000000, o.crash_after_frames);
+  if (a == "--synth") {
+    std::uint64_t seed = 0;
+    if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || v.size() > 19) return false;
+    seed = std::strtoull(v.c_str(), nullptr, 10);
+    o.synth = true;
+    o.synth_config.seed = seed;
+    return true;
+  }
+  if (a == "--prequential-window") return parse_count(v, 1, 100000000, o.prequential_window);
   if (a == "--frames") o.has_frames = parse_range(v, o.first_frame, o.end_frame);
   if (a == "--eval-frames") o.has_eval_frames = parse_range(v, o.eval_first_frame, o.eval_end_frame);
   if (a == "--frames") return o.has_frames;
@@ -126,7 +136,10 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
   static const char* const kValued[] = {"--sequence", "--layout", "--detections", "--detector", "--format",
                                         "--labels", "--wiring", "--config", "--model-in", "--checkpoint-every", "--out",
                                         "--seed", "--frames", "--eval", "--eval-split", "--eval-frames",
-                                        "--pictures", "--resume", "--crash-after-frames"};
+                                        "--pictures", "--resume", "--crash-after-frames", "--synth",
+                                        "--prequential-window"};
+  std::vector<std::pair<std::string, std::string>> drive_options;  // `otl synth` options, for --synth
+  std::string frames_count;  // --frames N (no colon): only with --synth, frames 0 <= n < N
   o.args = args;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -146,6 +159,19 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
       o.comparators = false;
       continue;
     }
+    if (a == "--no-tree-replacement") {
+      o.tree_replacement = false;
+      continue;
+    }
+    bool drive_value = false;
+    if (a != "--detector" && synth::is_drive_option(a, drive_value)) {
+      if (drive_value && i + 1 >= args.size()) {
+        error = "missing value for " + a;
+        return false;
+      }
+      drive_options.emplace_back(a, drive_value ? args[++i] : std::string());
+      continue;
+    }
     bool valued = false;
     for (const char* v : kValued) valued = valued || a == v;
     if (valued) {
@@ -154,6 +180,10 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
         return false;
       }
       const std::string& value = args[++i];
+      if (a == "--frames" && value.find(':') == std::string::npos) {  // --synth's drive length N
+        frames_count = value;
+        continue;
+      }
       if (!apply(a, value, o)) {
         error = "bad value '" + value + "' for " + a;
         return false;
@@ -170,13 +200,55 @@ bool parse_replay_options(const std::vector<std::string>& args, ReplayOptions& o
     }
     o.dir = a;
   }
-  if (o.dir.empty() && !o.resume) {
-    error = "expected DIR (a KITTI root, tracking training dir or raw drive)";
-    return false;
-  }
   const int held_out_choices = (o.eval_dir.empty() ? 0 : 1) + (o.eval_split != 0.2 ? 1 : 0) + (o.has_eval_frames ? 1 : 0);
   if (held_out_choices > 1) {
     error = "--eval, --eval-split and --eval-frames exclude each other";
+    return false;
+  }
+  if (!frames_count.empty()) {
+    long frames = 0;
+    if (!o.synth || !parse_int(frames_count, 1, 1000000, frames)) {
+      error = "bad value '" + frames_count + "' for --frames";
+      return false;
+    }
+    o.has_frames = true;
+    o.first_frame = 0;
+    o.end_frame = static_cast<int>(frames);
+  }
+  if (o.synth) {
+    if (!o.dir.empty()) {
+      error = "--synth generates the drive: no DIR with it (got '" + o.dir + "')";
+      return false;
+    }
+    if (!o.has_frames) {
+      error = "--synth needs --frames N (the drive's length)";
+      return false;
+    }
+    // --detector is the simulated camera's mode with --synth (paper, perfect, none).
+    if (!o.source.detector.empty()) drive_options.emplace_back("--detector", o.source.detector);
+    o.source.detector.clear();
+    o.synth_config.frames = o.end_frame;
+    o.synth_config.sequence = o.source.sequence;
+    for (const auto& [name, value] : drive_options) {
+      const std::string bad = synth::apply_drive_option(name, value, o.synth_config);
+      if (!bad.empty()) {
+        error = bad;
+        return false;
+      }
+    }
+    const std::string invalid = o.synth_config.validate();
+    if (!invalid.empty()) {
+      error = "--synth: invalid drive: " + invalid;
+      return false;
+    }
+    return true;
+  }
+  if (!drive_options.empty()) {
+    error = drive_options.front().first + " shapes a synthetic drive: it needs --synth SEED";
+    return false;
+  }
+  if (o.dir.empty() && !o.resume) {
+    error = "expected DIR (a KITTI root, tracking training dir or raw drive)";
     return false;
   }
   if (!o.source.detections.empty() && !o.source.detector.empty()) {

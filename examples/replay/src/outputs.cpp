@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "otl/replay/resume_state.hpp"
 #include "otl/report/html.hpp"
 #include "otl/report/summary.hpp"
 #include "otl/report/svg.hpp"
@@ -10,6 +11,13 @@
 
 namespace otl::replay::detail {
 namespace {
+
+/// An integer count in [0, 2^53] (what a window's fields and the confusion counts are).
+bool is_count(const report::Json* v) {
+  if (v == nullptr || !v->is_number()) return false;
+  const double d = v->as_double();
+  return d >= 0.0 && d <= 9007199254740992.0 && d == std::floor(d);
+}
 
 const std::vector<std::string>& class_names() {
   static const std::vector<std::string> names{"car", "pedestrian", "cyclist"};
@@ -179,6 +187,43 @@ report::Json comparators_json(const RunSummary& main, const PerfectCamera& perfe
   return j;
 }
 
+report::Json window_json(const PrequentialWindow& w) {
+  report::Json j = report::Json::object();
+  j.set("first_frame", w.first_frame).set("end_frame", w.end_frame).set("clusters", w.scores.total());
+  j.set("accuracy", report::accuracy(w.scores)).set("macro_f1", report::macro_f1_present(w.scores));
+  report::Json rows = report::Json::array();
+  for (const auto& row : w.scores.rows()) rows.push(report::Json::array_of(row));
+  j.set("confusion", rows);
+  j.set("samples_learned", w.samples_learned).set("nodes", w.nodes).set("trees_replaced", w.trees_replaced);
+  j.set("splits_refused", w.splits_refused).set("samples_lost", w.samples_lost).set("peak_rss_kb", w.peak_rss_kb);
+  return j;
+}
+
+bool window_from_json(const report::Json& j, PrequentialWindow& w) {
+  if (!j.is_object()) return false;
+  const char* const keys[] = {"first_frame", "end_frame", "samples_learned", "nodes", "trees_replaced",
+                              "splits_refused", "samples_lost", "peak_rss_kb"};
+  std::uint64_t* const fields[] = {&w.first_frame, &w.end_frame, &w.samples_learned, &w.nodes,
+                                   &w.trees_replaced, &w.splits_refused, &w.samples_lost, &w.peak_rss_kb};
+  for (std::size_t i = 0; i < sizeof(keys) / sizeof(keys[0]); ++i) {
+    const report::Json* v = j.find(keys[i]);
+    if (!is_count(v)) return false;
+    *fields[i] = count_value(*v);
+  }
+  const report::Json* rows = j.find("confusion");
+  if (rows == nullptr || !rows->is_array() || rows->size() != label::kClassCount) return false;
+  w.scores = report::ConfusionMatrix(label::kClassCount);
+  for (std::size_t t = 0; t < rows->size(); ++t) {
+    const report::Json& row = rows->at(t);
+    if (!row.is_array() || row.size() != label::kClassCount) return false;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (!is_count(&row.at(k))) return false;
+      w.scores.add(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(k), count_value(row.at(k)));
+    }
+  }
+  return true;
+}
+
 report::Json summary_json(const RunSummary& s) {
   report::Json j = report::Json::object();
   j.set("wiring", pipeline::to_string(s.wiring)).set("frames", s.frames).set("frames_skipped", s.frames_skipped);
@@ -192,6 +237,9 @@ report::Json summary_json(const RunSummary& s) {
   j.set("gt_balanced_teacher", teacher_json(s));
   j.set("majority", majority_json(s));
   j.set("prequential", report::comparator_json(s.prequential));
+  report::Json windows = report::Json::array();
+  for (const PrequentialWindow& w : s.prequential_windows) windows.push(window_json(w));
+  j.set("prequential_windows", windows);
   report::Json per_class = report::Json::object();
   for (std::uint32_t k = 0; k < label::kClassCount; ++k) per_class.set(class_names()[k], s.learned.truth_count(k));
   j.set("held_out", report::Json::object()

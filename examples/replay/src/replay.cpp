@@ -36,6 +36,7 @@ namespace {
 using detail::CurvePoint;
 using detail::RunSummary;
 using detail::PerfectCamera;
+using detail::PrequentialWindow;
 
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void on_interrupt(int) { g_interrupted = 1; }
@@ -54,27 +55,23 @@ struct OwnedPipeline : posix::ArenaOwned<pipeline::Pipeline> {
 
 /// One frame's inputs, owning what the pipeline::Frame views.
 struct LoadedFrame {
-  std::vector<PointXYZI> points;
+  SourceFrame source;  ///< the frame, its cloud and pose
   std::vector<label::Detection2D> detections;
   label::CameraModel camera;
   pipeline::Frame frame;
 };
 
 bool load_frame(const Source& source, std::size_t i, LoadedFrame& out, std::string& error) {
-  const kitti::Frame& f = source.sequence.frames[i];
-  auto cloud = kitti::read_velodyne(f.cloud_path);
-  if (!cloud) {
-    error = cloud.error().message;
-    return false;
-  }
-  out.points = cloud.take().points;
+  if (!load_source_frame(source, i, out.source, error)) return false;
+  const kitti::Frame& f = out.source.frame;
+  const std::vector<PointXYZI>& points = out.source.points;
   out.detections = kitti::to_label_detections(f.detections);
   out.camera = camera_of(f);
   out.frame = pipeline::Frame{};
-  out.frame.points = PointView(out.points.data(), out.points.size());
+  out.frame.points = PointView(points.data(), points.size());
   out.frame.timestamp_s = f.timestamp_s;
   out.frame.index = static_cast<std::uint32_t>(f.index);
-  out.frame.sensor_to_world = source.poses.empty() ? nullptr : &source.poses[i];
+  out.frame.sensor_to_world = out.source.pose ? &*out.source.pose : nullptr;
   out.frame.detections = Span<const label::Detection2D>(out.detections.data(), out.detections.size());
   out.frame.camera = &out.camera;
   return true;
@@ -109,8 +106,8 @@ struct Split {
 
 std::vector<std::size_t> frames_in_range(const Source& s, const ReplayOptions& o) {
   std::vector<std::size_t> out;
-  for (std::size_t i = 0; i < s.sequence.frames.size(); ++i) {
-    const int index = s.sequence.frames[i].index;
+  for (std::size_t i = 0; i < frame_count(s); ++i) {
+    const int index = frame_index(s, i);
     if (!o.has_frames || (index >= o.first_frame && index < o.end_frame)) out.push_back(i);
   }
   return out;
@@ -121,7 +118,7 @@ class Run {
   Run(const ReplayOptions& o, const Source& train, const Source& eval, Split split, std::string out_dir,
       bool main_run)
       : o_(o), train_(train), eval_(eval), split_(std::move(split)), out_(std::move(out_dir)), main_(main_run),
-        config_(replay_pipeline_config(o.wiring, o.seed, o.ecu_config)) {}
+        config_(replay_pipeline_config(o)) {}
 
   int execute(RunSummary& summary);
 
@@ -130,15 +127,17 @@ class Run {
   bool restore(std::string& error);
   detail::ResumeIdentity identity() const;
   void collect_eval_rows();
-  void process(std::size_t position, LoadedFrame& lf, bool replaying);
+  void process(LoadedFrame& lf, bool replaying);
   void skip_missing_before(std::size_t position);
   void count(Status status, std::uint32_t flags);
   void score_prequential(const std::vector<kitti::ClusterTruth>& truths);
+  /// Closes the prequential window when frames_done_ reaches its end (or force: the run's end).
+  void close_window(bool force);
   void teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying);
   void append_samples();
   void append_tracks(const kitti::Frame& f);
   void update_trails();
-  void draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error);
+  void draw(const LoadedFrame& lf, std::string& error);
   CurvePoint curve_point() const;
   bool save(bool finished, std::string& error);
   void finish();
@@ -161,6 +160,7 @@ class Run {
   std::size_t resume_frames_ = 0;
   std::vector<std::size_t> picture_positions_;
   RunSummary s_;
+  PrequentialWindow window_;  ///< the open window of the prequential series
 };
 
 bool Run::prepare(std::string& error) {
@@ -221,6 +221,19 @@ bool Run::restore(std::string& error) {
       s_.prequential.add(static_cast<std::uint32_t>(t), static_cast<std::uint32_t>(p), detail::count_value(preq.at(t).at(p)));
     }
   }
+  const report::Json* windows = progress.find("prequential_windows");
+  const report::Json* open = progress.find("open_window");
+  bool windows_ok = windows != nullptr && windows->is_array() && open != nullptr &&
+                    detail::window_from_json(*open, window_);
+  for (std::size_t i = 0; windows_ok && i < windows->size(); ++i) {
+    PrequentialWindow w;
+    windows_ok = detail::window_from_json(windows->at(i), w);
+    s_.prequential_windows.push_back(w);
+  }
+  if (!windows_ok) {
+    error = path + ": damaged progress (prequential_windows)";
+    return false;
+  }
   const report::Json& curve = *progress.find("curve");
   for (std::size_t i = 0; i < curve.size(); ++i) {  // check_progress: counts integral <= 2^53, scores in [0, 1]
     const report::Json& c = curve.at(i);
@@ -237,8 +250,8 @@ detail::ResumeIdentity Run::identity() const {
   id.dir = o_.dir;
   id.sequence = train_.sequence.name;
   id.train_frames = split_.train.size();
-  id.first_frame = split_.train.empty() ? 0 : train_.sequence.frames[split_.train.front()].index;
-  id.last_frame = split_.train.empty() ? 0 : train_.sequence.frames[split_.train.back()].index;
+  id.first_frame = split_.train.empty() ? 0 : frame_index(train_, split_.train.front());
+  id.last_frame = split_.train.empty() ? 0 : frame_index(train_, split_.train.back());
   id.classes = label::kClassCount;
   return id;
 }
@@ -261,7 +274,7 @@ void Run::collect_eval_rows() {
     lf.frame.timestamp_s = static_cast<double>(s_.eval_frames + 1) * kitti::kFramePeriodS;
     eval.p.step(lf.frame);
     if ((eval.p.flags() & pipeline::kFrameRefused) != 0U) continue;
-    collect_labelled_rows(eval.p, truth_of_step(eval.p, eval_.sequence.frames[i]), eval_rows_);
+    collect_labelled_rows(eval.p, truth_of_step(eval.p, lf.source.frame), eval_rows_);
     ++s_.eval_frames;
   }
   s_.eval_rows = eval_rows_.size();
@@ -281,7 +294,25 @@ void Run::score_prequential(const std::vector<kitti::ClusterTruth>& truths) {
     if (!truth_class(truths[c], truth) || truth == report::kUnlabelled) continue;
     if (clusters[c].predicted_class < 0) continue;  // nothing learned yet
     s_.prequential.add(truth, static_cast<std::uint32_t>(clusters[c].predicted_class));
+    window_.scores.add(truth, static_cast<std::uint32_t>(clusters[c].predicted_class));
   }
+}
+
+void Run::close_window(bool force) {
+  const std::uint64_t done = frames_done_;
+  if (done == window_.first_frame || (!force && done - window_.first_frame < o_.prequential_window)) return;
+  const orf::Forest& forest = pipeline_->p.forest();
+  window_.end_frame = done;
+  window_.samples_learned = forest.stats().samples_learned;
+  window_.nodes = 0;
+  for (std::size_t t = 0; t < forest.config().num_trees; ++t) window_.nodes += forest.tree_info(t).node_count;
+  window_.trees_replaced = forest.stats().trees_replaced;
+  window_.splits_refused = forest.stats().splits_refused;
+  window_.samples_lost = forest.stats().samples_lost() + pipeline_->p.counters().samples_lost;
+  window_.peak_rss_kb = static_cast<std::uint64_t>(std::max(0L, posix::peak_rss_kb()));
+  s_.prequential_windows.push_back(window_);
+  window_ = PrequentialWindow{};
+  window_.first_frame = done;
 }
 
 /// The gt_balanced_teacher sees the frame (replayed frames rebuild its balance and pending
@@ -344,7 +375,8 @@ void Run::update_trails() {
   trails_.swap(alive);
 }
 
-void Run::draw(const LoadedFrame& lf, const kitti::Frame& f, std::string& error) {
+void Run::draw(const LoadedFrame& lf, std::string& error) {
+  const kitti::Frame& f = lf.source.frame;
   const pipeline::Pipeline& p = pipeline_->p;
   report::BevFrame bev;
   bev.points = lf.frame.points;
@@ -433,6 +465,10 @@ bool Run::save(bool finished, std::string& error) {
     curve.push(point);
   }
   progress.set("curve", curve);
+  report::Json windows = report::Json::array();
+  for (const PrequentialWindow& w : s_.prequential_windows) windows.push(detail::window_json(w));
+  progress.set("prequential_windows", windows);
+  progress.set("open_window", detail::window_json(window_));
   // resume.state holds the progress and both checkpoints in one atomic file, so a kill at
   // any moment leaves a consistent state to resume from; the separate files are for users.
   state.checkpoint = checkpoint;
@@ -447,10 +483,9 @@ bool Run::save(bool finished, std::string& error) {
          write_bytes(join(out_, kResumeFile), resume, error);
 }
 
-void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
+void Run::process(LoadedFrame& lf, bool replaying) {
   pipeline::Pipeline& p = pipeline_->p;
-  const std::size_t i = split_.train[position];
-  const kitti::Frame& f = train_.sequence.frames[i];
+  const kitti::Frame& f = lf.source.frame;
   p.set_learning_enabled(!replaying);
   const Status status = p.step(lf.frame);
   count(status, p.flags());
@@ -481,10 +516,12 @@ void Run::process(std::size_t position, LoadedFrame& lf, bool replaying) {
 /// sequence walker lists the files that exist): warn and count it like an unreadable one.
 void Run::skip_missing_before(std::size_t position) {
   if (position == 0) return;
+  const int index = frame_index(train_, split_.train[position]);
+  const int previous = frame_index(train_, split_.train[position - 1]);
+  if (index <= previous + 1) return;  // also every synthetic drive: its frames are 0, 1, 2 ...
   const kitti::Frame& f = train_.sequence.frames[split_.train[position]];
-  const int previous = train_.sequence.frames[split_.train[position - 1]].index;
   const std::string dir = std::filesystem::path(f.cloud_path).parent_path().string();
-  for (int missing = previous + 1; missing < f.index; ++missing) {
+  for (int missing = previous + 1; missing < index; ++missing) {
     std::fprintf(stderr, "warning: %s: no cloud file for frame %d (frame skipped)\n", dir.c_str(), missing);
     ++s_.frames_skipped;
     ++s_.status_counts["frames_skipped"];
@@ -550,12 +587,13 @@ int Run::execute(RunSummary& summary) {
       continue;
     }
     const bool replaying = k < resume_frames_;
-    process(k, lf, replaying);
+    process(lf, replaying);
     ++frames_done_;
     if (!replaying) {
+      close_window(false);
       if (std::find(picture_positions_.begin(), picture_positions_.end(), k) != picture_positions_.end()) {
         error.clear();
-        draw(lf, train_.sequence.frames[split_.train[k]], error);
+        draw(lf, error);
         if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
       }
       if (!eval_rows_.empty() && (frames_done_ % curve_every == 0 || frames_done_ == n)) s_.curve.push_back(curve_point());
@@ -578,6 +616,7 @@ int Run::execute(RunSummary& summary) {
   if (!eval_rows_.empty() && (s_.curve.empty() || s_.curve.back().frames != frames_done_)) {
     s_.curve.push_back(curve_point());
   }
+  close_window(true);
   finish();
   if (!save(!s_.interrupted, error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
@@ -591,6 +630,20 @@ report::Json source_json(const ReplayOptions& o, const Source& train, const Spli
   report::Json j = report::Json::object();
   j.set("otl_version", otl::kVersion).set("otl_commit", otl::host::kBuildCommit);
   j.set("dir", o.dir).set("kind", kitti::to_string(train.sequence.kind)).set("sequence", train.sequence.name);
+  if (train.synthetic != nullptr) {  // the drive's identity: what `otl synth` would be given
+    const synth::SynthConfig& c = o.synth_config;
+    j.set("synth", report::Json::object()
+                       .set("seed", c.seed)
+                       .set("frames", static_cast<std::uint64_t>(c.frames))
+                       .set("cars", static_cast<std::uint64_t>(c.scene.cars))
+                       .set("pedestrians", static_cast<std::uint64_t>(c.scene.pedestrians))
+                       .set("cyclists", static_cast<std::uint64_t>(c.scene.cyclists))
+                       .set("parked_cars", static_cast<std::uint64_t>(c.scene.parked_cars))
+                       .set("object_scale", c.scene.object_scale)
+                       .set("object_height_scale", c.scene.object_height_scale)
+                       .set("intensity_scale", c.sensor.intensity_scale)
+                       .set("detector", synth::to_string(c.detector.mode)));
+  }
   j.set("detector", train.detector);
   report::Json files = report::Json::array();
   for (const DetectionFileUse& f : train.detection_files) {
@@ -612,7 +665,7 @@ report::Json source_json(const ReplayOptions& o, const Source& train, const Spli
     std::snprintf(held_out, sizeof(held_out), "the last %g %% of the frames", o.eval_split * 100.0);
   }
   j.set("eval", o.eval_dir.empty() ? std::string(held_out) : o.eval_dir);
-  j.set("ground_truth", train.has_labels).set("ego_poses", !train.poses.empty());
+  j.set("ground_truth", train.has_labels).set("ego_poses", !train.poses.empty() || train.synthetic != nullptr);
   j.set("seed", o.seed).set("wiring", pipeline::to_string(o.wiring));
   return j;
 }
@@ -713,6 +766,12 @@ bool commit_output(const ReplayOptions& o, std::string& error) {
 
 }  // namespace
 
+pipeline::PipelineConfig replay_pipeline_config(const ReplayOptions& o) {
+  pipeline::PipelineConfig c = replay_pipeline_config(o.wiring, o.seed, o.ecu_config);
+  if (!o.tree_replacement) c.forest.replacement_interval_samples = 0;
+  return c;
+}
+
 pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed, bool ecu) {
   pipeline::PipelineConfig c = ecu ? pipeline::PipelineConfig::ecu() : pipeline::PipelineConfig::paper();
   c.wiring = wiring;
@@ -743,13 +802,13 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
     }
     eval_source = opened.take();
     eval = &eval_source;
-    for (std::size_t i = 0; i < eval_source.sequence.frames.size(); ++i) split.eval.push_back(i);
+    for (std::size_t i = 0; i < frame_count(eval_source); ++i) split.eval.push_back(i);
   } else if (o.has_eval_frames) {
     const auto held = [&](std::size_t i) {
-      const int index = train.sequence.frames[i].index;
+      const int index = frame_index(train, i);
       return index >= o.eval_first_frame && index < o.eval_end_frame;
     };
-    for (std::size_t i = 0; i < train.sequence.frames.size(); ++i) {
+    for (std::size_t i = 0; i < frame_count(train); ++i) {
       if (held(i)) split.eval.push_back(i);
     }
     split.train.erase(std::remove_if(split.train.begin(), split.train.end(), held), split.train.end());
@@ -769,11 +828,11 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
 
 /// The perfect_camera comparator: the same replay with the ground-truth 2D boxes as the
 /// camera's detections, into OUT/comparators/perfect_camera.  The opened drive is copied, not
-/// read again: only the detections change.
+/// opened again: each frame's detections become its ground-truth boxes as it is loaded.
 int run_perfect_camera(const ReplayOptions& o, const Source& train, const Source& eval, const Split& split,
                        PerfectCamera& out) {
   Source gt = train;
-  for (kitti::Frame& f : gt.sequence.frames) f.detections = ground_truth_detections(f);
+  gt.ground_truth_teacher = true;
   gt.detector = "ground_truth";
   gt.detection_files.clear();
   gt.warnings.clear();
@@ -849,7 +908,7 @@ int run_replay(const ReplayOptions& given) {
                 join(o.out, "index.html").c_str());
     return kExitOk;
   }
-  auto train = open_source(o.dir, o.source);
+  auto train = o.synth ? open_synthetic_source(o.synth_config, o.source) : open_source(o.dir, o.source);
   if (!train) {
     std::fprintf(stderr, "%s\n", train.error().message.c_str());
     return kExitFailure;

@@ -37,6 +37,20 @@ struct CurvePoint {
   double teacher_macro_f1 = 0.0;
 };
 
+/// One window of the prequential series: the frames [first_frame, end_frame) of the run,
+/// each cluster predicted before the frame was learned from.
+struct PrequentialWindow {
+  std::uint64_t first_frame = 0;      ///< frames processed before the window
+  std::uint64_t end_frame = 0;
+  report::ConfusionMatrix scores{label::kClassCount};
+  std::uint64_t samples_learned = 0;  ///< the forest's total at the window's end
+  std::uint64_t nodes = 0;            ///< split and leaf nodes of all trees at the end
+  std::uint64_t trees_replaced = 0;   ///< totals at the end
+  std::uint64_t splits_refused = 0;
+  std::uint64_t samples_lost = 0;     ///< forest + pipeline
+  std::uint64_t peak_rss_kb = 0;      ///< of the process so far
+};
+
 /// Everything a run produced that the report shows.
 struct RunSummary {
   pipeline::Wiring wiring = pipeline::Wiring::full;
@@ -56,6 +70,7 @@ struct RunSummary {
   report::ConfusionMatrix majority{label::kClassCount};  ///< the training majority class for every held-out cluster
   std::int32_t majority_class = -1;                      ///< -1: no training ground truth
   report::ConfusionMatrix prequential{label::kClassCount};
+  std::vector<PrequentialWindow> prequential_windows;  ///< finished windows (the last may be short)
   std::vector<CurvePoint> curve;
   std::map<std::string, std::uint64_t> status_counts;
   std::array<std::vector<double>, pipeline::StageTimes::kCount> stage_ms;
@@ -85,6 +100,11 @@ struct ReportInputs {
   std::vector<std::string> notes;
   std::string detections;             ///< describe_detection_files() of the main run
 };
+
+/// A window as metrics.json writes it (and resume.state keeps it).
+report::Json window_json(const PrequentialWindow& w);
+/// Back from window_json(); false on a malformed entry.
+bool window_from_json(const report::Json& j, PrequentialWindow& w);
 
 /// The summary as metrics.json's per-run part.
 report::Json summary_json(const RunSummary& s);

@@ -11,7 +11,9 @@
 
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/oxts.hpp"
+#include "otl/kitti/velodyne.hpp"
 #include "otl/posix/file.hpp"
+#include "synthetic_drive.hpp"
 
 namespace otl::replay {
 namespace {
@@ -281,12 +283,43 @@ std::string describe_detection_files(const Source& source) {
   for (const DetectionFileUse& f : source.detection_files) {
     out += "detections: " + f.path + " (" + kitti::to_string(f.format);
     if (f.has_class) out += std::string(", ") + kitti::to_string(f.cls);
+    if (source.synthetic != nullptr) {
+      out += "): the simulated camera, frame by frame\n";
+      continue;
+    }
     out += "): " + std::to_string(f.used) + " used";
     if (f.other_class > 0) out += ", " + std::to_string(f.other_class) + " of other classes ignored";
     if (f.no_frame > 0) out += ", " + std::to_string(f.no_frame) + " for frames the sequence does not hold ignored";
     out += "\n";
   }
   return out;
+}
+
+std::size_t frame_count(const Source& source) {
+  return source.synthetic != nullptr ? static_cast<std::size_t>(source.synthetic->frames())
+                                     : source.sequence.frames.size();
+}
+
+int frame_index(const Source& source, std::size_t i) {
+  return source.synthetic != nullptr ? static_cast<int>(i) : source.sequence.frames[i].index;
+}
+
+bool load_source_frame(const Source& source, std::size_t i, SourceFrame& out, std::string& error) {
+  if (source.synthetic != nullptr) {
+    if (!source.synthetic->load(i, out, error)) return false;
+  } else {
+    out.frame = source.sequence.frames[i];
+    auto cloud = kitti::read_velodyne(out.frame.cloud_path);
+    if (!cloud) {
+      error = cloud.error().message;
+      return false;
+    }
+    out.points = cloud.take().points;
+    out.pose.reset();
+    if (!source.poses.empty()) out.pose = source.poses[i];
+  }
+  if (source.ground_truth_teacher) out.frame.detections = ground_truth_detections(out.frame);
+  return true;
 }
 
 label::CameraModel camera_of(const kitti::Frame& frame) { return kitti::camera_model(*frame.calibration); }

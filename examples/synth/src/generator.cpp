@@ -33,7 +33,7 @@ Generator::Generator(const SynthConfig& config)
   traffic_.set_static_obstacles(world_);
 }
 
-void Generator::generate(FrameOutput& out) {
+int Generator::step_ego(FrameOutput& out) {
   const int frame = next_++;
   traffic_.step(frame);
   const Agent& ego = traffic_.ego();
@@ -45,6 +45,20 @@ void Generator::generate(FrameOutput& out) {
   out.pose.sin_yaw = ego.sin_yaw;
   out.ego_speed_mps = ego.speed;
   out.ego_yaw_rad = ego.yaw;
+  return frame;
+}
+
+void Generator::skip(FrameOutput& out) {
+  step_ego(out);
+  out.sweep.clear();
+  out.agents.clear();
+  out.objects.clear();
+  out.detections.clear();
+}
+
+void Generator::generate(FrameOutput& out) {
+  const int frame = step_ego(out);
+  const Agent& ego = traffic_.ego();
 
   world_scratch_.clear();
   world_.select_near(ego.x, config_.sensor.max_range_m + 10.0, world_scratch_);

@@ -264,7 +264,8 @@ void LidarModel::cast(const std::vector<Primitive>& primitives, const Ground& gr
         continue;
       }
       const double range = best + config_.range_noise_m * normal_.sample(rng);
-      const double intensity = reflectance * (0.55 + 0.45 * cos_incidence) + 0.02 * normal_.sample(rng);
+      const double intensity =
+          config_.intensity_scale * (reflectance * (0.55 + 0.45 * cos_incidence) + 0.02 * normal_.sample(rng));
       PointXYZI point;
       point.x = static_cast<float>(range * ray.dx);
       point.y = static_cast<float>(range * ray.dy);

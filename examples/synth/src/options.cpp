@@ -47,8 +47,8 @@ std::string parse_agents(const std::string& text, SceneConfig& scene) {
     if (eq == std::string::npos) return "--agents: '" + item + "' is not KEY=COUNT";
     const std::string key = item.substr(0, eq);
     long long count = 0;
-    if (!parse_int(item.substr(eq + 1), 0, 500, count)) {
-      return "--agents: count of '" + key + "' must be an integer in [0, 500]";
+    if (!parse_int(item.substr(eq + 1), 0, kMaxAgentsPerKind, count)) {
+      return "--agents: count of '" + key + "' must be an integer in [0, " + std::to_string(kMaxAgentsPerKind) + "]";
     }
     int* target = key == "cars" ? &scene.cars
                   : key == "pedestrians" ? &scene.pedestrians
@@ -65,23 +65,94 @@ std::string parse_agents(const std::string& text, SceneConfig& scene) {
 
 }  // namespace
 
-const char* usage() noexcept {
-  return "usage: otl synth --out DIR [options]\n"
-         "  Writes a synthetic drive in the KITTI tracking layout under DIR.\n"
-         "  --out DIR               output directory (created)\n"
-         "  --sequence NNNN         sequence name, four digits (default 0000)\n"
-         "  --frames N              number of sweeps at 10 Hz (default 300)\n"
-         "  --seed S                random seed, unsigned 64-bit (default 1)\n"
-         "  --agents LIST           e.g. cars=12,pedestrians=8,cyclists=4,parked=6\n"
+const char* drive_options_usage() noexcept {
+  return "  --agents LIST           class mix: e.g. cars=12,pedestrians=8,cyclists=4,parked=6\n"
          "  --detector MODE         paper | perfect | none (default paper)\n"
          "  --ego-speed MPS         ego speed, 0 for a parked sensor (default 6)\n"
          "  --range-noise M         LiDAR range noise sigma (default 0.02)\n"
          "  --dropout P             random return dropout (default 0.03)\n"
          "  --azimuth-step DEG      horizontal resolution (default 0.17)\n"
+         "  --intensity-scale K     reflectance gain of the sensor, [0.1, 5] (default 1)\n"
+         "  --object-scale K        every agent's length, width, height x K, [0.5, 2] (default 1)\n"
+         "  --object-height-scale K agents' height x K on top, [0.5, 2] (default 1)\n"
+         "  --van-fraction P        share of cars built as vans (default 0.2)\n"
+         "  --late-entry P          share of agents entering after frame 0 (default 0.35)\n"
+         "  --entry-window P        late entries enter within the first P of the drive (default 0.7)\n"
+         "  --retire-distance M     agents farther than M from the ego wait or leave; 0 off (default 0)\n"
          "  --no-gait               pedestrians without leg motion\n"
-         "  --no-plaza              no open square (no circling agents)\n"
-         "  --quiet                 no progress bar\n"
-         "  --help                  this text\n";
+         "  --no-plaza              no open square (no circling agents)\n";
+}
+
+const char* usage() noexcept {
+  static const std::string text = std::string(
+                                      "usage: otl synth --out DIR [options]\n"
+                                      "  Writes a synthetic drive in the KITTI tracking layout under DIR.\n"
+                                      "  --out DIR               output directory (created)\n"
+                                      "  --sequence NNNN         sequence name, four digits (default 0000)\n"
+                                      "  --frames N              number of sweeps at 10 Hz (default 300)\n"
+                                      "  --seed S                random seed, unsigned 64-bit (default 1)\n") +
+                                  drive_options_usage() +
+                                  "  --quiet                 no progress bar\n"
+                                  "  --help                  this text\n";
+  return text.c_str();
+}
+
+namespace {
+
+struct DriveOption {
+  const char* name;
+  bool takes_value;
+};
+constexpr DriveOption kDriveOptions[] = {
+    {"--agents", true},          {"--detector", true},        {"--ego-speed", true},
+    {"--range-noise", true},     {"--dropout", true},         {"--azimuth-step", true},
+    {"--intensity-scale", true}, {"--object-scale", true},    {"--object-height-scale", true},
+    {"--van-fraction", true},    {"--late-entry", true},      {"--entry-window", true},
+    {"--retire-distance", true}, {"--no-gait", false},        {"--no-plaza", false}};
+
+}  // namespace
+
+bool is_drive_option(const std::string& name, bool& takes_value) {
+  for (const DriveOption& o : kDriveOptions) {
+    if (name == o.name) {
+      takes_value = o.takes_value;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string apply_drive_option(const std::string& name, const std::string& value, SynthConfig& config) {
+  if (name == "--no-gait") config.scene.pedestrian_gait = false;
+  if (name == "--no-plaza") config.scene.plaza = false;
+  if (name == "--no-gait" || name == "--no-plaza") return {};
+  if (name == "--agents") return parse_agents(value, config.scene);
+  if (name == "--detector") {
+    if (value == "paper") config.detector.mode = DetectorConfig::Mode::paper;
+    else if (value == "perfect") config.detector.mode = DetectorConfig::Mode::perfect;
+    else if (value == "none") config.detector.mode = DetectorConfig::Mode::none;
+    else return "--detector '" + value + "' must be paper, perfect or none";
+    return {};
+  }
+  double x = 0.0;
+  if (!parse_double(value, x)) return name + " '" + value + "' is not a number";
+  double* const targets[] = {&config.scene.ego_speed_mps,       &config.sensor.range_noise_m,
+                             &config.sensor.dropout_probability, &config.sensor.azimuth_step_deg,
+                             &config.sensor.intensity_scale,     &config.scene.object_scale,
+                             &config.scene.object_height_scale,  &config.scene.van_fraction,
+                             &config.scene.late_entry_fraction,  &config.scene.entry_window_fraction,
+                             &config.scene.retire_distance_m};
+  const char* const names[] = {"--ego-speed",    "--range-noise",         "--dropout",      "--azimuth-step",
+                               "--intensity-scale", "--object-scale",     "--object-height-scale",
+                               "--van-fraction", "--late-entry",          "--entry-window", "--retire-distance"};
+  static_assert(sizeof(targets) / sizeof(targets[0]) == sizeof(names) / sizeof(names[0]), "one name a field");
+  for (std::size_t i = 0; i < sizeof(names) / sizeof(names[0]); ++i) {
+    if (name == names[i]) {
+      *targets[i] = x;
+      return {};
+    }
+  }
+  return "unknown option '" + name + "'";
 }
 
 std::string parse_options(const std::vector<std::string>& args, CommandOptions& options) {
@@ -100,24 +171,22 @@ std::string parse_options(const std::vector<std::string>& args, CommandOptions& 
       options.help = true;
       return {};
     }
-    if (name == "--quiet" || name == "--no-gait" || name == "--no-plaza") {
+    bool takes_value = true;
+    const bool drive = is_drive_option(name, takes_value);
+    if (name == "--quiet" || (drive && !takes_value)) {
       if (has_value) return name + " takes no value";
       if (name == "--quiet") options.quiet = true;
-      if (name == "--no-gait") config.scene.pedestrian_gait = false;
-      if (name == "--no-plaza") config.scene.plaza = false;
+      else apply_drive_option(name, value, config);
       continue;
     }
-    static const char* const kValued[] = {"--out", "--sequence", "--frames", "--seed", "--agents", "--detector",
-                                          "--ego-speed", "--range-noise", "--dropout", "--azimuth-step"};
-    bool known = false;
-    for (const char* k : kValued) known = known || name == k;
-    if (!known) return "unknown option '" + args[i] + "' (see --help)";
+    if (!drive && name != "--out" && name != "--sequence" && name != "--frames" && name != "--seed") {
+      return "unknown option '" + args[i] + "' (see --help)";
+    }
     if (!has_value) {
       if (i + 1 >= args.size()) return name + " needs a value";
       value = args[++i];
     }
     long long n = 0;
-    double x = 0.0;
     if (name == "--out") {
       if (value.empty()) return "--out needs a directory";
       options.out_dir = value;
@@ -128,20 +197,9 @@ std::string parse_options(const std::vector<std::string>& args, CommandOptions& 
       config.frames = static_cast<int>(n);
     } else if (name == "--seed") {
       if (!parse_u64(value, config.seed)) return "--seed '" + value + "' must be an unsigned 64-bit integer";
-    } else if (name == "--agents") {
-      const std::string error = parse_agents(value, config.scene);
-      if (!error.empty()) return error;
-    } else if (name == "--detector") {
-      if (value == "paper") config.detector.mode = DetectorConfig::Mode::paper;
-      else if (value == "perfect") config.detector.mode = DetectorConfig::Mode::perfect;
-      else if (value == "none") config.detector.mode = DetectorConfig::Mode::none;
-      else return "--detector '" + value + "' must be paper, perfect or none";
     } else {
-      if (!parse_double(value, x)) return name + " '" + value + "' is not a number";
-      if (name == "--ego-speed") config.scene.ego_speed_mps = x;
-      if (name == "--range-noise") config.sensor.range_noise_m = x;
-      if (name == "--dropout") config.sensor.dropout_probability = x;
-      if (name == "--azimuth-step") config.sensor.azimuth_step_deg = x;
+      const std::string error = apply_drive_option(name, value, config);
+      if (!error.empty()) return error;
     }
   }
   if (options.out_dir.empty()) return "--out DIR is required";

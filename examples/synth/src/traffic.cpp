@@ -115,6 +115,10 @@ Agent Traffic::make_agent(AgentClass cls, Pcg32& rng) {
   a.length = uniform(rng, size[0][0], size[0][1]);
   a.width = uniform(rng, size[1][0], size[1][1]);
   a.height = uniform(rng, size[2][0], size[2][1]);
+  const SceneConfig& scene = config_.scene;
+  a.length *= scene.object_scale;
+  a.width *= scene.object_scale;
+  a.height *= scene.object_scale * scene.object_height_scale;
   const bool vehicle = cls == AgentClass::car || cls == AgentClass::van;
   a.skin_or_paint = sample_material(vehicle ? Material::car_paint : Material::skin, rng);
   a.clothing_or_glass = sample_material(vehicle ? Material::glass : Material::clothing, rng);
@@ -127,12 +131,24 @@ Agent Traffic::make_agent(AgentClass cls, Pcg32& rng) {
   return a;
 }
 
+std::uint32_t Traffic::entry_window(int frames) const noexcept {
+  const double window = config_.scene.entry_window_fraction;
+  // 0.7 is the historical default: its integer form keeps the drives of that default unchanged.
+  if (window == 0.7) return static_cast<std::uint32_t>(frames * 7 / 10);
+  return std::max<std::uint32_t>(1U, static_cast<std::uint32_t>(std::floor(window * frames)));
+}
+
+bool Traffic::out_of_reach(const Agent& agent) const noexcept {
+  const double reach = config_.scene.retire_distance_m;
+  return reach > 0.0 && std::fabs(agent.x - ego_.x) > reach;
+}
+
 void Traffic::plan_lifetime(Agent& agent, Pcg32& rng) const {
   const int frames = config_.frames;
   agent.birth_frame = 0;
   agent.death_frame = frames;
   if (frames > 10 && chance(rng, config_.scene.late_entry_fraction)) {
-    agent.birth_frame = 1 + static_cast<int>(rng.uniform_u32(static_cast<std::uint32_t>(frames * 7 / 10)));
+    agent.birth_frame = 1 + static_cast<int>(rng.uniform_u32(entry_window(frames)));
   }
   if (frames > 10 && chance(rng, config_.scene.early_exit_fraction)) {
     const int min_life = std::max(5, frames / 10);
@@ -335,7 +351,8 @@ void Traffic::step(int frame) {
   if (frame > 0) move(ego_, time_s);
   for (Agent& agent : agents_) {
     if (agent.finished) continue;
-    if (agent.active && (frame >= agent.death_frame || agent.x < x_min_ + 10.0 || agent.x > x_max_ - 10.0)) {
+    if (agent.active &&
+        (frame >= agent.death_frame || agent.x < x_min_ + 10.0 || agent.x > x_max_ - 10.0 || out_of_reach(agent))) {
       agent.active = false;
       agent.finished = true;
       continue;
@@ -345,6 +362,7 @@ void Traffic::step(int frame) {
         agent.finished = true;
         continue;
       }
+      if (out_of_reach(agent)) continue;  // waits until the ego comes near
       if (blocked(agent, &agent)) {
         agent.birth_frame = frame + 1;  // the spot is taken: enter a frame later
         continue;

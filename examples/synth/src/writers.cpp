@@ -143,7 +143,8 @@ std::string scene_json(const SynthConfig& c, const Traffic& traffic, const Drive
   field("max_range_m", s.max_range_m);
   field("mount_height_m", s.mount_height_m);
   field("range_noise_m", s.range_noise_m);
-  field("dropout_probability", s.dropout_probability, true);
+  field("dropout_probability", s.dropout_probability);
+  field("intensity_scale", s.intensity_scale, true);
   j += "  },\n  \"scene\": {\n";
   field("cars", sc.cars);
   field("pedestrians", sc.pedestrians);
@@ -169,7 +170,11 @@ std::string scene_json(const SynthConfig& c, const Traffic& traffic, const Drive
   field("wall_gap_probability", sc.wall_gap_probability);
   field("plaza", sc.plaza ? 1 : 0);
   field("plaza_start_m", sc.plaza_start_m);
-  field("plaza_length_m", sc.plaza_length_m, true);
+  field("plaza_length_m", sc.plaza_length_m);
+  field("object_scale", sc.object_scale);
+  field("object_height_scale", sc.object_height_scale);
+  field("entry_window_fraction", sc.entry_window_fraction);
+  field("retire_distance_m", sc.retire_distance_m, true);
   j += format("  },\n  \"detector\": {\n    \"mode\": \"%s\",\n", to_string(d.mode));
   field("car_recall", d.car_recall);
   field("car_precision", d.car_precision);

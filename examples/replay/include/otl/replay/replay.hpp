@@ -9,11 +9,21 @@
 
 #include "otl/pipeline/pipeline_config.hpp"
 #include "otl/replay/source.hpp"
+#include "otl/synth/config.hpp"
 
 namespace otl::replay {
 
 struct ReplayOptions {
   std::string dir;
+  /// --synth SEED: no DIR; the drive `otl synth --seed SEED` (with the drive options given)
+  /// would write, generated in memory as it is replayed.  synth_config.frames: --frames N.
+  bool synth = false;
+  synth::SynthConfig synth_config;
+  /// --no-tree-replacement: ForestConfig::replacement_interval_samples = 0 (trees are never
+  /// discarded and regrown), for the drift benchmark's side-by-side.
+  bool tree_replacement = true;
+  /// Frames per window of metrics.json's prequential series (--prequential-window).
+  std::uint32_t prequential_window = 1000;
   SourceOptions source;
   pipeline::Wiring wiring = pipeline::Wiring::full;
   bool ecu_config = false;             ///< --config ecu: PipelineConfig::ecu() instead of paper()
@@ -54,5 +64,7 @@ int run_replay(const ReplayOptions& options);
 /// The pipeline configuration a replay uses: the paper preset (or, with ecu, the ECU preset)
 /// with the wiring and the seed (forest, class balance and RANSAC seeds derived from it).
 pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::uint64_t seed, bool ecu = false);
+/// The same for a run's options (also --no-tree-replacement).
+pipeline::PipelineConfig replay_pipeline_config(const ReplayOptions& options);
 
 }  // namespace otl::replay

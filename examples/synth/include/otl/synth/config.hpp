@@ -20,7 +20,14 @@ struct SensorConfig {
   double mount_height_m = 1.73;
   double range_noise_m = 0.02;        ///< Gaussian sigma along the ray
   double dropout_probability = 0.03;  ///< returns lost at random (on top of material dropouts)
+  /// Gain of the reflectance channel (another sensor's intensity calibration, a domain knob):
+  /// every return's reflectance times this, before the [0, 0.99] clamp and quantisation.
+  double intensity_scale = 1.0;
 };
+
+/// Most agents of one kind (--agents): a long drive with steady traffic (retire_distance_m)
+/// plans thousands; every frame looks at each planned agent once.
+constexpr int kMaxAgentsPerKind = 20000;
 
 /// Static world and traffic.
 struct SceneConfig {
@@ -49,6 +56,16 @@ struct SceneConfig {
   bool plaza = true;               ///< an open square on the left, where turning agents circle
   double plaza_start_m = 25.0;     ///< plaza x range [start, start + length] in the world frame
   double plaza_length_m = 60.0;
+  // Domain knobs: how the objects of a drive B differ from those of a drive A.  1 = the
+  // size ranges of docs/synth.md.
+  double object_scale = 1.0;         ///< every agent's length, width and height
+  double object_height_scale = 1.0;  ///< height only, on top of object_scale (a shape change)
+  // Long drives: traffic that keeps coming for the whole drive and does not pile up.
+  /// Late entries enter at a frame drawn from [1, entry_window_fraction x frames].
+  double entry_window_fraction = 0.7;
+  /// > 0: an agent farther than this from the ego (along the road) is not yet activated, or
+  /// leaves for good; 0 = agents live until their death frame or the world's end.
+  double retire_distance_m = 0.0;
 };
 
 /// Camera detector model (2D boxes).

@@ -35,6 +35,11 @@ class Generator {
   int next_frame() const noexcept { return next_; }
   /// Generates frame next_frame() and advances; call at most frames() times.
   void generate(FrameOutput& out);
+  /// Advances over frame next_frame() without casting it: out gets the frame number, the
+  /// ego's pose and speed, and no sweep, agents, objects or detections.  The traffic (and
+  /// so every later frame) is the same as after generate(), since each frame's sweep and
+  /// detections draw from their own random streams.
+  void skip(FrameOutput& out);
 
   const SynthConfig& config() const noexcept { return config_; }
   const Ground& ground() const noexcept { return ground_; }
@@ -43,6 +48,9 @@ class Generator {
   const Camera& camera() const noexcept { return camera_; }
 
  private:
+  /// Steps the traffic to the next frame and sets out's frame, pose and ego fields.
+  int step_ego(FrameOutput& out);
+
   SynthConfig config_;
   Ground ground_;
   Pcg32 scene_rng_;

@@ -22,4 +22,13 @@ std::string parse_options(const std::vector<std::string>& args, CommandOptions& 
 /// The usage text.
 const char* usage() noexcept;
 
+/// The options that shape a drive (everything of `otl synth` but --out, --sequence, --frames,
+/// --seed, --quiet, --help), shared by `otl synth` and `otl replay --synth`.  name is the
+/// option ("--object-scale"); takes_value is set when it needs a value.
+bool is_drive_option(const std::string& name, bool& takes_value);
+/// Applies a drive option (is_drive_option(name) true); empty on success, else one line.
+std::string apply_drive_option(const std::string& name, const std::string& value, SynthConfig& config);
+/// The help lines of the drive options (part of usage()).
+const char* drive_options_usage() noexcept;
+
 }  // namespace otl::synth

@@ -81,6 +81,10 @@ class Traffic {
   void place_on_plaza(Agent& agent, Pcg32& rng);
   void place_parked(Agent& agent, Pcg32& rng);
   void plan_lifetime(Agent& agent, Pcg32& rng) const;
+  /// Frames over which late entries are drawn (SceneConfig::entry_window_fraction).
+  std::uint32_t entry_window(int frames) const noexcept;
+  /// SceneConfig::retire_distance_m: too far from the ego to be simulated.
+  bool out_of_reach(const Agent& agent) const noexcept;
   double ego_x_at(int frame) const noexcept;
   bool blocked(const Agent& agent, const Agent* self) const;
   double headway_speed(const Agent& agent, const Agent* self) const;
