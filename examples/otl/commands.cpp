@@ -181,7 +181,7 @@ const std::vector<Command>& commands() {
        "--config ecu: PipelineConfig::ecu() (the pipeline in <= 16 MiB, docs/benchmarks.md) instead of paper.\n"
        "--synth SEED --frames N: no DIR; the drive otl synth --seed SEED --frames N would write, generated in\n"
        "memory frame by frame as it is replayed (the same frames, labels and yolo_coco detections the\n"
-       "readers load from that drive on disk; nothing accumulates over the frames).  Every otl synth drive\n"
+       "readers load from that drive on disk; the source holds one frame at a time).  Every otl synth drive\n"
        "option applies (--agents, --object-scale, --intensity-scale ...; --detector paper|perfect|none is\n"
        "the simulated camera; docs/synth.md); --frames A:B with it replays frames A <= n < B of a B-frame\n"
        "drive.  --no-tree-replacement: trees are never discarded and regrown.\n"
