@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(otl VERSION 0.2.0 LANGUAGES C CXX
+project(otl VERSION 0.3.0 LANGUAGES C CXX
         DESCRIPTION "Online transfer learning of a LiDAR object classifier for automotive ECUs")
 
 # Tests, examples and -Werror only when otl is the top-level project (a consumer that

@@ -7,7 +7,7 @@ project(otl_consumer LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(otl 0.2 REQUIRED)
+find_package(otl 0.3 REQUIRED)
 
 add_executable(otl_consumer main.cpp)
 target_link_libraries(otl_consumer PRIVATE otl::otl)
