@@ -2,11 +2,13 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kitti/CMakeLists.txt)
   add_subdirectory(kitti)
 endif()
-# A fuzz-only build (the fuzz preset) needs the readers and nothing else.
+# A fuzz-only build (the fuzz preset) needs the readers: KITTI I/O, and report + replay for
+# the resume state; not the synthetic drives or the otl tool.
+set(_otl_fuzz_only OFF)
 if(OTL_FUZZ AND NOT OTL_BUILD_TESTS)
-  return()
+  set(_otl_fuzz_only ON)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt AND NOT _otl_fuzz_only)
   add_subdirectory(synth)
 endif()
 # report, replay and the otl tool: host tools (OTL_BUILD_HOST_TOOLS, off in cross presets).
@@ -29,6 +31,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/replay/CMakeLists.txt)
   add_subdirectory(replay)
+endif()
+if(_otl_fuzz_only)
+  return()
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/otl/CMakeLists.txt)
   add_subdirectory(otl)

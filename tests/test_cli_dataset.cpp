@@ -241,3 +241,36 @@ TEST_CASE("otl dataset: usage errors and failures", "[cli][dataset]") {
   CHECK(run_dataset({"--synth", drive, "--out", dir.path() + "/no/such/dir/rows.libsvm"}) == kExitFailure);
   CHECK_FALSE(std::filesystem::exists(out));
 }
+
+// Issue 17 item 3: the commands that read input say what is suspicious (warnings through
+// kitti::suspicious_*), and --strict makes it exit 1.
+TEST_CASE("otl dataset, info, cluster, features: suspicious input warns; --strict exits 1", "[cli][dataset][strict]") {
+  const std::string& drive = synth_drive();
+  ScratchDir dir;
+  std::filesystem::copy(drive, dir.path(), std::filesystem::copy_options::recursive);
+  // An empty frame (dataset, info: a sequence warning; cluster, features: a cloud warning).
+  const std::string empty_frame = dir.path() + "/velodyne/0000/000002.bin";
+  std::filesystem::remove(empty_frame);
+  dir.write("velodyne/0000/000002.bin", "");
+  const std::string out = dir.path() + "/rows.libsvm";
+  const auto run = [&](int (*command)(const otl::cli::Args&), const otl::cli::Args& args, int want, const char* said) {
+    StderrCapture capture(dir.path() + "/stderr.txt");
+    const int code = command(args);
+    const std::string message = capture.finish();
+    INFO("stderr: " << message);
+    CHECK(code == want);
+    CHECK(message.find(said) != std::string::npos);
+  };
+  run(run_dataset, {"--tracking", dir.path(), "--out", out}, kExitOk, "cloud files are empty (0 points)");
+  std::filesystem::remove(out);
+  run(run_dataset, {"--tracking", dir.path(), "--out", out, "--strict"}, kExitFailure, "otl dataset: --strict: ");
+  CHECK_FALSE(std::filesystem::exists(out));
+  run(otl::cli::run_info, {dir.path()}, kExitOk, "cloud files are empty (0 points)");
+  run(otl::cli::run_info, {dir.path(), "--strict"}, kExitFailure, "otl info: --strict: 1 warning(s)");
+  run(otl::cli::run_cluster, {empty_frame}, kExitOk, "the cloud is empty (0 points)");
+  run(otl::cli::run_cluster, {empty_frame, "--strict"}, kExitFailure, "otl cluster: --strict: ");
+  run(otl::cli::run_features, {empty_frame, "--strict"}, kExitFailure, "otl features: --strict: ");
+  // Sound input: --strict changes nothing.
+  run(otl::cli::run_info, {drive, "--strict"}, kExitOk, "");
+  run(otl::cli::run_cluster, {drive + "/velodyne/0000/000000.bin", "--strict"}, kExitOk, "");
+}

@@ -173,6 +173,12 @@ TEST_CASE("sequence: missing pieces are errors naming the path", "[kitti][sequen
   REQUIRE_FALSE(bad_name.ok());
   check_error(bad_name.error(), dir.path() + "/velodyne/0000/frame.bin", 0, "file name is not a frame number");
   std::filesystem::remove(dir.path() + "/velodyne/0000/frame.bin");
+  // Two names of one frame number: which cloud is frame 0 is unknowable.
+  dir.write("velodyne/0000/0.bin", velodyne_bytes(2));
+  auto twice = otl::kitti::open_tracking_sequence(dir.path(), "0000");
+  REQUIRE_FALSE(twice.ok());
+  CHECK(twice.error().message.find("frame number 0 also names") != std::string::npos);
+  std::filesystem::remove(dir.path() + "/velodyne/0000/0.bin");
   const std::string labels = dir.write("label_02/0000.txt", "0 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0\n0 2 Bus 0 0 0 1 2 3 4 1 1 1 1 1 1 0\n");
   auto bad_labels = otl::kitti::open_tracking_sequence(dir.path(), "0000");
   REQUIRE_FALSE(bad_labels.ok());

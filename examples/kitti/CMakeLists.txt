@@ -12,7 +12,8 @@ add_library(otl_kitti STATIC
   src/sequence.cpp
   src/dataset.cpp
   src/ground_truth.cpp
-  src/label_input.cpp)
+  src/label_input.cpp
+  src/suspicious.cpp)
 add_library(otl::kitti ALIAS otl_kitti)
 target_include_directories(otl_kitti
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,6 +1,6 @@
 # The otl command-line tool (host only).  Commands are registered in commands.cpp.
 # The commands are a library so tests can run them in-process (tests/cmake/featcli_tests.cmake).
-add_library(otl_cli STATIC commands.cpp cmd_info.cpp cmd_write_sample.cpp cmd_orf.cpp cmd_track.cpp mot_eval.cpp
+add_library(otl_cli STATIC commands.cpp cmd_info.cpp cmd_write_sample.cpp cmd_orf.cpp libsvm.cpp cmd_track.cpp mot_eval.cpp
   cluster_frame.cpp cmd_cluster.cpp cmd_features.cpp cmd_synth.cpp cmd_replay.cpp
   cmd_dataset.cpp)
 target_include_directories(otl_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

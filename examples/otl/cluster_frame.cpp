@@ -15,6 +15,7 @@
 #include "otl/cluster/preprocess.hpp"
 #include "otl/cluster/volumetric.hpp"
 #include "otl/core/arena.hpp"
+#include "otl/kitti/suspicious.hpp"
 #include "otl/kitti/velodyne.hpp"
 #include "otl/posix/file.hpp"
 
@@ -155,6 +156,10 @@ FlagParse parse_cluster_flag(const char* command_name, const Args& args, std::si
     o.volumetric = true;
     return FlagParse::taken;
   }
+  if (a == "--strict") {
+    o.strict = true;
+    return FlagParse::taken;
+  }
   if (a.size() <= 1 || a[0] != '-') {
     if (!o.frame.empty()) {
       exit_code = usage_error(command_name, "expected one FRAME.bin");
@@ -213,6 +218,9 @@ int cluster_frame(const char* command_name, const ClusterFrameOptions& o, int re
   auto cloud = kitti::read_velodyne(o.frame);
   if (!cloud) {
     std::fprintf(stderr, "%s\n", cloud.error().message.c_str());
+    return kExitFailure;
+  }
+  if (!kitti::report_suspicious(command_name, kitti::suspicious_cloud(cloud.value(), o.frame), o.strict)) {
     return kExitFailure;
   }
   const std::vector<PointXYZI>& input = cloud.value().points;

@@ -19,7 +19,7 @@ namespace otl::cli {
 
 /// FRAME.bin and the flags [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]
 /// [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop] [--preprocess none|paper]
-/// [--volumetric], with the command defaults of `otl cluster`.
+/// [--volumetric] [--strict], with the command defaults of `otl cluster`.
 struct ClusterFrameOptions {
   ClusterFrameOptions() {
     config.min_points = 10;
@@ -32,6 +32,7 @@ struct ClusterFrameOptions {
   bool crop = true;
   bool paper = false;  ///< --preprocess paper: the full chain instead of the crop
   bool volumetric = false;
+  bool strict = false;  ///< --strict: suspicious input (kitti::suspicious_cloud ...) exits 1
 };
 
 /// What parse_cluster_flag did with args[i].

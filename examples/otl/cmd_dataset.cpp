@@ -12,6 +12,7 @@
 #include "otl/features/extractor.hpp"
 #include "otl/features/feature_layout.hpp"
 #include "otl/kitti/ground_truth.hpp"
+#include "otl/kitti/suspicious.hpp"
 #include "otl/kitti/sequence.hpp"
 #include "otl/posix/file.hpp"
 
@@ -173,6 +174,7 @@ int run_dataset(const Args& args) {
     std::fprintf(stderr, "%s\n", sequence.error().message.c_str());
     return kExitFailure;
   }
+  if (!kitti::report_suspicious(kName, kitti::suspicious_sequence(sequence.value()), o.frame.strict)) return kExitFailure;
   std::string text;
   Counts counts;
   for (const kitti::Frame& f : sequence.value().frames) {

@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "otl/kitti/dataset.hpp"
 #include "otl/kitti/sequence.hpp"
+#include "otl/kitti/suspicious.hpp"
 #include "otl/kitti/velodyne.hpp"
 
 namespace otl::cli {
@@ -124,7 +125,10 @@ void print_calibration(const kitti::Calibration& calibration, const char* sequen
               calibration.has_imu_to_velo ? "present" : "absent");
 }
 
-bool print_detector_files(const kitti::DatasetLayout& layout, const std::string& sequence) {
+bool print_detector_files(const kitti::DatasetLayout& layout, const Sequence& seq, std::vector<std::string>& warnings) {
+  const std::string& sequence = seq.name;
+  std::vector<int> frames;
+  for (const Frame& f : seq.frames) frames.push_back(f.index);
   for (const kitti::DetectorFile& file : layout.detector_files) {
     if (file.sequence != sequence) continue;
     auto detections = kitti::read_detections(file.path, file.format, 0, file.cls);
@@ -132,6 +136,8 @@ bool print_detector_files(const kitti::DatasetLayout& layout, const std::string&
       std::fprintf(stderr, "%s\n", detections.error().message.c_str());
       return false;
     }
+    const auto said = kitti::suspicious_detections(detections.value(), file.path, frames);
+    warnings.insert(warnings.end(), said.begin(), said.end());
     const auto counts = kitti::count_by_class(detections.value());
     std::printf("  detections %-34s (%s, %zu frames):", (file.detector + "/" + sequence + ".txt").c_str(),
                 kitti::to_string(file.format), detections.value().size());
@@ -152,12 +158,15 @@ kitti::Expected<Sequence> open_group(const kitti::DatasetGroup& group) {
   return kitti::Error{group.path + ": unknown group"};
 }
 
-bool print_group(const kitti::DatasetLayout& layout, const kitti::DatasetGroup& group) {
+/// Prints what the group holds and appends what looks wrong in it to warnings.
+bool print_group(const kitti::DatasetLayout& layout, const kitti::DatasetGroup& group, std::vector<std::string>& warnings) {
   auto sequence = open_group(group);
   if (!sequence) {
     std::fprintf(stderr, "%s\n", sequence.error().message.c_str());
     return false;
   }
+  const auto said = kitti::suspicious_sequence(sequence.value());
+  warnings.insert(warnings.end(), said.begin(), said.end());
   auto clouds = summarise_clouds(sequence.value());
   if (!clouds) {
     std::fprintf(stderr, "%s\n", clouds.error().message.c_str());
@@ -172,25 +181,34 @@ bool print_group(const kitti::DatasetLayout& layout, const kitti::DatasetGroup& 
     const bool per_frame = group.kind == kitti::SequenceKind::object;
     print_calibration(*sequence.value().frames.front().calibration, per_frame ? "calib (first frame):" : "calibration:");
   }
-  return group.kind != kitti::SequenceKind::tracking || print_detector_files(layout, group.sequence);
+  return group.kind != kitti::SequenceKind::tracking || print_detector_files(layout, sequence.value(), warnings);
 }
 
 }  // namespace
 
 int run_info(const Args& args) {
   Args positional;
-  int exit_code = kExitOk;
-  if (!positional_only("info", args, positional, exit_code)) return exit_code;
+  bool strict = false;
+  for (const std::string& a : args) {
+    if (a == "--strict") {
+      strict = true;
+    } else if (a.size() > 1 && a[0] == '-') {
+      return usage_error("info", "unknown option " + a);
+    } else {
+      positional.push_back(a);
+    }
+  }
   if (positional.size() != 1) return usage_error("info", "expected one PATH");
   auto layout = kitti::discover_dataset(positional.front());
   if (!layout) {
     std::fprintf(stderr, "%s\n", layout.error().message.c_str());
     return kExitFailure;
   }
+  std::vector<std::string> warnings;
   for (const kitti::DatasetGroup& group : layout.value().groups) {
-    if (!print_group(layout.value(), group)) return kExitFailure;
+    if (!print_group(layout.value(), group, warnings)) return kExitFailure;
   }
-  return kExitOk;
+  return kitti::report_suspicious("info", warnings, strict) ? kExitOk : kExitFailure;
 }
 
 }  // namespace otl::cli

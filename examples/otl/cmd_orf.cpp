@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "libsvm.hpp"
 #include "otl/core/random.hpp"
 #include "otl/orf/compact_model.hpp"
 #include "otl/orf/forest.hpp"
@@ -23,71 +24,23 @@ namespace {
 
 using orf::ForestConfig;
 
-/// Labelled samples, row-major.
-struct Dataset {
-  std::uint32_t num_features = 0;
-  std::vector<float> rows;
-  std::vector<std::uint32_t> labels;
-  std::size_t size() const { return labels.size(); }
-  Span<const float> row(std::size_t i) const { return Span<const float>(rows.data() + i * num_features, num_features); }
-};
-
 // ---- LIBSVM ---------------------------------------------------------------------------
 
-/// Parses "label idx:value ... [# comment]" lines (labels 0..K-1, indices 1..F, missing = 0;
-/// `otl replay` ends each sample with "# frame F cluster C ..."); a bad line gives "file:line: what".
-bool parse_libsvm_line(const std::string& line, std::uint32_t classes, Dataset& out, std::string& what) {
-  std::istringstream in(line.substr(0, line.find('#')));
-  long label = -1;
-  if (!(in >> label) || label < 0 || label >= static_cast<long>(classes)) {
-    what = "label must be an integer in 0.." + std::to_string(classes - 1);
-    return false;
-  }
-  std::vector<float> x(out.num_features, 0.0F);
-  std::string token;
-  while (in >> token) {
-    const std::size_t colon = token.find(':');
-    char* end = nullptr;
-    const long index = colon == std::string::npos ? 0 : std::strtol(token.c_str(), &end, 10);
-    if (colon == std::string::npos || end != token.c_str() + colon || index < 1 ||
-        index > static_cast<long>(out.num_features)) {
-      what = "bad feature '" + token + "' (want idx:value with idx in 1.." + std::to_string(out.num_features) + ")";
-      return false;
-    }
-    const char* value_text = token.c_str() + colon + 1;
-    const float value = std::strtof(value_text, &end);
-    if (end == value_text || *end != '\0' || !std::isfinite(value)) {
-      what = "bad value in '" + token + "'";
-      return false;
-    }
-    x[static_cast<std::size_t>(index - 1)] = value;
-  }
-  out.rows.insert(out.rows.end(), x.begin(), x.end());
-  out.labels.push_back(static_cast<std::uint32_t>(label));
-  return true;
-}
-
 bool read_libsvm(const std::string& path, std::uint32_t features, std::uint32_t classes, Dataset& out) {
-  std::ifstream file(path);
+  std::ifstream file(path, std::ios::binary);
   if (!file) {
     std::fprintf(stderr, "%s: cannot open\n", path.c_str());
     return false;
   }
-  out = Dataset{};
-  out.num_features = features;
-  std::string line;
-  std::size_t number = 0;
-  while (std::getline(file, line)) {
-    ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    std::string what;
-    if (!parse_libsvm_line(line, classes, out, what)) {
-      std::fprintf(stderr, "%s:%zu: %s\n", path.c_str(), number, what.c_str());
-      return false;
-    }
+  std::ostringstream text;
+  text << file.rdbuf();
+  std::string error;
+  if (!file.good() && !file.eof()) {
+    std::fprintf(stderr, "%s: read error\n", path.c_str());
+    return false;
   }
-  if (out.size() == 0) {
-    std::fprintf(stderr, "%s: no samples\n", path.c_str());
+  if (!parse_libsvm(text.str(), path, features, classes, out, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
     return false;
   }
   return true;
@@ -100,20 +53,6 @@ bool write_text_atomic(const std::string& path, const std::string& text) {
     return false;
   }
   return true;
-}
-
-std::string to_libsvm(const Dataset& d) {
-  std::string text;
-  char buffer[64];
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    text += std::to_string(d.labels[i]);
-    for (std::uint32_t f = 0; f < d.num_features; ++f) {
-      std::snprintf(buffer, sizeof buffer, " %u:%.6f", f + 1, static_cast<double>(d.row(i)[f]));
-      text += buffer;
-    }
-    text += '\n';
-  }
-  return text;
 }
 
 // ---- options ----------------------------------------------------------------------------

@@ -11,6 +11,7 @@ static const char* const kClusterUsage =
     "usage: otl cluster FRAME.bin [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]\n"
     "                   [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop]\n"
     "                   [--preprocess none|paper] [--volumetric] [--labels-out FILE] [--repeat N]\n"
+    "                   [--strict]\n"
     "\n"
     "Clusters one KITTI velodyne frame on the x-y projection: points i, j are neighbours iff\n"
     "dx*dx + dy*dy < tol*tol (float); clusters are the connected components with min..max points.\n"
@@ -25,6 +26,8 @@ static const char* const kClusterUsage =
     "                 point removed by crop or preprocessing or in no kept cluster, else the rank\n"
     "                 of its cluster when the kept clusters are ordered by smallest input index\n"
     "  --repeat N     run N times; timings are medians\n"
+    "  --strict       exit 1 on suspicious input (an empty frame, NaN/Inf points), which is\n"
+    "                 otherwise a warning on stderr\n"
     "Prints the cluster count, a size histogram and the median preprocessing and clustering\n"
     "times; the last line is RESULT clusters=N points_in=N cluster_ms=X, where points_in counts\n"
     "the points handed to the clusterer and cluster_ms includes the volumetric filter if asked.\n";
@@ -35,7 +38,7 @@ static const char* const kFeaturesUsage =
     "                    [--csv FILE | --libsvm FILE]\n"
     "crop/cluster flags: [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]\n"
     "                    [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop]\n"
-    "                    [--preprocess none|paper] [--volumetric]   (otl cluster --help)\n"
+    "                    [--preprocess none|paper] [--volumetric] [--strict]   (otl cluster --help)\n"
     "\n"
     "Clusters the frame exactly as otl cluster does, then computes the 61-float descriptor\n"
     "(otl::features, docs/design/features.md) of every kept cluster on the points handed to the\n"
@@ -55,7 +58,7 @@ static const char* const kDatasetUsage =
     "                   [--frames A:B]\n"
     "crop/cluster flags: [--method grid|kdtree] [--tolerance 0.5] [--rings] [--min-points 10]\n"
     "                    [--max-points 25000] [--z-min -1.5] [--max-range 50] [--no-crop]\n"
-    "                    [--preprocess none|paper] [--volumetric]   (otl cluster --help)\n"
+    "                    [--preprocess none|paper] [--volumetric] [--strict]   (otl cluster --help)\n"
     "\n"
     "For every frame (with --frames, those numbered A..B inclusive): clusters it as otl cluster does,\n"
     "describes every kept cluster (otl features), matches the clusters to the frame's ground-truth\n"
@@ -65,20 +68,26 @@ static const char* const kDatasetUsage =
     "boxes and clusters the descriptor refuses are skipped and counted.  --tracking reads a KITTI\n"
     "tracking training dir, --object an object training dir, --synth a drive written by otl synth\n"
     "(tracking layout).  The file is written atomically.  Prints the counts per class; the last line\n"
-    "is RESULT frames=N rows=N car=N pedestrian=N cyclist=N.  Bad input: file:line: what, exit 1.\n";
+    "is RESULT frames=N rows=N car=N pedestrian=N cyclist=N.  Bad input: file:line: what, exit 1.\n"
+    "Suspicious input (labels of frames without a cloud, empty frames, boxes of size <= 0 or > 30 m,\n"
+    "a degenerate calibration, time going back, oxts lines missing) is a warning; --strict: exit 1.\n";
 
 const std::vector<Command>& commands() {
   // Later commands (cluster, features, orf-curve, track, synth, replay, model) add a row here.
   static const std::vector<Command> table = {
       {"info", "summarise a KITTI tracking, object or raw directory",
-       "usage: otl info PATH\n"
+       "usage: otl info PATH [--strict]\n"
        "\n"
        "PATH is a KITTI tracking training dir (.../tracking/training), an object training dir\n"
        "(.../object/training), a raw date or drive dir (.../raw/2011_09_26[/<drive>]), or a dataset\n"
        "root holding tracking/, object/, raw/ and detections/tracking/training/.  Prints, per group:\n"
        "frames, points per frame (min/median/max), non-finite points, labels per class, LiDAR\n"
        "points inside the labelled boxes, detections per class per detector file, and a\n"
-       "calibration summary.  A malformed file is reported as file:line: what, exit code 1.\n",
+       "calibration summary.  A malformed file is reported as file:line: what, exit code 1.\n"
+       "Suspicious input is a warning on stderr (labels or detections of frames without a cloud,\n"
+       "empty frames, label boxes of size <= 0 or > 30 m, detection boxes with x1 > x2, y1 > y2 or\n"
+       "beyond 1e5 px, a degenerate calibration, time going back, oxts lines missing or out of\n"
+       "order); --strict: exit 1 on any.\n",
        run_info, false},
       {"write-sample", "write a tiny synthetic KITTI tracking directory (demo fallback)",
        "usage: otl write-sample DIR\n"

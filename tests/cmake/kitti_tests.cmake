@@ -4,6 +4,6 @@ if(TARGET otl::kitti)
   otl_add_test(otl_kitti_tests
     SOURCES
       test_kitti_velodyne.cpp test_kitti_calibration.cpp test_kitti_labels.cpp
-      test_kitti_detections.cpp test_kitti_oxts.cpp test_kitti_sequence.cpp
+      test_kitti_detections.cpp test_kitti_oxts.cpp test_kitti_sequence.cpp test_kitti_suspicious.cpp
     LIBS otl::kitti)
 endif()

@@ -4,7 +4,7 @@
 # target, so cross builds go through qemu.
 if(TARGET otl_cli)
   otl_add_test(otl_kitti_ground_truth_tests SOURCES test_kitti_ground_truth.cpp LIBS otl_cli)
-  otl_add_test(otl_cli_dataset_tests SOURCES test_cli_dataset.cpp LIBS otl_cli)
+  otl_add_test(otl_cli_dataset_tests SOURCES test_cli_dataset.cpp test_cli_libsvm.cpp LIBS otl_cli)
 
   set(_dataset_out ${CMAKE_CURRENT_BINARY_DIR}/otl-dataset)
   file(MAKE_DIRECTORY ${_dataset_out})

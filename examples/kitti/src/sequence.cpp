@@ -16,7 +16,8 @@ struct FrameFile {
   std::string path;
 };
 
-/// The .bin files of dir in frame order; error when dir is missing or a name is not a number.
+/// The .bin files of dir in frame order; error when dir is missing, a name is not a number or
+/// two names are the same number.
 Expected<std::vector<FrameFile>> frame_files(const std::string& dir) {
   if (!detail::is_directory(dir)) return error_at(dir, 0, "no such directory");
   std::vector<FrameFile> files;
@@ -26,6 +27,13 @@ Expected<std::vector<FrameFile>> frame_files(const std::string& dir) {
     files.push_back(file);
   }
   std::sort(files.begin(), files.end(), [](const FrameFile& a, const FrameFile& b) { return a.index < b.index; });
+  // "12.bin" and "0012.bin" are one frame twice: which cloud is meant is unknowable.
+  for (std::size_t i = 1; i < files.size(); ++i) {
+    if (files[i].index == files[i - 1].index) {
+      return error_at(files[i].path, 0, "frame number " + std::to_string(files[i].index) + " also names " +
+                                            files[i - 1].name);
+    }
+  }
   return files;
 }
 

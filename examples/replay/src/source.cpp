@@ -11,6 +11,7 @@
 
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/oxts.hpp"
+#include "otl/kitti/suspicious.hpp"
 #include "otl/posix/file.hpp"
 
 namespace otl::replay {
@@ -201,78 +202,16 @@ std::vector<kitti::Detection> ground_truth_detections(const kitti::Frame& frame)
   return out;
 }
 
-/// Ego poses whose step between two frames disagrees with the oxts forward speed over the
-/// frames' time difference (lines deleted or shuffled shift every later pose): the first such
-/// step, or "".
-std::string oxts_jump(const Source& source) {
-  const kitti::Sequence& seq = source.sequence;
-  if (source.poses.size() != seq.frames.size()) return std::string();
-  for (std::size_t i = 1; i < seq.frames.size(); ++i) {
-    const kitti::Frame& a = seq.frames[i - 1];
-    const kitti::Frame& b = seq.frames[i];
-    if (!a.oxts || !b.oxts) continue;
-    const double dt = b.timestamp_s - a.timestamp_s;
-    const double expected = 0.5 * (std::fabs(a.oxts->forward_speed_mps()) + std::fabs(b.oxts->forward_speed_mps())) * dt;
-    const double moved = static_cast<double>((source.poses[i].translation - source.poses[i - 1].translation).norm());
-    // 1.5x the travelled distance plus 0.5 m: GPS/IMU noise and speed changes within a frame stay far below.
-    if (moved > 1.5 * expected + 0.5 || moved < expected / 1.5 - 0.5) {
-      char text[256];
-      std::snprintf(text, sizeof(text),
-                    "%s: the oxts poses of frames %d and %d are %.1f m apart where the speed gives %.1f m (oxts "
-                    "lines missing or out of order?)",
-                    seq.path.c_str(), a.index, b.index, moved, expected);
-      return text;
-    }
-  }
-  return std::string();
-}
-
 std::vector<std::string> suspicious_input(const Source& source) {
   std::vector<std::string> out;
-  const kitti::Sequence& seq = source.sequence;
   for (const DetectionFileUse& f : source.detection_files) {
     if (f.no_frame > 0) {
       out.push_back(f.path + ": " + std::to_string(f.no_frame) +
                     " detections for frames the sequence does not hold (frames renumbered, or another sequence's file?)");
     }
   }
-  if (seq.labels_without_frame > 0) {
-    out.push_back(seq.path + ": " + std::to_string(seq.labels_without_frame) +
-                  " ground-truth labels for frames that have no cloud file");
-  }
-  std::size_t empty = 0, bad_boxes = 0;
-  std::set<const kitti::Calibration*> calibrations;
-  for (const kitti::Frame& f : seq.frames) {
-    std::error_code ec;
-    if (std::filesystem::file_size(f.cloud_path, ec) == 0 && !ec) ++empty;
-    calibrations.insert(f.calibration.get());
-    for (const kitti::Label& l : f.labels) {
-      if (l.dont_care()) continue;
-      const Eigen::Vector3d d = l.dimensions;
-      if (!(d.minCoeff() > 0.0) || d.maxCoeff() > 30.0) ++bad_boxes;
-    }
-  }
-  if (empty > 0) out.push_back(seq.path + ": " + std::to_string(empty) + " cloud files are empty (0 points)");
-  if (bad_boxes > 0) {
-    out.push_back(seq.path + ": " + std::to_string(bad_boxes) +
-                  " labelled boxes have a size <= 0 or > 30 m (they match no cluster)");
-  }
-  for (const kitti::Calibration* c : calibrations) {
-    const double p2 = c->projection[2].leftCols<3>().determinant();
-    const double rotation = c->velo_to_cam.topLeftCorner<3, 3>().determinant();
-    if (!(std::fabs(p2) > 1e-9) || !(std::fabs(rotation - 1.0) < 0.01)) {
-      out.push_back(seq.path + ": degenerate calibration (P2 determinant " + std::to_string(p2) +
-                    ", Tr_velo_cam rotation determinant " + std::to_string(rotation) +
-                    "): nothing projects into the camera");
-      break;
-    }
-  }
-  if (const std::string jump = oxts_jump(source); !jump.empty()) out.push_back(jump);
-  if (!seq.oxts.empty() && !seq.frames.empty() && source.poses.empty()) {
-    out.push_back(seq.path + ": the oxts file has " + std::to_string(seq.oxts.size()) +
-                  " records but the frames go to " + std::to_string(seq.frames.back().index) +
-                  ": ego motion is off (tracking in the sensor frame)");
-  }
+  const std::vector<std::string> sequence = kitti::suspicious_sequence(source.sequence, source.poses);
+  out.insert(out.end(), sequence.begin(), sequence.end());
   return out;
 }
 
@@ -320,21 +259,7 @@ kitti::Expected<Source> open_source(const std::string& dir, const SourceOptions&
     }
     out.has_labels = out.has_labels || f.has_labels;
   }
-  if (!out.sequence.oxts.empty()) {
-    const auto& first = out.sequence.frames.front();
-    const auto poses = kitti::velodyne_poses(out.sequence.oxts, *first.calibration,
-                                             static_cast<std::size_t>(first.index));
-    if (!poses.empty()) {
-      for (const kitti::Frame& f : out.sequence.frames) {
-        const auto i = static_cast<std::size_t>(f.index);
-        if (i >= poses.size()) {
-          out.poses.clear();
-          break;
-        }
-        out.poses.push_back(poses[i]);
-      }
-    }
-  }
+  out.poses = kitti::frame_poses(out.sequence);
   out.warnings = suspicious_input(out);
   return out;
 }

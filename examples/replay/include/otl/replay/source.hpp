@@ -54,10 +54,9 @@ struct Source {
   std::vector<std::string> warnings;
 };
 
-/// The warnings of a drive: detections or labels for frames the sequence does not hold,
-/// empty cloud files, a degenerate calibration (P2 or Tr_velo_cam without a rotation), label
-/// boxes with a non-positive or absurd (> 30 m) size, an oxts file shorter than the frames
-/// (ego motion off), a pose step that disagrees with the oxts speed (lines deleted or shuffled).
+/// The warnings of a drive: detections of its detector files for frames the sequence does
+/// not hold, then kitti::suspicious_sequence() of the sequence and its poses (the checks every
+/// command that reads a sequence shares).
 std::vector<std::string> suspicious_input(const Source& source);
 
 /// Opens dir (a KITTI root, a tracking training dir, a raw drive...).  Errors name the file.
