@@ -10,8 +10,10 @@ set(OTL_WARNINGS
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
   -Wdouble-promotion -Wold-style-cast -Wcast-qual -Wundef)
 
-set(OTL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
-    -fno-sanitize-recover=undefined)
+# float-cast-overflow (a float -> int cast out of range, e.g. (int)1e20) is not part of
+# -fsanitize=undefined in GCC (it is in clang): named explicitly, and not recoverable either.
+set(OTL_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined,float-cast-overflow)
 
 function(otl_apply_flags target)
   cmake_parse_arguments(ARG "LIB" "" "" ${ARGN})
@@ -29,7 +31,7 @@ endfunction()
 
 if(OTL_SANITIZE)
   add_compile_options(${OTL_SANITIZER_FLAGS})
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # The check level changes inline code in public headers, so it is global (one value per

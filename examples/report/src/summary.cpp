@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace otl::report {
@@ -82,7 +83,7 @@ Json pseudo_label_json(const PseudoLabelQuality& q) {
 
 double percentile(std::vector<double> values, double q) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
-  if (values.empty() || !(q >= 0.0 && q <= 1.0)) return NAN;
+  if (values.empty() || !(q >= 0.0 && q <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
   std::sort(values.begin(), values.end());
   // Nearest rank: the smallest value with at least q of the values at or below it.
   const double rank = std::ceil(q * static_cast<double>(values.size()));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "otl/report/html.hpp"
 
@@ -45,7 +46,7 @@ struct Range {
 
 /// Data range over all finite points of the series (x or y).
 Range data_range(const std::vector<ChartSeries>& series, bool use_x) {
-  Range r{INFINITY, -INFINITY};
+  Range r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   for (const ChartSeries& s : series) {
     const std::size_t n = std::min(s.x.size(), s.y.size());
     for (std::size_t i = 0; i < n; ++i) {
