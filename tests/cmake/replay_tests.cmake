@@ -20,3 +20,13 @@ if(TARGET otl_cli AND TARGET otl::replay)
     "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_replay_fixture_file}")
 endif()
+
+# A 10-frame replay of the real data through the otl binary (the asan preset runs it under
+# ASan + UBSan): skipped when the data is absent.
+if(TARGET otl)
+  add_test(NAME otl_replay_real_data_short
+           COMMAND ${CMAKE_COMMAND} -DOTL=$<TARGET_FILE:otl> -DDATA_DIR=${OTL_DEFAULT_DATA_DIR}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/otl-replay-real-short -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_replay_on_data.cmake)
+  set_tests_properties(otl_replay_real_data_short PROPERTIES SKIP_REGULAR_EXPRESSION "real KITTI data absent: skipped"
+                       TIMEOUT 600)
+endif()
