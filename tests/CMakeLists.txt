@@ -27,9 +27,14 @@ function(otl_add_test name)
   # [slow] marks host-logic tests that take minutes under qemu and check nothing
   # platform-dependent that a faster test does not (e.g. long generated drives): cross
   # builds leave them out.
+  # [heavy] marks real-data sweeps of the host tools (minutes of full replays) that run no
+  # code a lighter test does not: the asan preset leaves them out (the 10-frame real-data
+  # replay otl_replay_real_data_short runs there instead).
   set(spec)
   if(CMAKE_CROSSCOMPILING)
     set(spec TEST_SPEC "~[slow]~[.]")  # an exclusion-only spec would also select hidden tests
+  elseif(OTL_SANITIZE)
+    set(spec TEST_SPEC "~[heavy]~[.]")
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: " DISCOVERY_TIMEOUT 120 ${spec})
 endfunction()

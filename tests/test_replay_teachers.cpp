@@ -102,7 +102,7 @@ TEST_CASE("replay teachers: a run the camera taught nothing warns, --strict make
   CHECK(r.err.find("yolo_coco") != std::string::npos);
 }
 
-TEST_CASE("replay teachers: the real sequence with RRC cars and pedestrians and PointRCNN cyclists", "[replay][data]") {
+TEST_CASE("replay teachers: the real sequence with RRC cars and pedestrians and PointRCNN cyclists", "[replay][data][heavy]") {
   OTL_KITTI_DATA_OR_SKIP(data);
   TempDir tmp("real_teachers");
   const std::string out = tmp / "out";
@@ -139,7 +139,7 @@ TEST_CASE("replay teachers: the real sequence with RRC cars and pedestrians and 
   CHECK(read_text(out + "/index.html").find("gt_balanced_teacher") != std::string::npos);
 }
 
-TEST_CASE("replay teachers: time blocks of the real sequence and the object frames as held-out sets", "[replay][data]") {
+TEST_CASE("replay teachers: time blocks of the real sequence and the object frames as held-out sets", "[replay][data][heavy]") {
   OTL_KITTI_DATA_OR_SKIP(data);
   TempDir tmp("real_protocols");
   const std::set<int> shipped = otl::kitti::test::velodyne_frames(data + "/tracking/training/velodyne/0000");
