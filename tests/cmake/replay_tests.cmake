@@ -6,6 +6,7 @@ if(TARGET otl_cli AND TARGET otl::replay)
   otl_add_test(otl_replay_tests
     SOURCES test_replay_end_to_end.cpp test_replay_resume.cpp test_replay_inputs.cpp test_replay_teachers.cpp test_replay_outputs.cpp
             test_replay_synth.cpp
+            test_outputs_faults.cpp
     LIBS otl_cli)
   set(_replay_drive "${CMAKE_CURRENT_BINARY_DIR}/otl-replay-drive")
   target_compile_definitions(otl_replay_tests PRIVATE OTL_REPLAY_DRIVE_DIR="${_replay_drive}")
@@ -19,4 +20,14 @@ if(TARGET otl_cli AND TARGET otl::replay)
     "  set_tests_properties(\${otl_replay_tests_TESTS} PROPERTIES FIXTURES_REQUIRED otl_replay_drive)\n"
     "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_replay_fixture_file}")
+endif()
+
+# A 10-frame replay of the real data through the otl binary (the asan preset runs it under
+# ASan + UBSan): skipped when the data is absent.
+if(TARGET otl)
+  add_test(NAME otl_replay_real_data_short
+           COMMAND ${CMAKE_COMMAND} -DOTL=$<TARGET_FILE:otl> -DDATA_DIR=${OTL_DEFAULT_DATA_DIR}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/otl-replay-real-short -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_replay_on_data.cmake)
+  set_tests_properties(otl_replay_real_data_short PROPERTIES SKIP_REGULAR_EXPRESSION "real KITTI data absent: skipped"
+                       TIMEOUT 600)
 endif()

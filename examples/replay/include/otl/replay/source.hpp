@@ -88,10 +88,9 @@ bool load_source_frame(const Source& source, std::size_t i, SourceFrame& out, st
 /// picks on such a drive).  Memory: one frame at a time; nothing grows with the frames.
 kitti::Expected<Source> open_synthetic_source(const synth::SynthConfig& config, const SourceOptions& options);
 
-/// The warnings of a drive: detections or labels for frames the sequence does not hold,
-/// empty cloud files, a degenerate calibration (P2 or Tr_velo_cam without a rotation), label
-/// boxes with a non-positive or absurd (> 30 m) size, an oxts file shorter than the frames
-/// (ego motion off), a pose step that disagrees with the oxts speed (lines deleted or shuffled).
+/// The warnings of a drive: detections of its detector files for frames the sequence does
+/// not hold, then kitti::suspicious_sequence() of the sequence and its poses (the checks every
+/// command that reads a sequence shares).
 std::vector<std::string> suspicious_input(const Source& source);
 
 /// Opens dir (a KITTI root, a tracking training dir, a raw drive...).  Errors name the file.
