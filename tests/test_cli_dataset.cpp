@@ -244,7 +244,7 @@ TEST_CASE("otl dataset: usage errors and failures", "[cli][dataset]") {
 
 // Issue 17 item 3: the commands that read input say what is suspicious (warnings through
 // kitti::suspicious_*), and --strict makes it exit 1.
-TEST_CASE("otl dataset, info, cluster, features: suspicious input warns; --strict exits 1", "[cli][dataset][strict]") {
+TEST_CASE("otl dataset, info, cluster, features, track: suspicious input warns, --strict exits 1", "[cli][dataset][strict]") {
   const std::string& drive = synth_drive();
   ScratchDir dir;
   std::filesystem::copy(drive, dir.path(), std::filesystem::copy_options::recursive);
@@ -270,6 +270,8 @@ TEST_CASE("otl dataset, info, cluster, features: suspicious input warns; --stric
   run(otl::cli::run_cluster, {empty_frame}, kExitOk, "the cloud is empty (0 points)");
   run(otl::cli::run_cluster, {empty_frame, "--strict"}, kExitFailure, "otl cluster: --strict: ");
   run(otl::cli::run_features, {empty_frame, "--strict"}, kExitFailure, "otl features: --strict: ");
+  run(otl::cli::run_track, {"--kitti-tracking", dir.path()}, kExitOk, "cloud files are empty (0 points)");
+  run(otl::cli::run_track, {"--kitti-tracking", dir.path(), "--strict"}, kExitFailure, "otl track: --strict: 1 warning(s)");
   // Sound input: --strict changes nothing.
   run(otl::cli::run_info, {drive, "--strict"}, kExitOk, "");
   run(otl::cli::run_cluster, {drive + "/velodyne/0000/000000.bin", "--strict"}, kExitOk, "");

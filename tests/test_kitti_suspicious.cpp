@@ -85,11 +85,22 @@ TEST_CASE("suspicious: detection boxes inverted or absurd", "[kitti][suspicious]
   }
 }
 
+namespace {
+Detection car_detection(int frame) {
+  Detection d;
+  d.frame = frame;
+  d.cls = DetectionClass::car;
+  d.box = otl::Box2{1, 2, 3, 4};
+  d.score = 0.9F;
+  return d;
+}
+}  // namespace
+
 TEST_CASE("suspicious: detections or labels of frames that do not exist", "[kitti][suspicious]") {
   DetectionsByFrame file;
-  file[0].push_back(Detection{0, DetectionClass::car, otl::Box2{1, 2, 3, 4}, 0.9F});
-  file[77].push_back(Detection{77, DetectionClass::car, otl::Box2{1, 2, 3, 4}, 0.9F});
-  file[77].push_back(Detection{77, DetectionClass::car, otl::Box2{1, 2, 3, 4}, 0.9F});
+  file[0].push_back(car_detection(0));
+  file[77].push_back(car_detection(77));
+  file[77].push_back(car_detection(77));
   const auto w = suspicious_detections(file, "det.txt", {0, 1, 2});
   REQUIRE(w.size() == 1);
   CHECK(w[0].rfind("det.txt: 2 detections for frames the sequence does not hold", 0) == 0);

@@ -26,6 +26,7 @@
 #include "ab3dmot_baseline.hpp"
 #include "command.hpp"
 #include "mot_eval.hpp"
+#include "otl/kitti/suspicious.hpp"
 #include "otl/kitti/calibration.hpp"
 #include "otl/kitti/detections.hpp"
 #include "otl/kitti/label_input.hpp"
@@ -59,6 +60,7 @@ struct Options {
   bool eval_dont_care = true;
   bool sweep = true;
   bool list_false_positives = false;  ///< --eval-list-fp: (frame, id) of every FP at the best MOTA
+  bool strict = false;                ///< --strict: suspicious input is an error (exit 1)
 };
 
 /// Default detection score thresholds of `otl track` for PointRCNN (raw logits), per class
@@ -144,6 +146,8 @@ bool parse_options(const Args& args, Options& o, int& exit_code) {
       o.eval_dont_care = v == "on";
     } else if (a == "--no-sweep") {
       o.sweep = false;
+    } else if (a == "--strict") {
+      o.strict = true;
     } else if (a == "--eval-list-fp") {
       o.list_false_positives = true;
     } else {
@@ -468,6 +472,7 @@ int run_track(const Args& args) {
     return kExitFailure;
   }
   const kitti::Sequence& seq = opened.value();
+  if (!kitti::report_suspicious(kName, kitti::suspicious_sequence(seq), o.strict)) return kExitFailure;
   if (seq.frames.empty()) {
     std::fprintf(stderr, "%s: no frames in sequence %s\n", o.dir.c_str(), o.sequence.c_str());
     return kExitFailure;

@@ -159,7 +159,7 @@ const std::vector<Command>& commands() {
        "                 [--ego auto|oxts|none] [--out results.txt] [--evaluate results.txt]\n"
        "                 [--eval-classes car,pedestrian,cyclist] [--eval-iou 0.25,0.7] [--eval-distance 2]\n"
        "                 [--eval-dontcare on|off] [--no-sweep] [--eval-list-fp]\n"
-       "                 [--tracker otl|ab3dmot]\n"
+       "                 [--tracker otl|ab3dmot] [--strict]\n"
        "\n"
        "Runs otl::track (default config) over the sequence.  gt-centres: the label_02 box centres in the\n"
        "velodyne frame are the measurements; detections: the 3D boxes of PointRCNN files (--detections\n"
@@ -176,7 +176,9 @@ const std::vector<Command>& commands() {
        "previous pairs kept first, then greedy).  --evaluate scores an existing results file instead of\n"
        "tracking; --eval-list-fp lists the false positives (frame:id) at the best MOTA.  --tracker ab3dmot runs the baseline instead: the AB3DMOT algorithm (Weng et al. 2020,\n"
        "3D Kalman filter + Hungarian on GIoU-3D >= -0.2, min_hits 3, max_age 2, one tracker per class)\n"
-       "re-implemented, with the same ego frame, output format and evaluation.\n"
+       "re-implemented, with the same ego frame, output format and evaluation.  Suspicious input (frames\n"
+       "or labels that match nothing, oxts lines missing or out of order, degenerate calibration, absurd\n"
+       "boxes, empty frames) is printed as warnings; --strict makes them an error (exit 1).\n"
        "docs/design/track.md gives every rule.\n",
        run_track, false},
       {"replay", "replay a KITTI drive through the pipeline: learn on-line from the camera, evaluate, report",
