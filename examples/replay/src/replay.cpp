@@ -160,6 +160,17 @@ class Run {
   PrequentialWindow window_;  ///< the open window of the prequential series
 };
 
+/// Makes root/relative level by level without ever making root itself: a run directory that
+/// vanished is not brought back by its sub-folders.
+void make_subdirectories(const std::string& root, const std::string& relative, std::error_code& ec) {
+  std::filesystem::path at(root);
+  for (const std::filesystem::path& part : std::filesystem::path(relative)) {
+    at /= part;
+    if (!std::filesystem::is_directory(at, ec)) std::filesystem::create_directory(at, ec);
+    if (ec) return;
+  }
+}
+
 bool Run::prepare(std::string& error) {
   pipeline_ = std::make_unique<OwnedPipeline>(config_);
   teacher_ = std::make_unique<GroundTruthTeacher>(config_);
@@ -174,6 +185,12 @@ bool Run::prepare(std::string& error) {
     picture_positions_.push_back(std::min(n - 1, static_cast<std::size_t>(k) * n / (o_.pictures + 1)));
   }
   std::error_code ec;
+  // The main run's directory was made and probed by prepare_output(); one that vanished since
+  // is an error, never silently made again (the ablation's sub-runs make their own).
+  if (main_ && !std::filesystem::is_directory(out_, ec)) {
+    error = out_ + ": the output directory vanished";
+    return false;
+  }
   std::filesystem::create_directories(out_, ec);
   if (ec) {
     error = out_ + ": cannot create (" + ec.message() + ")";
@@ -191,7 +208,7 @@ bool Run::prepare(std::string& error) {
   if (o_.resume && !restore(error)) return false;
   // The export folders only once the run can start: a refused --model-in leaves OUT empty.
   for (const char* dir : {detail::kObjectExportDir, detail::kTrackingExportDir, detail::kCloudExportDir}) {
-    if (main_ && !ec) std::filesystem::create_directories(join(out_, dir), ec);
+    if (main_ && !ec) make_subdirectories(out_, dir, ec);
   }
   if (ec) error = out_ + ": cannot create the export folders (" + ec.message() + ")";
   return !ec;
@@ -617,13 +634,13 @@ int Run::execute(RunSummary& summary) {
       ++s_.frames_skipped;
       ++s_.status_counts["frames_skipped"];
       ++frames_done_;
-      s_.last_frame = train_.sequence.frames[split_.train[k]].index;
+      s_.last_frame = frame_index(train_, split_.train[k]);
       continue;
     }
     const bool replaying = k < resume_frames_;
     process(lf, replaying);
     ++frames_done_;
-    s_.last_frame = train_.sequence.frames[split_.train[k]].index;
+    s_.last_frame = frame_index(train_, split_.train[k]);
     if (!replaying) {
       close_window(false);
       if (std::find(picture_positions_.begin(), picture_positions_.end(), k) != picture_positions_.end()) {
