@@ -193,6 +193,12 @@ TEST_CASE("a file of another format version is refused, naming both otl versions
   CHECK(otl::orf::describe_unreadable_format(orf_test::view(future), small, sizeof small) == 7U);
   CHECK(std::string(small) == "checkpo");
   CHECK(otl::orf::release_of_format(otl::orf::ModelFileKind::compact_model, 1) == std::string("0.1.0"));
+  // describe_refusal: the sentence for a version this build does not read, else the status name.
+  char why[256];
+  CHECK(otl::orf::describe_refusal(orf_test::view(old), Status::unsupported_version, why, sizeof why) > 0U);
+  CHECK(std::string(why) == unreadable(old));
+  otl::orf::describe_refusal(orf_test::view(checkpoint), Status::checksum_mismatch, why, sizeof why);
+  CHECK(std::string(why) == "checksum_mismatch");
   CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 2));
   CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 3));
   CHECK_FALSE(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 1));

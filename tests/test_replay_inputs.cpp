@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "otl/core/arena.hpp"
+#include "otl/core/crc32.hpp"
 #include "otl/core/random.hpp"
 #include "otl/pipeline/pipeline.hpp"
 #include "otl/replay/replay.hpp"
@@ -134,6 +135,17 @@ TEST_CASE("replay inputs: a hostile --model-in is a clear file error, exit 1", "
   const Captured missing = replay_captured({drive_dir(), "--out", out, "--model-in", tmp / "absent.otl"});
   CHECK(missing.code == 1);
   CHECK(missing.err.find(tmp / "absent.otl") != std::string::npos);
+  // A checkpoint of a format this build does not read names the writer and what this one reads.
+  std::string future = good;
+  future[4] = 99;
+  future[5] = 0;
+  const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(reinterpret_cast<const std::uint8_t*>(future.data()), future.size() - 4));
+  for (std::size_t b = 0; b < 4; ++b) future[future.size() - 4 + b] = static_cast<char>((crc >> (8 * b)) & 0xFFU);
+  write_text(tmp / "future.otl", future);
+  const Captured newer = replay_captured({drive_dir(), "--out", out, "--frames", "0:2", "--model-in", tmp / "future.otl"});
+  INFO(newer.err);
+  CHECK(newer.code == 1);
+  CHECK(newer.err.find("checkpoint format 99 was written by an otl newer than this one") != std::string::npos);
   // A text file is not a checkpoint.
   const Captured wrong_kind = replay_captured({drive_dir(), "--out", out, "--model-in", drive_dir() + "/scene.json"});
   CHECK(wrong_kind.code == 1);

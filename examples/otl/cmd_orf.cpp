@@ -428,11 +428,8 @@ bool read_bytes(const std::string& path, std::vector<std::uint8_t>& bytes) {
 /// otl wrote it and which versions this one reads; else the status name.
 std::string refusal(const std::vector<std::uint8_t>& bytes, Status s) {
   char text[256];
-  if (s == Status::unsupported_version &&
-      orf::describe_unreadable_format(ConstByteSpan(bytes.data(), bytes.size()), text, sizeof text) != 0) {
-    return text;
-  }
-  return to_string(s);
+  orf::describe_refusal(ConstByteSpan(bytes.data(), bytes.size()), s, text, sizeof text);
+  return text;
 }
 
 /// A forest restored from a checkpoint file (its config wins over the flags).

@@ -18,6 +18,7 @@
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/velodyne.hpp"
+#include "otl/orf/format_version.hpp"
 #include "otl/posix/arena_owned.hpp"
 #include "otl/posix/file.hpp"
 #include "otl/posix/port.hpp"
@@ -201,7 +202,9 @@ bool Run::prepare(std::string& error) {
     if (!posix::read_file(o_.model_in, bytes, error)) return false;
     const Status st = pipeline_->p.restore_checkpoint(ConstByteSpan(bytes.data(), bytes.size()));
     if (st != Status::ok) {
-      error = o_.model_in + ": not a usable otl checkpoint for this configuration (" + to_string(st) + ")";
+      char why[256];
+      orf::describe_refusal(ConstByteSpan(bytes.data(), bytes.size()), st, why, sizeof why);
+      error = o_.model_in + ": not a usable otl checkpoint for this configuration (" + why + ")";
       return false;
     }
   }

@@ -135,4 +135,14 @@ std::size_t describe_unreadable_format(ConstByteSpan bytes, char* out, std::size
   return text.length;
 }
 
+std::size_t describe_refusal(ConstByteSpan bytes, Status s, char* out, std::size_t capacity) noexcept {
+  if (s == Status::unsupported_version) {
+    const std::size_t n = describe_unreadable_format(bytes, out, capacity);
+    if (n != 0) return n;
+  }
+  Text text{out, capacity};
+  text.add(to_string(s));
+  return text.length;
+}
+
 }  // namespace otl::orf

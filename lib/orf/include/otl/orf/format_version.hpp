@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "otl/core/span.hpp"
+#include "otl/core/status.hpp"
 
 namespace otl::orf {
 
@@ -40,5 +41,9 @@ const char* release_of_format(ModelFileKind kind, std::uint16_t version) noexcep
 /// than this one; this is otl 0.2.0, which reads checkpoint formats 2, 3".  Returns its length;
 /// 0 (and out = "") when the version is readable or the kind unknown.
 std::size_t describe_unreadable_format(ConstByteSpan bytes, char* out, std::size_t capacity) noexcept;
+
+/// Why a decoder refused bytes with status s, into out like describe_unreadable_format():
+/// that sentence for a format version this build does not read, else the status's name.
+std::size_t describe_refusal(ConstByteSpan bytes, Status s, char* out, std::size_t capacity) noexcept;
 
 }  // namespace otl::orf
