@@ -7,7 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
-#include <regex>
+#include <map>
+#include <string>
 
 #include <stb_image.h>  // the implementation is in test_report_exports.cpp
 
@@ -43,9 +44,19 @@ std::map<std::string, long> probe_values(const std::string& dom) {
   const std::size_t at = dom.find("<p id=\"otl-probe\">");
   if (at == std::string::npos) return values;
   const std::string text = dom.substr(at, dom.find("</p>", at) - at);
-  const std::regex pair("([a-z_]+)=(-?[0-9]+)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), pair); it != std::sregex_iterator(); ++it) {
-    values[(*it)[1]] = std::stol((*it)[2]);
+  // Each "key=value": key the run of [a-z_] before an '=', value the -?[0-9]+ after it.
+  // (Scanned by hand: <regex> trips GCC's -Wmaybe-uninitialized under the asan preset.)
+  const auto is_key = [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; };
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  for (std::size_t eq = text.find('='); eq != std::string::npos; eq = text.find('=', eq + 1)) {
+    std::size_t key = eq;
+    while (key > 0 && is_key(text[key - 1])) --key;
+    std::size_t end = eq + 1;
+    if (end < text.size() && text[end] == '-') ++end;
+    const std::size_t digits = end;
+    while (end < text.size() && is_digit(text[end])) ++end;
+    if (key == eq || end == digits) continue;
+    values[text.substr(key, eq - key)] = std::stol(text.substr(eq + 1, end - eq - 1));
   }
   return values;
 }
