@@ -2,13 +2,13 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kitti/CMakeLists.txt)
   add_subdirectory(kitti)
 endif()
-# A fuzz-only build (the fuzz preset) needs the readers: KITTI I/O, and report + replay for
-# the resume state; not the synthetic drives or the otl tool.
+# A fuzz-only build (the fuzz preset) needs the readers: KITTI I/O, and report + replay (with
+# the synthetic drives its in-memory source uses) for the resume state; not the otl tool.
 set(_otl_fuzz_only OFF)
 if(OTL_FUZZ AND NOT OTL_BUILD_TESTS)
   set(_otl_fuzz_only ON)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt AND NOT _otl_fuzz_only)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
   add_subdirectory(synth)
 endif()
 # The C API's ECU loop (C99; also built by the cross presets, its tests run under qemu).

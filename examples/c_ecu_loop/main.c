@@ -29,7 +29,7 @@ static const char* class_name(int32_t class_id) {
 }
 
 static int fail(const char* what, otl_status status) {
-  fprintf(stderr, "otl_c_ecu_loop: %s: %s\n", what, otl_status_string(status));
+  fprintf(stderr, "otl_c_ecu_loop: %s: %s\n", what, otl_status_string((int)status));
   return 1;
 }
 
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     if (s != OTL_OK) {
       uint32_t flags = 0;
       otl_pipeline_frame_flags(pipeline, &flags);
-      fprintf(stderr, "frame %u: %s (flags 0x%x)\n", (unsigned)frame, otl_status_string(s), (unsigned)flags);
+      fprintf(stderr, "frame %u: %s (flags 0x%x)\n", (unsigned)frame, otl_status_string((int)s), (unsigned)flags);
       if (s != OTL_CAPACITY_EXCEEDED && s != OTL_NON_FINITE_INPUT) return 1;
     }
     s = otl_pipeline_clusters(pipeline, g_clusters, MAX_CLUSTERS, &clusters);
