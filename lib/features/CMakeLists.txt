@@ -1,4 +1,4 @@
-# otl::features: the 61-dimensional cluster descriptor (paper Table II, algorithms.md §8).
+# otl::features: the 61-dimensional cluster descriptor (paper Table II; docs/design/features.md).
 otl_add_module(features
   SOURCES
     src/symmetric_eigen3.cpp
