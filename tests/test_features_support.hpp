@@ -1,7 +1,7 @@
 #pragma once
 // Test support of otl::features: a describe() wrapper, point-set helpers, and a
 // test-only double-precision oracle of the 61-value descriptor, written from the
-// definitions (algorithms.md §8), not from the library's closed forms:
+// definitions (docs/design/features.md), not from the library's closed forms:
 //   - the reference convention projects every point into the PCA frame (Eigen's double
 //     SelfAdjointEigenSolver) and sums (p' − c)(p' − c)ᵀ and the inertia of p' literally;
 //   - the paper convention sums the sensor-frame definitions literally.

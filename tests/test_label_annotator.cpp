@@ -205,7 +205,7 @@ TEST_CASE("clusters behind the camera or outside the image get no label", "[labe
   CHECK(fx.annotator.stats().clusters_in_image == 1);
 }
 
-TEST_CASE("the reference's integer IoU on hand-made boxes (algorithms.md 5.4)", "[label][annotator]") {
+TEST_CASE("the reference's integer IoU on hand-made boxes (docs/design/label.md)", "[label][annotator]") {
   // Truncated: projected (10, 20)-(30, 40), detection (15, 25)-(35, 45): inter 15 x 15 = 225,
   // A_p = int(20.2) * int(20.3) = 400, A_d = 20 * 20 = 400: 225 / 575.
   CHECK(reference_integer_iou(rect(10.7F, 20.2F, 30.9F, 40.5F), rect(15.5F, 25.9F, 35.2F, 45.1F)) ==

@@ -236,7 +236,7 @@ TEST_CASE("Evidence::iou uses the IoU as p", "[label][discriminator]") {
   observe(fx, 1, 0, annotation(kCarClass, 0.95F, 0.6F));
   CHECK(fx.discriminator.probability(1, kCarClass) == Approx(0.6F).margin(1e-6));
   CHECK(fx.batch.size() == 0);
-  // The reference's rule (§7): one IoU-0.7 sample is not accepted at "> 0.7" (P = 0.7 exactly).
+  // The reference's rule (docs/design/label.md, Evidence): one IoU-0.7 sample is not accepted at "> 0.7" (P = 0.7 exactly).
   observe(fx, 2, 0, annotation(kCarClass, 0.95F, 0.7F));
   CHECK(fx.discriminator.track_class(2) == kUnknownClass);
 }

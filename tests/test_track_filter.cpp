@@ -15,7 +15,7 @@ namespace {
 using Vec5d = StateVecT<double>;
 using Mat5d = StateCovT<double>;
 
-/// Textbook UKF prediction over absolute sigma points, in double (algorithms.md §6.3).
+/// Textbook UKF prediction over absolute sigma points, in double (docs/design/track.md).
 void oracle_predict(double alpha, double beta, double kappa, MotionModel model, double dt, const Mat5d& q, Vec5d& x,
                     Mat5d& p) {
   const double n = kStateDim;

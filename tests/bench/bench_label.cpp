@@ -2,7 +2,7 @@
 //  1. Annotator::annotate on one frame of 100 clusters (cars, pedestrians and clutter 5-40 m
 //     ahead, KITTI-like pinhole 1242 x 375) and 30 detections.  Baseline in the same run: the
 //     reference's algorithm without clipping: project the 8 corners of each box, bounding
-//     rectangle, per-cluster scan of every detection for the best IoU (algorithms.md §5.5).
+//     rectangle, per-cluster scan of every detection for the best IoU (docs/design/label.md).
 //  2. Discriminator::observe for 64 tracks x 61 features (one frame: 64 calls, a quarter with
 //     evidence).  Baseline: copying the 64 x 61 features into a buffer (the copy observe must make).
 #include <algorithm>

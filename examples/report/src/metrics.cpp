@@ -1,14 +1,13 @@
 #include "otl/report/metrics.hpp"
 
+#include <cstdint>
+
 namespace otl::report {
 
 const char* class_name(std::uint32_t class_id) noexcept {
-  switch (class_id) {
-    case kCar: return "car";
-    case kPedestrian: return "pedestrian";
-    case kCyclist: return "cyclist";
-    default: return "unknown";
-  }
+  // Ids beyond int32 (kUnlabelled among them) are no class; core names the rest.
+  return otl::class_name(class_id <= static_cast<std::uint32_t>(INT32_MAX) ? static_cast<std::int32_t>(class_id)
+                                                                          : kUnknownClass);
 }
 
 ConfusionMatrix::ConfusionMatrix(std::size_t classes) : classes_(classes), counts_(classes * classes, 0) {}

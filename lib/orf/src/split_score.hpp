@@ -1,5 +1,5 @@
 #pragma once
-// Split quality of a random test from its per-side class counts (algorithms.md §10.4).
+// Split quality of a random test from its per-side class counts (docs/design/orf.md, Split rule).
 // Logarithms come from otl::det_log (bit-identical on every platform), so which test wins
 // a split never depends on the C library.
 

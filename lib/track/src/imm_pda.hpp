@@ -1,6 +1,6 @@
 #pragma once
 // IMM mixing / merging and the PDA update of one mode (private to otl::track).
-// algorithms.md §6.4–6.5; docs/design/track.md.
+// docs/design/track.md (IMM, Gating and PDA).
 
 #include <cstddef>
 

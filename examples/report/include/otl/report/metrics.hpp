@@ -1,5 +1,5 @@
 #pragma once
-// Classification metrics of issues 5 and 8 (algorithms.md §10): confusion matrix, accuracy,
+// Classification metrics of issues 5 and 8 (docs/report.md): confusion matrix, accuracy,
 // per-class precision / recall / F1 and macro-F1, and the quality of pseudo-labels where
 // "no label" is an outcome of its own.  Host code (std::vector); counts are exact integers,
 // ratios are double.
@@ -8,17 +8,22 @@
 #include <cstdint>
 #include <vector>
 
+#include "otl/core/classes.hpp"
+
 namespace otl::report {
 
-/// Class ids of the paper (algorithms.md: 0 car, 1 pedestrian, 2 cyclist).
-constexpr std::uint32_t kCar = 0;
-constexpr std::uint32_t kPedestrian = 1;
-constexpr std::uint32_t kCyclist = 2;
-constexpr std::uint32_t kPaperClasses = 3;
-/// "No class": a cluster without a pseudo-label, or without a matched ground-truth box.
+/// core's class ids (otl/core/classes.hpp) as the unsigned row / column indices of the
+/// matrices below; defined from core's, never apart from them.
+constexpr std::uint32_t kCar = static_cast<std::uint32_t>(kCarClass);
+constexpr std::uint32_t kPedestrian = static_cast<std::uint32_t>(kPedestrianClass);
+constexpr std::uint32_t kCyclist = static_cast<std::uint32_t>(kCyclistClass);
+constexpr std::uint32_t kPaperClasses = static_cast<std::uint32_t>(kClassCount);
+/// "No class" (core's kUnknownClass) as an index: a cluster without a pseudo-label, or
+/// without a matched ground-truth box.  Out of range of every matrix, so never a class.
 constexpr std::uint32_t kUnlabelled = 0xFFFFFFFFU;
 
-/// Lower-case name of a class id ("car", "pedestrian", "cyclist"; "unknown" otherwise).
+/// core's class_name() for an unsigned id: "car", "pedestrian", "cyclist"; "unknown" for
+/// kUnlabelled and every other id.
 const char* class_name(std::uint32_t class_id) noexcept;
 
 /// K x K counts, [truth][predicted].  add() with a class outside 0..K-1 counts nothing and

@@ -1,7 +1,7 @@
 #pragma once
 // Configuration of the segmentor: preprocessing, Euclidean clustering on the x-y
 // projection, volumetric filter.  Plain structs, unit-suffixed fields, defaults from the
-// paper (algorithms.md §2-§4, §12), validate() before use.
+// paper (docs/design/cluster.md), validate() before use.
 
 #include <cstddef>
 #include <cstdint>
@@ -89,7 +89,7 @@ struct PreprocessConfig {
   std::uint32_t cloud_capacity() const noexcept {
     return voxel_grid && max_voxels != 0 ? max_voxels : max_input_points;
   }
-  /// Paper preset (algorithms.md §12): every step on with the values above.
+  /// Paper preset (docs/design/cluster.md, Preprocessing): every step on with the values above.
   static PreprocessConfig paper() noexcept { return PreprocessConfig{}; }
   /// Only the always-on drop of non-finite / zero-range / out-of-range points.
   static PreprocessConfig minimal() noexcept;

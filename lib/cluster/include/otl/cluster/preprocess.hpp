@@ -1,5 +1,5 @@
 #pragma once
-// Preprocessor: the reference clusterer node's point-cloud preparation (algorithms.md §2),
+// Preprocessor: the reference clusterer node's point-cloud preparation (docs/design/cluster.md),
 // each step optional: drop non-finite / zero-range / out-of-range points (always), range
 // crop, voxel grid (per-voxel mean of x, y, z and intensity), z clip, seeded RANSAC ground
 // plane removal with a fixed iteration budget.  No heap after init().

@@ -1,5 +1,5 @@
 #pragma once
-// Volumetric filter (paper §IV-B.1, algorithms.md §4): keeps clusters whose oriented box
+// Volumetric filter (paper §IV-B.1, docs/design/cluster.md): keeps clusters whose oriented box
 // length and width lie in [min_side, max_side] and whose height lies in
 // [min_height, max_height] (bounds inclusive).
 

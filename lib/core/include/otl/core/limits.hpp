@@ -1,7 +1,8 @@
 #pragma once
-// Every compile-time capacity of otl in one place.  Each can be lowered (or raised) with
-// -D at build time; runtime configs may only ask for less, never for more.
-// Modules add their caps here as they land.
+// The frame-wide compile-time capacities (points, clusters); the tracker's and the
+// forest's are in otl/track/limits.hpp and otl/orf/orf_limits.hpp (all listed in
+// docs/architecture.md, "Limits").  Each can be lowered (or raised) with -D at build time;
+// runtime configs may only ask for less, never for more.
 
 #include <cstddef>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Configuration of the cluster descriptor.  The two conventions differ only in f3, f4 and
-// the f6 histogram (algorithms.md §8, docs/design/features.md):
+// the f6 histogram (docs/design/features.md; Q14-Q16 of docs/design/reference-code.md):
 //   paper      covariance about the centroid in the sensor frame; inertia tensor of the
 //              centred points divided by N; histogram as fractions of N; a constant
 //              intensity puts all its mass in bin 0.

@@ -1,5 +1,5 @@
 #pragma once
-// The layout of the 61-float cluster descriptor (paper Table II, algorithms.md §8.1):
+// The layout of the 61-float cluster descriptor (paper Table II, docs/design/features.md):
 // index constants, one name per value (CSV/LIBSVM headers, docs) and the six groups.
 // LIBSVM writes value i under index i + 1 (libsvm_index).
 

@@ -1,6 +1,6 @@
 #pragma once
 // Annotator: labels the clusters of one frame with the camera detector's 2D boxes
-// (algorithms.md §5; issue 9 "Annotator"; docs/design/label.md).
+// (issue 9 "Annotator"; docs/design/label.md).
 //
 //   Annotator annotator;
 //   std::vector<unsigned char> buffer(Annotator::required_bytes(config));  // host; static array on the ECU
@@ -18,7 +18,7 @@
 //   4. Candidates are taken greedily by IoU descending, ties broken by cluster index then
 //      detection index ascending (a total order, so the result does not depend on the sort);
 //      a pair is accepted when neither its cluster nor its detection is taken yet.
-//   Unlike the reference (§5.5 step 3), a cluster that loses its best detection to a
+//   Unlike the reference (Q6, docs/design/reference-code.md), a cluster that loses its best detection to a
 //   better-overlapping cluster can still take its next-best free detection.
 
 #include <cstddef>
@@ -45,13 +45,13 @@ struct Detection2D {
 /// Which 3D box of a cluster is projected.
 enum class BoxSource : std::uint8_t {
   oriented,                 ///< Cluster::box: centre, minimum-area rectangle yaw and size (fixed mode)
-  reference_axis_aligned,   ///< centroid +- box size / 2, axis-aligned (the reference, §5.3)
+  reference_axis_aligned,   ///< centroid +- box size / 2, axis-aligned (the reference, Q6)
 };
 
 /// How IoU is computed.
 enum class IouArithmetic : std::uint8_t {
   continuous,          ///< float boxes, otl::iou
-  reference_integer,   ///< the reference's integer pixel arithmetic (§5.4), see reference_integer_iou()
+  reference_integer,   ///< the reference's integer pixel arithmetic (Q6), see reference_integer_iou()
 };
 
 /// Compile-time ceilings for the runtime caps (validate() rejects more).
@@ -81,7 +81,7 @@ struct AnnotatorConfig {
   /// invalid_config for a field outside the range given with it.
   Status validate() const noexcept;
   /// The released code: IoU 0.5 for every class, the centroid-centred axis-aligned box and
-  /// integer IoU (algorithms.md §12 reference column).
+  /// integer IoU (Q6 of docs/design/reference-code.md).
   static AnnotatorConfig reference_preset() noexcept;
 };
 
@@ -113,7 +113,7 @@ struct AnnotatorStats {
   std::uint32_t matches = 0;                  ///< clusters that got a label
 };
 
-/// The reference's IoU (algorithms.md §5.4): every coordinate truncated toward zero to an
+/// The reference's IoU (docs/design/label.md, Matching rule): every coordinate truncated toward zero to an
 /// int, intersection from the truncated corners; the projected box's area from the
 /// truncated width/height (int(x2 - x1) * int(y2 - y1)), the detection's from its truncated
 /// corners.  0 when the intersection is empty or the union is not positive.

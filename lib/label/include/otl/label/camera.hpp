@@ -1,6 +1,6 @@
 #pragma once
 // Camera model and 3D box -> image rectangle projection for the annotator
-// (algorithms.md §5.2-§5.3, with the reference's missing depth check and image clipping fixed).
+// (docs/design/label.md; the reference's missing depth check and image clipping fixed, Q6).
 //
 // Frames: a Box3 lives in the LiDAR frame (x forward, y left, z up).  velo_to_camera takes it
 // to the rectified camera frame (x right, y down, z forward); projection (KITTI P2) takes a
@@ -48,7 +48,7 @@ BoxVisibility project_box_visibility(const Box3& box, const CameraModel& camera,
 /// project_box_visibility(...) == BoxVisibility::in_image.
 bool project_box(const Box3& box, const CameraModel& camera, float near_plane_m, Box2& out) noexcept;
 
-/// The reference's box (algorithms.md §5.3): centred on the cluster centroid (not the box
+/// The reference's box (docs/design/label.md, Q6): centred on the cluster centroid (not the box
 /// centre), axis-aligned (yaw 0) although size holds the rotated rectangle's dimensions.
 Box3 reference_box(const Vec3f& centroid, const Vec3f& size) noexcept;
 

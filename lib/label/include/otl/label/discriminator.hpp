@@ -1,7 +1,7 @@
 #pragma once
 // Discriminator: accumulates each track's annotations as class evidence and turns a track's
 // samples into training samples once the track is confidently one class (paper eq. 3-5,
-// algorithms.md §7 with the reference's quirks fixed; issue 9 "Discriminator").
+// docs/design/label.md, the reference's quirks fixed (Q13); issue 9 "Discriminator").
 //
 // Evidence.  For a track and class c, S_c = sum over the track's samples annotated c of
 //   l(s) = ln(clamp(s / (1 - s), 1 / max_sample_odds, max_sample_odds)),

@@ -1,5 +1,5 @@
 #pragma once
-// SampleSelector: class balance before learning (algorithms.md §9; issue 9 "Class balance").
+// SampleSelector: class balance before learning (docs/design/label.md; issue 9 "Class balance").
 //
 // keep(c) decides with a seeded Pcg32 whether a training sample of class c goes to the
 // learner:

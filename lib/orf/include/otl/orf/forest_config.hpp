@@ -1,6 +1,6 @@
 #pragma once
 // Configuration of the Online Random Forest (Saffari et al. 2009 as used by Yang et al.
-// 2021; algorithms.md §10).  Defaults are the paper's / the released EOTL config.
+// 2021; docs/design/orf.md).  Defaults are the paper's / the released EOTL config.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +14,7 @@ enum class ScoreFormula : std::uint8_t {
   /// Information gain H0 - H1 in bits (default).
   information_gain = 0,
   /// The released code's score 2(H0 - H1) / (H0 * Hs + 1e-10) whose split entropy Hs
-  /// keeps only the true-side term (algorithms.md §10.4, quirk Q17).
+  /// keeps only the true-side term (Q17 of docs/design/reference-code.md).
   reference = 1,
 };
 

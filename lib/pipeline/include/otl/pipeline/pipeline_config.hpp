@@ -51,7 +51,7 @@ struct PipelineConfig {
   /// features cover the clusterer's max_clusters, the forest has label::kClassCount classes.
   Status validate() const noexcept;
 
-  /// The paper's parameters (algorithms.md §12) with every capacity consistent.
+  /// The paper's parameters (docs/design/pipeline.md) with every capacity consistent.
   static PipelineConfig paper() noexcept;
   /// The released research code's behaviour where it differs (reference matching, the
   /// fixed 1/16, 1/2, 1 undersampling, the direct wiring, volumetric height 0.1 m).

@@ -1,6 +1,6 @@
 #pragma once
 // The three motion models of the IMM (CV, CTRV, RM) and their additive process noise.
-// algorithms.md §6.2; docs/design/track.md gives the equations.
+// docs/design/track.md gives the equations.
 
 #include <cstdint>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Tracker configuration: a plain struct, defaults = the paper / reference parameters
-// (algorithms.md §6 and §12), validate() before use.  docs/design/track.md lists them all.
+// (docs/design/track.md), validate() before use.  docs/design/track.md lists them all.
 
 #include <cstddef>
 #include <cstdint>
@@ -98,7 +98,7 @@ struct TrackerConfig {
   float static_speed_mps = 0.5F;
   std::size_t static_speed_history = 3;   ///< speeds averaged by the static test
 
-  // --- reference behaviours (algorithms.md §13; true = reproduce the reference) ---
+  // --- reference behaviours (Q8-Q11 of docs/design/reference-code.md; true = reproduce the reference) ---
   /// Q frozen at the track's first prediction with yaw 0 (Q8).  Default: evaluated every
   /// prediction with the current dt and the model's heading (issue 6).
   bool reference_process_noise = false;

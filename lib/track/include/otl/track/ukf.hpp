@@ -1,6 +1,6 @@
 #pragma once
 // Unscented transform for the additive-noise UKF (n = 5, 2n + 1 = 11 sigma points) and
-// the linear position measurement.  algorithms.md §6.3; docs/design/track.md.
+// the linear position measurement.  docs/design/track.md.
 //
 // Numerics.  With the reference alpha = 0.0025 the weights are W0 = -159999 and
 // Wi = 16000: summing them over absolute sigma points in float loses everything (a 50 m
