@@ -178,9 +178,7 @@ def picture(links, includes, externals):
             out.append("  %s --> %s" % (module, dep))
     for module in modules:
         for lib_name, files in sorted(externals.get(module, {}).items()):
-            count = len(set(files))
-            out.append("  %s -. \"%d file%s\" .-> %s([%s])" % (
-                module, count, "" if count == 1 else "s", lib_name, lib_name))
+            out.append("  %s -.-> %s([%s])" % (module, lib_name, lib_name))
     out += ["```", ""]
     by_layer = {}
     for module in modules:
@@ -188,7 +186,9 @@ def picture(links, includes, externals):
     out.append("Layers (a module uses only lower ones): " +
                " <- ".join("{%s}" % ", ".join(ms) if len(ms) > 1 else ms[0]
                            for _, ms in sorted(by_layer.items())) + ".")
-    out += ["", "| module | links (`lib/<module>/CMakeLists.txt`) | includes headers of (files) | third-party includes |",
+    # Only the structure goes into the picture (no file counts), so adding a source file
+    # to a module does not make it stale.
+    out += ["", "| module | links (`lib/<module>/CMakeLists.txt`) | includes headers of | third-party includes |",
             "|---|---|---|---|"]
     for module in modules:
         # A declared link no file of the module includes from is shown as such: it may be
@@ -198,7 +198,7 @@ def picture(links, includes, externals):
         used = []
         for dep, places in sorted(includes.get(module, {}).items(), key=lambda kv: (LAYERS.get(kv[0], 99), kv[0])):
             if dep != module:
-                used.append("%s (%d)" % (dep, len({f for f, _ in places})))
+                used.append(dep)
         ext = ", ".join("%s: %s" % (name, ", ".join("`%s`" % f for f in sorted(set(files))))
                         for name, files in sorted(externals.get(module, {}).items())) or "—"
         out.append("| `%s` | %s | %s | %s |" % (module, deps, ", ".join(used) or "—", ext))
@@ -321,7 +321,7 @@ def self_test():
         if problems:
             failures.append("clean tree after --write: %r" % problems)
         doc = open(os.path.join(root, ARCH_DOC)).read()
-        if "label --> track" not in doc or "core -. \"1 file\" .-> Eigen([Eigen])" not in doc:
+        if "label --> track" not in doc or "core -.-> Eigen([Eigen])" not in doc:
             failures.append("generated picture lacks an edge: %s" % doc)
         root = fresh()
         write_file(root, "lib/core/CMakeLists.txt", "otl_add_module(core\n  SOURCES\n    src/a.cpp\n  DEPENDS otl::label)\n")
