@@ -258,7 +258,7 @@ def check_citations(root):
     return problems
 
 
-def run(root, write):
+def run(root, write, announce=True):
     links = declared_links(root)
     includes, externals = module_includes(root)
     problems = check_rules(links, includes)
@@ -273,7 +273,8 @@ def run(root, write):
             with open(path + ".tmp", "w", encoding="utf-8") as f:
                 f.write(new)
             os.replace(path + ".tmp", path)
-            print("%s: dependency picture rewritten" % ARCH_DOC)
+            if announce:
+                print("%s: dependency picture rewritten" % ARCH_DOC)
     else:
         problems += check_picture(root, block)
     problems += check_citations(root)
@@ -303,7 +304,7 @@ def self_test():
         write_file(root, "lib/label/CMakeLists.txt", "otl_add_module(label\n  SOURCES\n    src/l.cpp\n  DEPENDS otl::track)\n")
         write_file(root, "lib/label/src/l.cpp", '#include "otl/core/a.hpp"\n#include "otl/track/t.hpp"\n')
         write_file(root, ARCH_DOC, "# A\n\n%s\n%s\n" % (BEGIN, END))
-        problems = run(root, write=True)
+        problems = run(root, write=True, announce=False)
         if problems:
             failures.append("clean tree: %r" % problems)
 
