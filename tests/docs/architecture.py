@@ -341,7 +341,7 @@ def self_test():
         write_file(root, "lib/extra/CMakeLists.txt", "otl_add_module(extra\n  SOURCES\n    src/e.cpp\n  DEPENDS otl::core)\n")
         expect("unknown module", run(root, False), "lib/extra: module has no layer in the one-way rule")
         root = fresh()
-        write_file(root, "lib/track/src/t.cpp", "// see ../shared/reference/" + "algorithms" + ".md section 6\n")
+        write_file(root, "lib/track/src/t.cpp", "// see ../shared/" + "reference/algorithms" + ".md section 6\n")
         expect("citation", run(root, False), "lib/track/src/t.cpp:1: cites a file outside the repository")
         write_file(root, "docs/design/track.md", "as the reference's algorithms" + ".md says\n")
         expect("citation by name", run(root, False), "docs/design/track.md:1: cites a file outside the repository")
