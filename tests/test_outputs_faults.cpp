@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "otl/replay/run_directory.hpp"
 #include "test_replay_support.hpp"
 
 using namespace otl::test::replay;
@@ -182,8 +183,9 @@ TEST_CASE("outputs: otl track and otl replay killed at any moment leave the old 
     CHECK((now == old_results || now == new_results));
   }
 
-  // A replay --force over a previous run: OUT is the old run, or the new one whole, or
-  // (killed between its two renames) absent with the old run whole in OUT.replaced.  (A run's
+  // A replay --force over a previous run: once the next `otl replay` on OUT has resolved what a
+  // kill during the commit left (otl::replay::recover_run), OUT is the old run or the new one
+  // whole.  (A run's
   // metrics.json holds its timings: the old run is snapshotted each time, the new one is
   // recognised by its file names and seed.)
   const std::string out = tmp / "run";
@@ -207,9 +209,12 @@ TEST_CASE("outputs: otl track and otl replay killed at any moment leave the old 
     REQUIRE(replay(replay_args(out)) == 0);
     const auto old_run = snapshot(out);
     killed_after([&] { return replay(again); }, replay_run * k / kReplayKills);
+    otl::replay::Recovery recovery;
+    std::string error;
+    REQUIRE(otl::replay::recover_run(out, recovery, error));
     const auto now = snapshot(out);
-    INFO("replay kill " << k);
-    const bool whole = now == old_run || (now.empty() && snapshot(out + ".replaced") == old_run) || is_new_run(now);
+    INFO("replay kill " << k << ": " << recovery.said);
+    const bool whole = now == old_run || is_new_run(now);
     CHECK(whole);
   }
 }

@@ -80,3 +80,45 @@ TEST_CASE("write_files_atomic: a model and its checkpoint are replaced together 
   CHECK(std::remove(checkpoint.c_str()) == 0);
   CHECK(rmdir(dir.c_str()) == 0);  // no temporary left behind
 }
+
+TEST_CASE("AppendFile grows a file through its buffer, cuts it on open, and copy_file_atomic copies it", "[posix][file]") {
+  const std::string dir = temp_dir();
+  const std::string path = dir + "/stream.txt";
+  std::string error;
+  std::string expected;
+  {
+    otl::posix::AppendFile file;
+    REQUIRE(file.open(path, 0, error));
+    for (int i = 0; i < 20000; ++i) {  // ~200 kB: several buffer drains
+      const std::string line = "line " + std::to_string(i) + "\n";
+      REQUIRE(file.append(line.data(), line.size(), error));
+      expected += line;
+    }
+    REQUIRE(file.close(error));
+  }
+  std::vector<std::uint8_t> back;
+  REQUIRE(otl::posix::read_file(path, back, error));
+  CHECK(std::string(back.begin(), back.end()) == expected);
+  {
+    otl::posix::AppendFile file;  // keep the first 10 bytes, then append
+    REQUIRE(file.open(path, 10, error));
+    REQUIRE(file.append("tail", 4, error));
+    REQUIRE(file.close(error));
+    CHECK_FALSE(file.open(path, 1000, error));  // shorter than asked
+    CHECK(error.find(path + ": holds 14 bytes, fewer than the 1000 expected") != std::string::npos);
+  }
+  REQUIRE(otl::posix::read_file(path, back, error));
+  CHECK(std::string(back.begin(), back.end()) == expected.substr(0, 10) + "tail");
+  REQUIRE(otl::posix::copy_file_atomic(path, dir + "/copy.txt", error));
+  std::vector<std::uint8_t> copy;
+  REQUIRE(otl::posix::read_file(dir + "/copy.txt", copy, error));
+  CHECK(copy == back);
+  CHECK_FALSE(otl::posix::copy_file_atomic(dir + "/absent", dir + "/copy.txt", error));
+  CHECK(error.find(dir + "/absent: cannot open") != std::string::npos);
+  REQUIRE(otl::posix::read_file(dir + "/copy.txt", copy, error));
+  CHECK(copy == back);  // a failed copy leaves the old file
+  REQUIRE(otl::posix::rename_durably(dir + "/copy.txt", dir + "/moved.txt", error));
+  CHECK(std::remove((dir + "/moved.txt").c_str()) == 0);
+  CHECK(std::remove(path.c_str()) == 0);
+  CHECK(rmdir(dir.c_str()) == 0);  // no temporary left behind
+}

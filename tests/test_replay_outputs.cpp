@@ -14,6 +14,7 @@
 #include "otl/core/random.hpp"
 #include "otl/posix/file.hpp"
 #include "otl/replay/resume_state.hpp"
+#include "otl/replay/run_directory.hpp"
 #include "command.hpp"
 #include "test_replay_support.hpp"
 
@@ -150,6 +151,8 @@ TEST_CASE("replay outputs: a hostile resume.state is refused, never followed", "
   std::string old_format = good;
   old_format[10] = 1;  // format 1, the unchecked one
   refused(old_format, "resume format 1 was written by an older otl");
+  old_format[10] = 2;  // format 2 held samples.libsvm and tracks.txt inside: refused the same way
+  refused(old_format, "resume format 2 was written by an older otl; this one reads format 3 (start the run again)");
 
   // Edited fields with the CRC recomputed: refused by the field checks.
   const auto edited = [&](const std::string& key, const Json& value) {
@@ -161,7 +164,7 @@ TEST_CASE("replay outputs: a hostile resume.state is refused, never followed", "
   refused(edited("frames_done", Json(1e15)), "frames_done is not an integer in [0, 8]");
   refused(edited("frames_done", Json(-1)), "frames_done is not an integer");
   refused(edited("frames_done", Json(2.5)), "frames_done is not an integer");
-  refused(edited("version", Json(99)), "progress version is not 2");
+  refused(edited("version", Json(99)), "progress version is not 3");
   refused(edited("prequential", Json::array()), "prequential is not a 3 x 3 matrix");
   Json dataset = *state.progress.find("dataset");
   dataset.set("last_frame", Json(5000));
@@ -201,4 +204,152 @@ TEST_CASE("otl track --out on a full disk: exit 1, the previous results file who
   CHECK(read_text(results) == before);
   // An --out that cannot be written fails before the tracking.
   CHECK(otl::cli::run_track({"--kitti-tracking", drive_dir(), "--out", tmp / "missing/results.txt"}) == 1);
+}
+
+// Issue 17 item 4: a kill between the steps of moving a finished --force run over the previous
+// one (otl/replay/run_directory.hpp) is resolved by the next `otl replay` on OUT, the same way
+// every time: once the new run is declared complete (step 1) the swap is finished, before it
+// the previous run stays.
+TEST_CASE("replay outputs: a --force run killed at each step of its commit is resolved by the next run", "[replay]") {
+  TempDir tmp("commit_kill");
+  const std::string old_run = tmp / "old", new_run = tmp / "new";
+  REQUIRE(replay(small_run(old_run)) == 0);
+  std::vector<std::string> args = small_run(new_run);
+  args.insert(args.end(), {"--seed", "7"});
+  REQUIRE(replay(args) == 0);
+  const auto old_files = snapshot(old_run);
+  const auto new_files = snapshot(new_run);
+  REQUIRE(old_files != new_files);
+  const std::string out = tmp / "out", partial = out + ".partial", replaced = out + ".replaced";
+  for (int step = 0; step <= 5; ++step) {
+    INFO("killed after step " << step);
+    std::error_code ec;
+    for (const std::string& d : {out, partial, replaced}) fs::remove_all(d, ec);
+    fs::copy(old_run, out, fs::copy_options::recursive);
+    fs::copy(new_run, partial, fs::copy_options::recursive);
+    if (step > 0) {  // step 0: killed before the commit began (the run's report just written)
+      std::fflush(nullptr);
+      const pid_t pid = ::fork();
+      REQUIRE(pid >= 0);
+      if (pid == 0) {
+        std::string error;
+        otl::replay::commit_run(partial, out, step, error);
+        ::_exit(1);
+      }
+      int status = 0;
+      REQUIRE(::waitpid(pid, &status, 0) == pid);
+      REQUIRE(WIFEXITED(status));
+      REQUIRE(WEXITSTATUS(status) == 137);
+    }
+    const bool completed = step >= 1;
+    // What the kill left: never both runs lost, the old one aside until step 4.
+    CHECK((fs::exists(out) || fs::exists(replaced)));
+    otl::replay::Recovery recovery;
+    std::string error;
+    REQUIRE(otl::replay::recover_run(out, recovery, error));
+    CHECK(snapshot(out) == (completed ? new_files : old_files));
+    CHECK_FALSE(fs::exists(replaced));
+    CHECK(fs::exists(partial) == !completed);  // a partial never declared complete stays for --resume
+    CHECK_FALSE(fs::exists(out + "/" + otl::replay::kRunCompleteMarker));
+    CHECK(recovery.said.empty() == (step == 0 || step >= 4));  // after step 4 only the marker is left
+    // Resolved once: a second look changes nothing.
+    REQUIRE(otl::replay::recover_run(out, recovery, error));
+    CHECK(recovery.said.empty());
+  }
+
+  // Through the command: killed between the renames (OUT gone, the old run in OUT.replaced);
+  // `otl replay --resume OUT` finishes the swap, says so, and finds the run finished.
+  std::error_code ec;
+  for (const std::string& d : {out, partial, replaced}) fs::remove_all(d, ec);
+  fs::copy(old_run, out, fs::copy_options::recursive);
+  fs::copy(new_run, partial, fs::copy_options::recursive);
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::string error;
+    otl::replay::commit_run(partial, out, 2, error);
+    ::_exit(1);
+  }
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  REQUIRE_FALSE(fs::exists(out));
+  Captured r = replay_captured({"--resume", out});
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(r.err.find(out + ": a --force run was killed while it replaced the previous run; it had finished") !=
+        std::string::npos);
+  CHECK(snapshot(out) == new_files);
+  // The old run aside and no marker (a kill during step 1's write): the old run comes back
+  // before a new --force run replaces it.
+  fs::rename(out, replaced);
+  args = small_run(out);
+  args.push_back("--force");
+  r = replay_captured(args);
+  CHECK(r.code == 0);
+  CHECK(r.err.find("the previous run was restored (" + replaced + " -> " + out + ")") != std::string::npos);
+  CHECK_FALSE(fs::exists(replaced));
+  CHECK(at(read_json(out + "/metrics.json"), "source.seed").as_uint() == 2021);
+}
+
+// Issue 15: samples.libsvm and tracks.txt are streamed to disk while the run goes on; the
+// resume state records their length and CRC, and a resume refuses a file changed since.
+TEST_CASE("replay outputs: streamed samples and tracks are checked against the resume state", "[replay]") {
+  TempDir tmp("streams");
+  const std::string out = tmp / "out";
+  const auto crash = [&] {
+    std::error_code ec;
+    fs::remove_all(out, ec);
+    std::vector<std::string> args = small_run(out);
+    args.insert(args.end(), {"--checkpoint-every", "4", "--crash-after-frames", "6"});
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) ::_exit(replay(args));
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    REQUIRE(WEXITSTATUS(status) == 137);
+  };
+  crash();
+  // While the run goes on the outputs are streams (no stale final file beside them).
+  const std::string stream = out + "/samples.libsvm.stream";
+  REQUIRE(fs::exists(stream));
+  CHECK_FALSE(fs::exists(out + "/samples.libsvm"));
+  CHECK(fs::exists(out + "/tracks.txt.stream"));
+  otl::replay::detail::ResumeState state;
+  std::string error;
+  const std::string bytes = read_text(out + "/resume.state");
+  REQUIRE(otl::replay::detail::decode_resume_state(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), state, error));
+  const otl::replay::detail::StreamMark mark = otl::replay::detail::stream_mark_of(state.progress, "samples.libsvm");
+  REQUIRE(mark.bytes > 0);
+  CHECK(fs::file_size(stream) >= mark.bytes);  // frames 5 and 6 ran after the checkpoint
+
+  std::string text = read_text(stream);
+  text[mark.bytes / 2] = text[mark.bytes / 2] == '1' ? '2' : '1';  // a byte before the mark
+  write_text(stream, text);
+  Captured r = replay_captured({"--resume", out});
+  CHECK(r.code == 1);
+  CHECK(r.err.find(stream + ": its first " + std::to_string(mark.bytes) + " bytes have CRC-32") != std::string::npos);
+
+  crash();
+  fs::resize_file(stream, mark.bytes - 1);
+  r = replay_captured({"--resume", out});
+  CHECK(r.code == 1);
+  CHECK(r.err.find(stream + ": holds " + std::to_string(mark.bytes - 1) + " bytes, fewer than the " +
+                   std::to_string(mark.bytes)) != std::string::npos);
+
+  crash();
+  fs::remove(stream);
+  r = replay_captured({"--resume", out});
+  CHECK(r.code == 1);
+  CHECK(r.err.find(stream + ": missing") != std::string::npos);
+
+  // Intact: resumed to the end, the outputs published under their names, no stream left.
+  crash();
+  REQUIRE(replay({"--resume", out}) == 0);
+  CHECK(fs::exists(out + "/samples.libsvm"));
+  CHECK(fs::exists(out + "/tracks.txt"));
+  CHECK_FALSE(fs::exists(stream));
+  CHECK_FALSE(fs::exists(out + "/tracks.txt.stream"));
+  CHECK(read_text(out + "/tracks.txt") == read_text(out + "/export/kitti_tracking/data/0000.txt"));
 }

@@ -12,7 +12,9 @@ add_library(otl_replay STATIC
   src/options.cpp
   src/replay.cpp
   src/outputs.cpp
-  src/frame_exports.cpp)
+  src/frame_exports.cpp
+  src/text_stream.cpp
+  src/run_directory.cpp)
 add_library(otl::replay ALIAS otl_replay)
 target_include_directories(otl_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(otl_replay PUBLIC otl::pipeline otl::kitti otl::synth otl::report otl::port_posix otl_build_info)

@@ -29,8 +29,10 @@
 #include "otl/report/progress.hpp"
 #include "otl/report/summary.hpp"
 #include "otl/replay/resume_state.hpp"
+#include "otl/replay/run_directory.hpp"
 #include "frame_exports.hpp"
 #include "run_state.hpp"
+#include "text_stream.hpp"
 
 namespace otl::replay {
 namespace {
@@ -131,13 +133,16 @@ class Run {
   /// Closes the prequential window when frames_done_ reaches its end (or force: the run's end).
   void close_window(bool force);
   void teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying);
+  bool open_streams(std::string& error);
   void append_samples();
   void append_tracks(const kitti::Frame& f);
+  void stream(detail::TextStream& to, const std::string& text);
   void export_objects(const kitti::Frame& f);
   void update_trails();
   void draw(const LoadedFrame& lf, std::string& error);
   CurvePoint curve_point() const;
-  bool save(bool finished, std::string& error);
+  /// last: the run stops here (finished or interrupted): the streamed outputs are published.
+  bool save(bool finished, bool last, std::string& error);
   void finish();
 
   const ReplayOptions& o_;
@@ -152,8 +157,13 @@ class Run {
   std::vector<LabelledRow> eval_rows_;
   PseudoLabelScorer scorer_;
   std::map<std::uint32_t, std::deque<Vec2f>> trails_;  // track id -> tracking-frame positions
-  std::string samples_text_;
-  std::string tracks_text_;
+  /// samples.libsvm and tracks.txt, streamed to disk as the frames run (text_stream.hpp).
+  detail::TextStream samples_;
+  detail::TextStream tracks_;
+  detail::StreamMark samples_mark_;  ///< --resume: where they stood at the checkpoint
+  detail::StreamMark tracks_mark_;
+  std::string frame_text_;           ///< one frame's lines, reused (its capacity is a frame's)
+  std::string stream_error_;         ///< the first failed append (the run then stops)
   std::size_t frames_done_ = 0;
   std::size_t resume_frames_ = 0;
   std::vector<std::size_t> picture_positions_;
@@ -209,6 +219,7 @@ bool Run::prepare(std::string& error) {
     }
   }
   if (o_.resume && !restore(error)) return false;
+  if (!open_streams(error)) return false;
   // The export folders only once the run can start: a refused --model-in leaves OUT empty.
   for (const char* dir : {detail::kObjectExportDir, detail::kTrackingExportDir, detail::kCloudExportDir}) {
     if (main_ && !ec) make_subdirectories(out_, dir, ec);
@@ -236,8 +247,8 @@ bool Run::restore(std::string& error) {
   }
   const report::Json& progress = state.progress;
   resume_frames_ = static_cast<std::size_t>(detail::count_value(*progress.find("frames_done")));
-  samples_text_ = std::move(state.samples);
-  tracks_text_ = std::move(state.tracks);
+  samples_mark_ = detail::stream_mark_of(progress, "samples.libsvm");
+  tracks_mark_ = detail::stream_mark_of(progress, "tracks.txt");
   const report::Json& preq = *progress.find("prequential");
   for (std::size_t t = 0; t < preq.size(); ++t) {
     for (std::size_t p = 0; p < preq.at(t).size(); ++p) {
@@ -359,40 +370,57 @@ void Run::teach(const std::vector<kitti::ClusterTruth>& truths, bool replaying) 
   }
 }
 
+bool Run::open_streams(std::string& error) {
+  if (!o_.resume) return samples_.start(out_, "samples.libsvm", error) && tracks_.start(out_, "tracks.txt", error);
+  return samples_.resume(out_, "samples.libsvm", samples_mark_, error) &&
+         tracks_.resume(out_, "tracks.txt", tracks_mark_, error);
+}
+
+void Run::stream(detail::TextStream& to, const std::string& text) {
+  std::string error;
+  if (!to.append(text, error) && stream_error_.empty()) stream_error_ = error;
+}
+
 void Run::append_samples() {
   const label::SampleBatch& kept = pipeline_->p.samples();
   char buffer[48];
+  std::string& text = frame_text_;
+  text.clear();
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const label::SampleInfo& info = kept.info(i);
-    samples_text_ += std::to_string(info.label);
+    text += std::to_string(info.label);
     const Span<const float> f = kept.features(i);
     for (std::size_t k = 0; k < f.size(); ++k) {
       std::snprintf(buffer, sizeof(buffer), " %zu:%.9g", k + 1, static_cast<double>(f[k]));
-      samples_text_ += buffer;
+      text += buffer;
     }
     std::uint32_t truth = 0;
     const bool known = scorer_.truth(info.frame, info.cluster, truth);
     std::snprintf(buffer, sizeof(buffer), " # frame %u cluster %u track %u", info.frame, info.cluster, info.track_id);
-    samples_text_ += buffer;
-    samples_text_ += !known                        ? " truth unknown\n"
-                     : truth == report::kUnlabelled ? " truth none\n"
-                                                    : " truth " + std::to_string(truth) + "\n";
+    text += buffer;
+    text += !known                         ? " truth unknown\n"
+            : truth == report::kUnlabelled ? " truth none\n"
+                                           : " truth " + std::to_string(truth) + "\n";
   }
+  stream(samples_, text);
 }
 
 /// KITTI tracking results: the output tracks associated this frame, with their cluster's box.
 void Run::append_tracks(const kitti::Frame& f) {
   const pipeline::Pipeline& p = pipeline_->p;
+  std::string& text = frame_text_;
+  text.clear();
   for (const pipeline::TrackOutput& t : p.tracks()) {
     if (t.cluster < 0) continue;
     const std::int32_t cls = t.accepted_class >= 0 ? t.accepted_class : t.predicted_class;
     if (cls < 0) continue;  // neither the camera nor the learned classifier knows it yet
     const char* type = kitti::kitti_type_name(cls);
     const float score = t.accepted_class >= 0 ? t.probability : t.confidence;
-    tracks_text_ += kitti::format_tracking_result(f.index, static_cast<int>(t.track.id), type,
-                                                  p.clusters()[static_cast<std::size_t>(t.cluster)].cluster.box, score,
-                                                  *f.calibration);
+    text += kitti::format_tracking_result(f.index, static_cast<int>(t.track.id), type,
+                                          p.clusters()[static_cast<std::size_t>(t.cluster)].cluster.box, score,
+                                          *f.calibration);
   }
+  stream(tracks_, text);
 }
 
 /// The frame's predictions as KITTI object results (an empty file when there are none: the
@@ -477,7 +505,7 @@ CurvePoint Run::curve_point() const {
   return c;
 }
 
-bool Run::save(bool finished, std::string& error) {
+bool Run::save(bool finished, bool last, std::string& error) {
   const pipeline::Pipeline& p = pipeline_->p;
   const auto model = serialize(p.compact_model_bytes(),
                                [&](ByteSpan out, std::size_t& n) { return p.write_compact_model(out, n); });
@@ -518,19 +546,31 @@ bool Run::save(bool finished, std::string& error) {
   for (const PrequentialWindow& w : s_.prequential_windows) windows.push(detail::window_json(w));
   progress.set("prequential_windows", windows);
   progress.set("open_window", detail::window_json(window_));
+  // The streamed outputs are made durable (and, when the run stops, published under their
+  // names) before the state that records their marks: a kill in between leaves more bytes
+  // than recorded, which a resume cuts.
+  if (!stream_error_.empty()) {
+    error = stream_error_;
+    return false;
+  }
+  if (!samples_.sync(error) || !tracks_.sync(error)) return false;
+  report::Json streams = report::Json::object();
+  streams.set("samples.libsvm", detail::stream_mark_json(samples_.mark()));
+  streams.set("tracks.txt", detail::stream_mark_json(tracks_.mark()));
+  progress.set("streams", streams);
+  if (last && (!samples_.publish(error) || !tracks_.publish(error))) return false;
+  if (last && main_ &&
+      !posix::copy_file_atomic(tracks_.final_path(),
+                               join(join(out_, detail::kTrackingExportDir), train_.sequence.name + ".txt"), error)) {
+    return false;
+  }
   // resume.state holds the progress and both checkpoints in one atomic file, so a kill at
   // any moment leaves a consistent state to resume from; the separate files are for users.
   state.checkpoint = checkpoint;
   state.teacher = teacher;
-  state.samples = samples_text_;
-  state.tracks = tracks_text_;
   const std::vector<std::uint8_t> resume = detail::encode_resume_state(state);
   return write_bytes(join(out_, "checkpoint.otl"), checkpoint, error) &&
          write_bytes(join(out_, "teacher.otl"), teacher, error) && write_bytes(join(out_, "model.otl"), model, error) &&
-         write_text(join(out_, "samples.libsvm"), samples_text_, error) &&
-         write_text(join(out_, "tracks.txt"), tracks_text_, error) &&
-         (!main_ ||
-          write_text(join(join(out_, detail::kTrackingExportDir), train_.sequence.name + ".txt"), tracks_text_, error)) &&
          write_bytes(join(out_, kResumeFile), resume, error);
 }
 
@@ -642,6 +682,10 @@ int Run::execute(RunSummary& summary) {
     }
     const bool replaying = k < resume_frames_;
     process(lf, replaying);
+    if (!stream_error_.empty()) {  // a full disk is said at the frame it happens, not after the last
+      std::fprintf(stderr, "otl replay: %s\n", stream_error_.c_str());
+      return kExitFailure;
+    }
     ++frames_done_;
     s_.last_frame = frame_index(train_, split_.train[k]);
     if (!replaying) {
@@ -652,7 +696,7 @@ int Run::execute(RunSummary& summary) {
         if (!error.empty()) std::fprintf(stderr, "warning: %s\n", error.c_str());
       }
       if (!eval_rows_.empty() && (frames_done_ % curve_every == 0 || frames_done_ == n)) s_.curve.push_back(curve_point());
-      if (o_.checkpoint_every > 0 && frames_done_ % o_.checkpoint_every == 0 && !save(false, error)) {
+      if (o_.checkpoint_every > 0 && frames_done_ % o_.checkpoint_every == 0 && !save(false, false, error)) {
         std::fprintf(stderr, "otl replay: %s\n", error.c_str());
         return kExitFailure;
       }
@@ -673,7 +717,7 @@ int Run::execute(RunSummary& summary) {
   }
   close_window(true);
   finish();
-  if (!save(!s_.interrupted, error)) {
+  if (!save(!s_.interrupted, true, error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;
   }
@@ -803,20 +847,12 @@ int prepare_output(ReplayOptions& o, std::string& error) {
   return kExitOk;
 }
 
-/// Moves a finished --force run from OUT.partial over the previous run in OUT.
+/// Moves a finished --force run from OUT.partial over the previous run in OUT (run_directory.hpp).
 bool commit_output(const ReplayOptions& o, std::string& error) {
   if (o.commit_to.empty()) return true;
-  const std::string old = o.commit_to + ".replaced";
-  std::error_code ec;
-  std::filesystem::remove_all(old, ec);
-  std::filesystem::rename(o.commit_to, old, ec);
-  if (!ec) std::filesystem::rename(o.out, o.commit_to, ec);
-  if (ec) {
-    error = o.out + ": cannot move the finished run over " + o.commit_to + " (" + ec.message() + ")";
-    return false;
-  }
-  std::filesystem::remove_all(old, ec);
-  return true;
+  if (commit_run(o.out, o.commit_to, 0, error)) return true;
+  error = o.out + ": cannot move the finished run over " + o.commit_to + " (" + error + ")";
+  return false;
 }
 
 }  // namespace
@@ -954,6 +990,13 @@ int run_replay(const ReplayOptions& given) {
   ReplayOptions o = given;
   std::string error;
   bool finished = false;
+  // A --force run killed while it moved itself over OUT: resolved before OUT is read or written.
+  Recovery recovery;
+  if (!recover_run(given.out, recovery, error)) {
+    std::fprintf(stderr, "otl replay: %s\n", error.c_str());
+    return kExitFailure;
+  }
+  if (!recovery.said.empty()) std::fprintf(stderr, "otl replay: %s\n", recovery.said.c_str());
   if (given.resume && !resume_options(given, o, finished, error)) {
     std::fprintf(stderr, "otl replay: %s\n", error.c_str());
     return kExitFailure;

@@ -11,12 +11,13 @@ namespace {
 
 constexpr char kMagic[] = "OTLRESUME\n";
 constexpr std::size_t kMagicBytes = sizeof(kMagic) - 1;
-constexpr std::uint32_t kParts = 5;
+constexpr std::uint32_t kParts = 3;
 constexpr double kMaxExactCount = 9007199254740992.0;  // 2^53: every integer below is a double
 
 ConstByteSpan span_of(const std::string& s) {
   return ConstByteSpan(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
 }
+constexpr std::uint64_t kMaxCrc32 = 0xFFFFFFFFU;
 ConstByteSpan span_of(const std::vector<std::uint8_t>& v) { return ConstByteSpan(v.data(), v.size()); }
 
 bool is_count(const report::Json& v) {
@@ -56,8 +57,7 @@ bool fail(std::string& error, const std::string& what) {
 
 std::vector<std::uint8_t> encode_resume_state(const ResumeState& state) {
   const std::string json = report::to_json(state.progress);
-  const ConstByteSpan parts[kParts] = {span_of(json), span_of(state.checkpoint), span_of(state.teacher),
-                                       span_of(state.samples), span_of(state.tracks)};
+  const ConstByteSpan parts[kParts] = {span_of(json), span_of(state.checkpoint), span_of(state.teacher)};
   std::size_t size = kMagicBytes + 4 + 4 + 4;
   for (const ConstByteSpan& p : parts) size += 8 + p.size();
   std::vector<std::uint8_t> out(size);
@@ -88,7 +88,9 @@ bool decode_resume_state(const std::vector<std::uint8_t>& bytes, ResumeState& ou
   ByteReader(ConstByteSpan(bytes.data() + bytes.size() - 4, 4)).read_u32(stored_crc);
   if (crc32(ConstByteSpan(bytes.data(), bytes.size() - 4)) != stored_crc) return fail(error, "damaged (CRC mismatch)");
   r.read_u32(parts);
-  if (parts != kParts) return fail(error, "damaged (" + std::to_string(parts) + " parts, expected 5)");
+  if (parts != kParts) {
+    return fail(error, "damaged (" + std::to_string(parts) + " parts, expected " + std::to_string(kParts) + ")");
+  }
   std::vector<std::uint8_t> part[kParts];
   for (auto& p : part) {
     std::uint64_t size = 0;
@@ -103,14 +105,21 @@ bool decode_resume_state(const std::vector<std::uint8_t>& bytes, ResumeState& ou
   }
   out.checkpoint = std::move(part[1]);
   out.teacher = std::move(part[2]);
-  out.samples.assign(part[3].begin(), part[3].end());
-  out.tracks.assign(part[4].begin(), part[4].end());
   return true;
 }
 
 std::uint64_t count_value(const report::Json& v) {
   if (v.type() == report::Json::Type::real) return static_cast<std::uint64_t>(v.as_double());
   return v.as_uint();
+}
+
+report::Json stream_mark_json(const StreamMark& mark) {
+  return report::Json::object().set("bytes", mark.bytes).set("crc32", static_cast<std::uint64_t>(mark.crc32));
+}
+
+StreamMark stream_mark_of(const report::Json& progress, const std::string& output) {
+  const report::Json& m = *progress.find("streams")->find(output);
+  return StreamMark{count_value(*m.find("bytes")), static_cast<std::uint32_t>(count_value(*m.find("crc32")))};
 }
 
 report::Json identity_json(const ResumeIdentity& id) {
@@ -134,6 +143,16 @@ bool check_progress(const report::Json& p, const ResumeIdentity& expected, std::
   const report::Json* done = p.find("frames_done");
   if (done == nullptr || !is_count(*done) || count_value(*done) > expected.train_frames) {
     return fail(error, "frames_done is not an integer in [0, " + std::to_string(expected.train_frames) + "]");
+  }
+  const report::Json* streams = p.find("streams");
+  if (streams == nullptr || !streams->is_object()) return fail(error, "no streams (the marks of samples.libsvm and tracks.txt)");
+  for (const char* name : kStreamedOutputs) {
+    const report::Json* m = streams->find(name);
+    const report::Json* bytes = m != nullptr && m->is_object() ? m->find("bytes") : nullptr;
+    const report::Json* crc = m != nullptr && m->is_object() ? m->find("crc32") : nullptr;
+    if (bytes == nullptr || !is_count(*bytes) || crc == nullptr || !is_count(*crc) || count_value(*crc) > kMaxCrc32) {
+      return fail(error, std::string("streams: ") + name + " needs bytes (an integer <= 2^53) and crc32 (< 2^32)");
+    }
   }
   const report::Json* finished = p.find("finished");
   if (finished == nullptr || finished->type() != report::Json::Type::boolean) return fail(error, "no finished flag");

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -122,6 +123,156 @@ bool write_files_atomic(const std::vector<FileContent>& files, std::string& erro
   }
   error.clear();
   return true;
+}
+
+bool rename_durably(const std::string& from, const std::string& to, std::string& error) {
+  if (::rename(from.c_str(), to.c_str()) != 0) {
+    error = describe(to, ("cannot rename " + from + " to it").c_str());
+    return false;
+  }
+  sync_directory_of(to);
+  return true;
+}
+
+bool copy_file_atomic(const std::string& src, const std::string& dst, std::string& error) {
+  const int in = ::open(src.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0) {
+    error = describe(src, "cannot open");
+    return false;
+  }
+  std::string temp = dst + ".tmp.XXXXXX";
+  const int out = ::mkstemp(temp.data());
+  if (out < 0) {
+    error = describe(dst, "cannot create temporary file");
+    ::close(in);
+    return false;
+  }
+  std::vector<std::uint8_t> buffer(64 * 1024);
+  bool ok = true;
+  for (;;) {
+    const ssize_t n = ::read(in, buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      error = describe(src, "read failed");
+      ok = false;
+      break;
+    }
+    if (n == 0) break;
+    if (!write_all(out, buffer.data(), static_cast<std::size_t>(n))) {
+      error = describe(dst, "cannot write temporary file");
+      ok = false;
+      break;
+    }
+  }
+  ::close(in);
+  if (ok && ::fsync(out) != 0) {
+    error = describe(dst, "cannot write temporary file");
+    ok = false;
+  }
+  if (::close(out) != 0 && ok) {
+    error = describe(dst, "cannot close temporary file");
+    ok = false;
+  }
+  if (ok) ::chmod(temp.c_str(), 0644);
+  if (ok && ::rename(temp.c_str(), dst.c_str()) != 0) {
+    error = describe(dst, "cannot rename temporary file into place");
+    ok = false;
+  }
+  if (!ok) {
+    ::unlink(temp.c_str());
+    return false;
+  }
+  sync_directory_of(dst);
+  error.clear();
+  return true;
+}
+
+AppendFile::~AppendFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool AppendFile::open(const std::string& path, std::uint64_t keep_bytes, std::string& error) {
+  std::string ignored;
+  if (fd_ >= 0) close(ignored);
+  path_ = path;
+  failed_.clear();
+  buffer_.clear();
+  buffer_.reserve(kBufferBytes);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    error = describe(path, "cannot open for writing");
+    return false;
+  }
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    error = path + ": not a regular file";
+  } else if (static_cast<std::uint64_t>(st.st_size) < keep_bytes) {
+    error = path + ": holds " + std::to_string(st.st_size) + " bytes, fewer than the " + std::to_string(keep_bytes) +
+            " expected";
+  } else if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0 ||
+             ::lseek(fd_, static_cast<off_t>(keep_bytes), SEEK_SET) < 0) {
+    error = describe(path, "cannot cut to its expected length");
+  } else {
+    return true;
+  }
+  ::close(fd_);
+  fd_ = -1;
+  return false;
+}
+
+bool AppendFile::drain(std::string& error) {
+  if (!failed_.empty()) {
+    error = failed_;
+    return false;
+  }
+  if (fd_ < 0) {
+    error = path_ + ": not open";
+    return false;
+  }
+  if (!write_all(fd_, buffer_.data(), buffer_.size())) {
+    failed_ = describe(path_, "write failed");
+    error = failed_;
+    return false;
+  }
+  buffer_.clear();
+  return true;
+}
+
+bool AppendFile::append(const void* data, std::size_t size, std::string& error) {
+  const auto* bytes = static_cast<const std::uint8_t*>(data);
+  while (size > 0) {
+    if (buffer_.size() == kBufferBytes && !drain(error)) return false;
+    const std::size_t n = std::min(size, kBufferBytes - buffer_.size());
+    buffer_.insert(buffer_.end(), bytes, bytes + n);
+    bytes += n;
+    size -= n;
+  }
+  if (!failed_.empty()) {
+    error = failed_;
+    return false;
+  }
+  return true;
+}
+
+bool AppendFile::sync(std::string& error) {
+  if (!drain(error)) return false;
+  if (::fsync(fd_) != 0) {
+    failed_ = describe(path_, "fsync failed");
+    error = failed_;
+    return false;
+  }
+  return true;
+}
+
+bool AppendFile::close(std::string& error) {
+  const bool ok = sync(error);
+  if (fd_ >= 0 && ::close(fd_) != 0 && ok) {
+    error = describe(path_, "close failed");
+    fd_ = -1;
+    return false;
+  }
+  fd_ = -1;
+  return ok;
 }
 
 bool check_writable(const std::string& path, std::string& error) {
