@@ -2,7 +2,11 @@
 // warning, counted, the run goes on), detections for frames that do not exist (ignored), a
 // hostile --model-in (a clear "file: ..." message, exit 1), --frames bounds, unknown options
 // and directories that are not KITTI.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +16,7 @@
 #include "otl/core/random.hpp"
 #include "otl/pipeline/pipeline.hpp"
 #include "otl/replay/replay.hpp"
+#include "command.hpp"
 #include "test_replay_support.hpp"
 
 using otl::report::Json;
@@ -267,4 +272,71 @@ TEST_CASE("replay inputs: suspicious input is said (warnings), and --strict fail
   write_text(calib_path, calib);
   r = replay_captured({drive, "--out", out, "--force", "--frames", "0:12", "--pictures", "0", "--no-comparators"});
   CHECK(r.err.find("degenerate calibration (P2 determinant 0") != std::string::npos);
+}
+
+// Issue 17 item 3: a tracking label file repeating a (frame, track id) and a label with an
+// inverted 2D box are said by otl replay, info and dataset with file:line (--strict: exit 1);
+// a KITTI object results file given as a sequence's detections is refused, saying what it is.
+TEST_CASE("replay inputs: repeated frame and track id labels and inverted label boxes warn and a 16-column detection file is refused", "[replay]") {
+  TempDir tmp("suspicious_labels");
+  const std::string drive = copy_drive(tmp);
+  const std::string label_path = drive + "/label_02/0000.txt";
+  std::string labels = read_text(label_path);
+  const std::vector<std::string> lines = lines_of(labels);
+  REQUIRE(lines.size() > 3);
+  fs::remove(label_path);  // a hard link of the shared drive: replace, do not edit it
+  labels += lines[1] + "\n";                                               // line n + 1 repeats line 2
+  labels += "5 99 Car 0 0 0 300 150 200 250 1.5 1.8 4.2 1 1.7 10 0\n";  // x1 > x2
+  write_text(label_path, labels);
+  const std::vector<std::string> f1 = fields_of(lines[1]);
+  const std::string repeat = label_path + ":" + std::to_string(lines.size() + 1) + ": frame " + f1[0] + " track id " +
+                             f1[1] + " is also on line 2";
+  const std::string inverted = label_path + ":" + std::to_string(lines.size() + 2) +
+                               ": 1 labels have a 2D box with x1 > x2, y1 > y2 or a corner beyond 1e5 px";
+  const std::string out = tmp / "out";
+  const std::vector<std::string> run = {drive, "--out", out, "--frames", "0:10", "--pictures", "0", "--no-comparators"};
+  Captured r = replay_captured(run);
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK(r.err.find("warning: " + repeat) != std::string::npos);
+  CHECK(r.err.find("warning: " + inverted) != std::string::npos);
+  std::vector<std::string> strict = run;
+  strict.insert(strict.end(), {"--force", "--strict"});
+  r = replay_captured(strict);
+  CHECK(r.code == 1);
+  CHECK(r.err.find(repeat) != std::string::npos);
+  const auto command_says = [&](int (*command)(const otl::cli::Args&), const otl::cli::Args& args, int code) {
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {  // stderr into a file: what the command says
+      if (std::freopen((tmp / "command_stderr.txt").c_str(), "w", stderr) == nullptr) ::_exit(99);
+      std::fclose(stdout);
+      const int exit_code = command(args);
+      std::fflush(nullptr);
+      ::_exit(exit_code);
+    }
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    CHECK(WEXITSTATUS(status) == code);
+    const std::string said = read_text(tmp / "command_stderr.txt");
+    INFO(said);
+    CHECK(said.find(repeat) != std::string::npos);
+    CHECK(said.find(inverted) != std::string::npos);
+  };
+  command_says(otl::cli::run_info, {drive}, 0);
+  command_says(otl::cli::run_info, {drive, "--strict"}, 1);
+  command_says(otl::cli::run_dataset, {"--tracking", drive, "--out", tmp / "rows.libsvm", "--strict"}, 1);
+  CHECK_FALSE(fs::exists(tmp / "rows.libsvm"));
+
+  // KITTI object results (16 columns) as the sequence's detection file.
+  std::string results;
+  for (std::size_t i = 0; i < 4; ++i) results += lines[i].substr(lines[i].find(' ', lines[i].find(' ') + 1) + 1) + " 0.9\n";
+  write_text(tmp / "object_results.txt", results);
+  std::vector<std::string> given = run;
+  given.insert(given.end(), {"--force", "--detections", tmp / "object_results.txt"});
+  r = replay_captured(given);
+  CHECK(r.code == 1);
+  CHECK(r.err.find(tmp / "object_results.txt" + ":1: 16 columns: looks like a KITTI object results file") !=
+        std::string::npos);
 }

@@ -131,7 +131,7 @@ bool print_detector_files(const kitti::DatasetLayout& layout, const Sequence& se
   for (const Frame& f : seq.frames) frames.push_back(f.index);
   for (const kitti::DetectorFile& file : layout.detector_files) {
     if (file.sequence != sequence) continue;
-    auto detections = kitti::read_detections(file.path, file.format, 0, file.cls);
+    auto detections = kitti::read_detections(file.path, file.format, kitti::kWholeSequence, file.cls);
     if (!detections) {
       std::fprintf(stderr, "%s\n", detections.error().message.c_str());
       return false;

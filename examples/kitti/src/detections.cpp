@@ -102,7 +102,18 @@ Expected<DetectionsByFrame> parse_comma_detections(std::string_view text, const 
 Expected<DetectionsByFrame> parse_kitti_detections(std::string_view text, const std::string& name, int frame) {
   const std::vector<detail::TextLine> lines = detail::non_blank_lines(text);
   if (lines.empty()) return DetectionsByFrame();
-  const bool tracking = detail::split_blanks(lines.front().text).size() == kKittiTrackingColumns;
+  const std::size_t columns = detail::split_blanks(lines.front().text).size();
+  const bool tracking = columns == kKittiTrackingColumns;
+  if (frame == kWholeSequence && !tracking) {
+    const bool object = columns == kKittiObjectColumns || columns == kKittiObjectColumns - 1;
+    const char* looks = object ? ": looks like a KITTI object results file (label_2 layout, one frame's, no frame number)"
+                        : columns == kKittiTrackingColumns - 1 ? ": looks like KITTI tracking labels (no score column)"
+                                                               : "";
+    return error_at(name, lines.front().number,
+                    std::to_string(columns) + " columns" + looks +
+                        "; a sequence's KITTI detection file holds tracking results: 18 columns (frame track_id type "
+                        "... score)");
+  }
   auto labels = tracking ? parse_tracking_labels(text, name) : parse_object_labels(text, name);
   if (!labels) return labels.error();
   DetectionsByFrame out;

@@ -38,6 +38,24 @@ bool read_object_columns(detail::ColumnReader& columns, Label& out, Error& error
   return true;
 }
 
+/// What a line of the wrong column count looks like when it is the other KITTI label layout
+/// (a label_2 line where label_02 is read, or the reverse), else "".
+std::string other_layout(const detail::ColumnReader& columns, std::size_t leading_columns) {
+  const std::size_t n = columns.size();
+  ObjectType type = ObjectType::dont_care;
+  if (leading_columns != 0 && (n == kObjectColumns || n == kObjectColumns + 1) &&
+      parse_object_type(columns.text_at(0), type)) {
+    return ": looks like a KITTI object label_2 file (" + std::to_string(n) +
+           " columns: type first, no frame and track id); a tracking label file has 17 (18 with a score)";
+  }
+  if (leading_columns == 0 && (n == kObjectColumns + 2 || n == kObjectColumns + 3) && n > 2 &&
+      parse_object_type(columns.text_at(2), type)) {
+    return ": looks like a KITTI tracking label_02 file (" + std::to_string(n) +
+           " columns: frame and track id first); an object label_2 file has 15 (16 with a score)";
+  }
+  return std::string();
+}
+
 /// Parses every line with leading_columns (0 object, 2 tracking) before the object columns.
 Expected<std::vector<Label>> parse_labels(std::string_view text, const std::string& name, std::size_t leading_columns) {
   std::vector<Label> labels;
@@ -46,7 +64,7 @@ Expected<std::vector<Label>> parse_labels(std::string_view text, const std::stri
     detail::ColumnReader columns(name, line.number, detail::split_blanks(line.text));
     if (columns.size() != columns_min && columns.size() != columns_min + 1) {
       return columns.error(std::to_string(columns.size()) + " columns, expected " + std::to_string(columns_min) +
-                           " or " + std::to_string(columns_min + 1));
+                           " or " + std::to_string(columns_min + 1) + other_layout(columns, leading_columns));
     }
     Label label;
     label.line = line.number;

@@ -58,10 +58,11 @@ Expected<std::vector<Frame>> frames_of(const std::string& cloud_dir, const Expec
 }
 
 /// Returns the number of labels for frames the sequence does not hold (no cloud file).
-std::size_t attach_labels(const std::vector<Label>& labels, std::vector<Frame>& frames) {
+std::size_t attach_labels(const std::vector<Label>& labels, const std::string& path, std::vector<Frame>& frames) {
   std::map<int, Frame*> by_index;
   for (Frame& frame : frames) {
     frame.has_labels = true;
+    frame.labels_path = path;
     by_index[frame.index] = &frame;
   }
   std::size_t without_frame = 0;
@@ -87,7 +88,7 @@ void attach_oxts(std::vector<Frame>& frames, const std::vector<OxtsRecord>& reco
 /// Detections of a whole-sequence file, attached by frame number.
 Expected<bool> attach_detection_file(const std::optional<DetectionSource>& source, std::vector<Frame>& frames) {
   if (!source) return true;
-  auto detections = read_detections(source->path, source->format, 0, source->cls);
+  auto detections = read_detections(source->path, source->format, kWholeSequence, source->cls);
   if (!detections) return detections.error();
   for (Frame& frame : frames) {
     const auto found = detections.value().find(frame.index);
@@ -161,6 +162,7 @@ Expected<Frame> open_object_frame(const std::string& training_dir, const FrameFi
     if (!labels) return labels.error();
     frame.labels = labels.value();
     frame.has_labels = true;
+    frame.labels_path = label_path;
   }
   const std::string detection_path = detections ? join(detections->path, id + ".txt") : std::string();
   if (detections && detail::is_regular_file(detection_path)) {
@@ -199,7 +201,7 @@ Expected<Sequence> open_tracking_sequence(const std::string& training_dir, const
   if (detail::is_regular_file(label_path)) {
     auto labels = read_tracking_labels(label_path);
     if (!labels) return labels.error();
-    out.labels_without_frame = attach_labels(labels.value(), out.frames);
+    out.labels_without_frame = attach_labels(labels.value(), label_path, out.frames);
   }
   const std::string oxts_path = join(join(training_dir, "oxts"), file);
   return with_oxts_and_detections(std::move(out),

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 namespace otl::kitti {
@@ -13,6 +14,50 @@ bool absurd_box(const otl::Box2& b) noexcept {
   return !(b.x1 <= b.x2) || !(b.y1 <= b.y2) || !(std::fabs(b.x1) <= kMaxDetectionPixel) ||
          !(std::fabs(b.x2) <= kMaxDetectionPixel) || !(std::fabs(b.y1) <= kMaxDetectionPixel) ||
          !(std::fabs(b.y2) <= kMaxDetectionPixel);
+}
+
+/// The first of `count` findings in label files: its file and line.
+struct LabelFinding {
+  std::size_t count = 0;
+  std::string path;
+  std::size_t line = 0;
+  std::string detail;  ///< about the first one
+
+  void add(const std::string& file, std::size_t at, const std::string& what = std::string()) {
+    if (count++ == 0) {
+      path = file;
+      line = at;
+      detail = what;
+    }
+  }
+  std::string where() const { return path + ":" + std::to_string(line); }
+};
+
+/// Tracking labels naming one (frame, track id) twice, and label 2D boxes that are inverted
+/// or absurd, over every label file of seq.
+void check_label_lines(const Sequence& seq, std::vector<std::string>& out) {
+  LabelFinding duplicates, boxes;
+  std::map<std::pair<int, int>, std::size_t> seen;  // (frame, track id) -> line
+  for (const Frame& f : seq.frames) {
+    for (const Label& l : f.labels) {
+      if (absurd_box(l.box2)) boxes.add(f.labels_path, l.line);
+      if (l.track_id < 0 || l.dont_care()) continue;  // object labels and DontCare regions have none
+      const auto [at, fresh] = seen.emplace(std::make_pair(l.frame, l.track_id), l.line);
+      if (!fresh) {
+        duplicates.add(f.labels_path, l.line,
+                       "frame " + std::to_string(l.frame) + " track id " + std::to_string(l.track_id) +
+                           " is also on line " + std::to_string(at->second));
+      }
+    }
+  }
+  if (duplicates.count > 0) {
+    out.push_back(duplicates.where() + ": " + duplicates.detail + " (" + std::to_string(duplicates.count) +
+                  " labels repeat a (frame, track id): one object labelled twice, or two files joined)");
+  }
+  if (boxes.count > 0) {
+    out.push_back(boxes.where() + ": " + std::to_string(boxes.count) +
+                  " labels have a 2D box with x1 > x2, y1 > y2 or a corner beyond 1e5 px (the first on this line)");
+  }
 }
 
 std::string boxes_warning(const std::string& where, std::size_t count) {
@@ -103,6 +148,7 @@ std::vector<std::string> suspicious_sequence(const Sequence& seq, const std::vec
                   " labelled boxes have a size <= 0 or > 30 m (they match no cluster)");
   }
   if (bad_detections > 0) out.push_back(boxes_warning(seq.path, bad_detections));
+  check_label_lines(seq, out);
   for (const Calibration* c : calibrations) {
     const double p2 = c->projection[2].leftCols<3>().determinant();
     const double rotation = c->velo_to_cam.topLeftCorner<3, 3>().determinant();

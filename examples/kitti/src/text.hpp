@@ -55,6 +55,8 @@ class ColumnReader {
   std::size_t position() const noexcept { return next_; }
   /// The next column as text (empty when none is left: check size() first).
   std::string_view next_text();
+  /// Column i as text (empty when i >= size()), without moving the reader.
+  std::string_view text_at(std::size_t i) const noexcept { return i < columns_.size() ? columns_[i] : std::string_view(); }
   template <class Number>
   bool next(Number& out, const char* name) {
     const std::size_t column = next_;

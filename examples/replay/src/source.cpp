@@ -110,7 +110,7 @@ kitti::Expected<bool> attach(std::vector<DetectionFileUse> files, Source& out) {
   std::map<int, kitti::Frame*> by_index;
   for (kitti::Frame& f : out.sequence.frames) by_index[f.index] = &f;
   for (DetectionFileUse& use : files) {
-    auto read = kitti::read_detections(use.path, use.format, 0, use.cls);
+    auto read = kitti::read_detections(use.path, use.format, kitti::kWholeSequence, use.cls);
     if (!read) return read.error();
     for (const auto& [frame, detections] : read.value()) {
       const auto found = by_index.find(frame);

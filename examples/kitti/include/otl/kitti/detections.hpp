@@ -78,8 +78,14 @@ struct Detection {
 
 using DetectionsByFrame = std::map<int, std::vector<Detection>>;
 
-/// frame is the frame of a per-frame KITTI object results file (ignored otherwise); cls is
-/// the class of every detection of a 2d file (ignored by the formats that name classes).
+/// `frame` of a file that holds a whole sequence (tracking or raw drive): a KITTI-format file
+/// must then be KITTI tracking results (18 columns); one in the per-frame object layout (16
+/// columns, no frame number: every detection would land on one frame) is refused, saying so.
+constexpr int kWholeSequence = -1;
+
+/// frame is the frame of a per-frame KITTI object results file, or kWholeSequence (ignored
+/// by the other formats); cls is the class of every detection of a 2d file (ignored by the
+/// formats that name classes).
 Expected<DetectionsByFrame> parse_detections(std::string_view text, const std::string& name, DetectionFormat format,
                                              int frame = 0, DetectionClass cls = DetectionClass::other);
 Expected<DetectionsByFrame> read_detections(const std::string& path, DetectionFormat format, int frame = 0,

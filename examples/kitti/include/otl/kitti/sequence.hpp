@@ -41,6 +41,7 @@ struct Frame {
   std::string cloud_path;
   std::shared_ptr<const Calibration> calibration;  ///< never null
   bool has_labels = false;                         ///< a label file covers this frame
+  std::string labels_path;                         ///< that file (Label::line is a line of it)
   std::vector<Label> labels;
   std::vector<Detection> detections;
   std::optional<OxtsRecord> oxts;

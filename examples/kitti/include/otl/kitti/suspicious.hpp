@@ -24,8 +24,10 @@ std::vector<RigidTransform> frame_poses(const Sequence& seq);
 
 /// The warnings of a sequence with the frame poses of frame_poses(seq): ground-truth labels
 /// of frames without a cloud file, empty cloud files, label boxes with a size <= 0 or
-/// > kMaxLabelSizeM, attached detections with x1 > x2, y1 > y2 or a corner beyond
-/// kMaxDetectionPixel, a degenerate calibration (P2 or Tr_velo_cam without a rotation), frame
+/// > kMaxLabelSizeM, label 2D boxes (file:line of the first) and attached detections with
+/// x1 > x2, y1 > y2 or a corner beyond
+/// kMaxDetectionPixel (NaN included), tracking labels repeating a (frame, track id)
+/// (file:line of the first repeat and the line it repeats), a degenerate calibration (P2 or Tr_velo_cam without a rotation), frame
 /// times that do not increase, an oxts file shorter than the frames (ego motion off), a pose
 /// step that disagrees with the oxts speed (lines deleted or shuffled).
 std::vector<std::string> suspicious_sequence(const Sequence& seq, const std::vector<RigidTransform>& poses);
