@@ -45,6 +45,37 @@ int run_with_file_limit(const std::vector<std::string>& args, rlim_t limit_bytes
   return WEXITSTATUS(status);
 }
 
+/// small_run(out) with a checkpoint after frame 4, crashed (the testing aid, exit 137) after
+/// frame 6 in a child process: OUT holds a run to resume.
+void crashed_small_run(const std::string& out) {
+  std::vector<std::string> args = small_run(out);
+  args.insert(args.end(), {"--checkpoint-every", "4", "--crash-after-frames", "6"});
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) ::_exit(replay(args));
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 137);
+}
+
+/// commit_run(partial, out) in a child process killed (exit 137) right after step.
+void commit_killed_after(const std::string& partial, const std::string& out, int step) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    std::string error;
+    otl::replay::commit_run(partial, out, step, error);
+    ::_exit(1);
+  }
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 137);
+}
+
 /// Every regular file under dir with its bytes.
 std::vector<std::pair<std::string, std::string>> snapshot(const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> out;
@@ -111,15 +142,7 @@ TEST_CASE("replay outputs: --resume on a finished run says so and changes nothin
 TEST_CASE("replay outputs: a hostile resume.state is refused, never followed", "[replay]") {
   TempDir tmp("resume_hostile");
   const std::string out = tmp / "out";
-  std::vector<std::string> args = small_run(out);
-  args.insert(args.end(), {"--checkpoint-every", "4", "--crash-after-frames", "6"});
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) ::_exit(replay(args));
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
-  REQUIRE(WEXITSTATUS(status) == 137);
+  crashed_small_run(out);
   const std::string path = out + "/resume.state";
   const std::string good = read_text(path);
   const std::vector<std::uint8_t> bytes(good.begin(), good.end());
@@ -227,20 +250,7 @@ TEST_CASE("replay outputs: a --force run killed at each step of its commit is re
     for (const std::string& d : {out, partial, replaced}) fs::remove_all(d, ec);
     fs::copy(old_run, out, fs::copy_options::recursive);
     fs::copy(new_run, partial, fs::copy_options::recursive);
-    if (step > 0) {  // step 0: killed before the commit began (the run's report just written)
-      std::fflush(nullptr);
-      const pid_t pid = ::fork();
-      REQUIRE(pid >= 0);
-      if (pid == 0) {
-        std::string error;
-        otl::replay::commit_run(partial, out, step, error);
-        ::_exit(1);
-      }
-      int status = 0;
-      REQUIRE(::waitpid(pid, &status, 0) == pid);
-      REQUIRE(WIFEXITED(status));
-      REQUIRE(WEXITSTATUS(status) == 137);
-    }
+    if (step > 0) commit_killed_after(partial, out, step);  // step 0: killed before the commit began
     const bool completed = step >= 1;
     // What the kill left: never both runs lost, the old one aside until step 4.
     CHECK((fs::exists(out) || fs::exists(replaced)));
@@ -263,16 +273,7 @@ TEST_CASE("replay outputs: a --force run killed at each step of its commit is re
   for (const std::string& d : {out, partial, replaced}) fs::remove_all(d, ec);
   fs::copy(old_run, out, fs::copy_options::recursive);
   fs::copy(new_run, partial, fs::copy_options::recursive);
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    std::string error;
-    otl::replay::commit_run(partial, out, 2, error);
-    ::_exit(1);
-  }
-  int status = 0;
-  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  commit_killed_after(partial, out, 2);
   REQUIRE_FALSE(fs::exists(out));
   Captured r = replay_captured({"--resume", out});
   INFO(r.err);
@@ -300,15 +301,7 @@ TEST_CASE("replay outputs: streamed samples and tracks are checked against the r
   const auto crash = [&] {
     std::error_code ec;
     fs::remove_all(out, ec);
-    std::vector<std::string> args = small_run(out);
-    args.insert(args.end(), {"--checkpoint-every", "4", "--crash-after-frames", "6"});
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) ::_exit(replay(args));
-    int status = 0;
-    REQUIRE(::waitpid(pid, &status, 0) == pid);
-    REQUIRE(WEXITSTATUS(status) == 137);
+    crashed_small_run(out);
   };
   crash();
   // While the run goes on the outputs are streams (no stale final file beside them).
