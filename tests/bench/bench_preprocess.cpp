@@ -4,16 +4,23 @@
 // copy of the input into the output buffer plus one pass over the points (the memory traffic
 // any preprocessing must pay).  The chain is also timed cumulatively, step by step (drops
 // only, + range crop, + voxel grid, + z clip, + RANSAC ground), to show where the time goes.
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <ctime>
+
 #include "bench.hpp"
+#include "otl/cluster/detail/voxel_grid.hpp"
 #include "otl/cluster/preprocess.hpp"
 #include "otl/kitti/velodyne.hpp"
+#include "voxel_grid_records.hpp"
+#include "voxel_sort.hpp"
 
 using namespace otl;
 using namespace otl::cluster;
@@ -114,6 +121,113 @@ void bench_frames(const std::string& name, const Frames& frames, const bench::Op
   }
 }
 
+/// Thread CPU time in microseconds (the shared machine preempts us; wall time would count
+/// other processes' slices).
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+/// The voxel grid alone on the cloud the paper chain hands it (after drops and range crop):
+/// the library's table, the two alternatives issue 21 asked to measure (records with a
+/// prefetch, bench copy; sort-based, bench), interleaved per repetition (load changes hit
+/// all alike), thread CPU time per frame; the baseline row copies the cloud into the
+/// grid's in-place buffer, which the two table rows include.  Checks that all three give
+/// the same points and the same point -> voxel map.
+void bench_voxel_variants(const Frames& frames, const bench::Options& options) {
+  PreprocessConfig crop_only = PreprocessConfig::paper();
+  crop_only.voxel_grid = crop_only.z_clip = crop_only.remove_ground = false;
+  Runner crop(crop_only);
+  Frames cropped;
+  std::size_t most = 0;
+  for (const auto& f : frames) {
+    crop.run(f);
+    cropped.emplace_back(crop.out.begin(), crop.out.end());
+    most = std::max(most, cropped.back().size());
+  }
+  const float leaf = PreprocessConfig::paper().voxel_leaf_m;
+  std::vector<unsigned char> buffer(cluster::detail::VoxelGrid::required_bytes(most) +
+                                    bench::tried::RecordVoxelGrid::required_bytes(most) + Arena::bytes_for<PointXYZI>(most) +
+                                    2 * Arena::kBufferAlignment);
+  Arena arena(buffer.data(), buffer.size());
+  cluster::detail::VoxelGrid now;
+  bench::tried::RecordVoxelGrid records;
+  BoundedVector<PointXYZI> cloud;
+  if (now.init(arena, most) != Status::ok || records.init(arena, most) != Status::ok || cloud.init(arena, most) != Status::ok) {
+    std::fprintf(stderr, "voxel bench init failed\n");
+    std::exit(1);
+  }
+  bench::SortVoxelGrid sorted(most);
+  std::vector<std::uint32_t> voxel_of(most);
+  std::vector<PointXYZI> sort_out(most);
+  std::size_t mismatches = 0;
+  bool sort_ok = true;
+  const auto load = [&](const std::vector<PointXYZI>& f) {
+    cloud.clear();
+    for (const auto& p : f) cloud.push_back(p);
+  };
+  // Warm-up run: the library table's points and map per frame, the others compared with them.
+  Frames reference(cropped.size());
+  std::vector<std::vector<std::uint32_t>> reference_map(cropped.size());
+  const auto check = [&](std::size_t frame, int variant, std::uint32_t n) {
+    const std::vector<PointXYZI> points =
+        variant == 3 ? sort_out : std::vector<PointXYZI>(cloud.begin(), cloud.end());
+    const std::vector<std::uint32_t> map(voxel_of.begin(), voxel_of.begin() + n);
+    if (variant == 1) {
+      reference[frame] = points;
+      reference_map[frame] = map;
+      return;
+    }
+    const bool same = points.size() == reference[frame].size() &&
+                      std::memcmp(points.data(), reference[frame].data(), points.size() * sizeof(PointXYZI)) == 0;
+    mismatches += same && map == reference_map[frame] ? 0U : 1U;
+  };
+  const char* const names[] = {"copy into the grid's buffer (baseline)", "table (lib: 4 arrays)",
+                               "table, 48-byte records + slot prefetch", "sort-based (LSD radix)"};
+  std::vector<double> us[4];
+  for (int r = 0; r <= options.repeat; ++r) {  // r == 0: warm-up and the agreement check
+    for (int variant = 0; variant < 4; ++variant) {
+      const double start = thread_cpu_us();
+      for (std::size_t frame = 0; frame < cropped.size(); ++frame) {
+        const std::vector<PointXYZI>& f = cropped[frame];
+        const auto n = static_cast<std::uint32_t>(f.size());
+        if (variant == 0) {
+          load(f);
+        } else if (variant == 1) {
+          load(f);
+          now.apply(cloud, leaf, voxel_of.data());
+        } else if (variant == 2) {
+          load(f);
+          records.apply(cloud, leaf, voxel_of.data());
+        } else {
+          std::uint32_t voxels = 0;
+          sort_ok = sorted.apply(f.data(), n, leaf, sort_out.data(), voxel_of.data(), voxels) && sort_ok;
+          sort_out.resize(voxels);
+        }
+        if (r == 0 && variant > 0) check(frame, variant, n);
+        sort_out.resize(most);
+      }
+      if (r > 0) us[variant].push_back((thread_cpu_us() - start) / static_cast<double>(cropped.size()));
+    }
+  }
+  std::printf("voxel grid alone on the cropped clouds (%zu frames, thread CPU time per frame, %d interleaved "
+              "repetitions; x = of the library's table):\n", cropped.size(), options.repeat);
+  const double old_us = median_of(us[1]);
+  for (int variant = 0; variant < 4; ++variant) {
+    const double m = median_of(us[variant]);
+    std::printf("  %-40s median %8.1f us  x%.3f\n", names[variant], m, m / old_us);
+  }
+  std::printf("  outputs (points, point -> voxel) identical to the library's table: %s%s\n",
+              mismatches == 0 ? "yes" : "NO", sort_ok ? "" : " (sort variant skipped a frame: box > 2^32 voxels)");
+  if (mismatches != 0) std::exit(1);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -134,6 +248,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   bench_frames("tracking 0000/000100..129", tracking, options);
+  bench_voxel_variants(tracking, options);
   bench_frames("object 000002", object, options);
   return 0;
 }
