@@ -4,7 +4,9 @@
 // inlier count, and the whole paper chain with brute-force RANSAC scoring.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "otl/cluster/detail/inlier_counter.hpp"
@@ -35,7 +38,10 @@ struct ReferenceVoxels {
   std::vector<std::uint32_t> voxel_of;
 };
 
-ReferenceVoxels reference_voxels(const std::vector<PointXYZI>& in, float leaf) {
+/// max_voxels: a point whose voxel is not among the first max_voxels voxels is refused
+/// (voxel_of = kRemoved), counted in refused.
+ReferenceVoxels reference_voxels(const std::vector<PointXYZI>& in, float leaf, std::size_t max_voxels = SIZE_MAX,
+                                 std::uint32_t* refused = nullptr) {
   using Key = std::tuple<long, long, long>;
   const float inv = 1.0F / leaf;
   std::map<Key, std::uint32_t> id_of;
@@ -47,6 +53,11 @@ ReferenceVoxels reference_voxels(const std::vector<PointXYZI>& in, float leaf) {
     const Key key{static_cast<long>(std::floor(p.x * inv)), static_cast<long>(std::floor(p.y * inv)),
                   static_cast<long>(std::floor(p.z * inv))};
     auto it = id_of.find(key);
+    if (it == id_of.end() && first.size() == max_voxels) {
+      r.voxel_of.push_back(kRemoved);
+      if (refused != nullptr) ++*refused;
+      continue;
+    }
     if (it == id_of.end()) {
       it = id_of.emplace(key, static_cast<std::uint32_t>(first.size())).first;
       first.push_back(p);
@@ -151,6 +162,68 @@ TEST_CASE("voxel table = map reference: growth, dense tiles, one voxel, floor ed
   }
 }
 
+TEST_CASE("voxel grid fed in pieces (the fused drop + crop pass) = in one piece = map reference",
+          "[cluster][preprocess][voxel]") {
+  VoxelHarness h(60000);
+  const auto in = oracle::uniform_cloud(8, 60000, 20.0F);
+  const ReferenceVoxels ref = reference_voxels(in, 0.1F);
+  for (const std::uint32_t piece : {1U, 3U, 63U, 64U, 65U, 1000U, 60000U}) {
+    INFO("piece " << piece);
+    h.grid.begin(in.size(), 0.1F);
+    std::vector<std::uint32_t> voxel_of(in.size(), 0);
+    for (std::uint32_t at = 0; at < in.size(); at += piece) {
+      const auto n = static_cast<std::uint32_t>(std::min<std::size_t>(piece, in.size() - at));
+      h.grid.add(in.data() + at, n, voxel_of.data() + at);
+    }
+    REQUIRE(h.grid.voxels() == ref.out.size());
+    std::vector<PointXYZI> out(h.grid.voxels());
+    h.grid.finish(out.data());
+    std::size_t differing = 0;
+    for (std::size_t v = 0; v < out.size(); ++v) differing += same_bits(out[v], ref.out[v]) ? 0U : 1U;
+    CHECK(differing == 0);
+    CHECK(voxel_of == ref.voxel_of);
+  }
+}
+
+TEST_CASE("range crop on squared ranges = min < sqrt(x*x + y*y) < max, at the boundaries to the last bit",
+          "[cluster][preprocess][crop]") {
+  Pcg32 rng(31);
+  for (const auto& range : std::vector<std::pair<float, float>>{{2.0F, 100.0F}, {0.3F, 55.5F}, {0.0F, 7.77F},
+                                                                {1.0F / 3.0F, 999.9F}}) {
+    PreprocessConfig config = PreprocessConfig::minimal();
+    config.range_crop = true;
+    config.min_range_m = range.first;
+    config.max_range_m = range.second;
+    std::vector<PointXYZI> in;
+    for (const float m : {range.first, range.second}) {
+      float r = m;
+      for (int k = 0; k < 8; ++k) r = std::nextafter(r, 0.0F);
+      for (int k = 0; k < 17; ++k, r = std::nextafter(r, 1e9F)) {  // m - 8 ulp .. m + 8 ulp
+        in.push_back(PointXYZI{r, 0.0F, -1.0F, 0.0F});
+        in.push_back(PointXYZI{0.0F, -r, 1.0F, 0.0F});
+        for (int a = 0; a < 20; ++a) {  // the same nominal range in other directions
+          const float angle = rng.uniform_float(0.0F, 6.2831853F);
+          in.push_back(PointXYZI{r * std::cos(angle), r * std::sin(angle), 0.5F, 0.0F});
+        }
+      }
+    }
+    oracle::PreprocessHarness h(config);
+    REQUIRE(h.init_status == Status::ok);
+    h.run(in);
+    std::size_t wrong = 0, kept = 0;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const float root = std::sqrt(in[i].x * in[i].x + in[i].y * in[i].y);
+      const bool expected = root > range.first && root < range.second;
+      wrong += (h.origin[i] != kRemoved) == expected ? 0U : 1U;
+      kept += expected ? 1U : 0U;
+    }
+    INFO("range " << range.first << " .. " << range.second);
+    CHECK(wrong == 0);
+    CHECK(kept > 0);
+    CHECK(kept < in.size());
+  }
+}
+
 namespace {
 
 std::uint32_t brute_force_inliers(const std::vector<PointXYZI>& points, const Vec4f& n, float distance) {
@@ -223,15 +296,55 @@ TEST_CASE("block-bounded inlier count = point-by-point count, also at the slab b
 
 namespace {
 
-/// The paper chain written out point by point (drops, crop, map voxel grid, z clip, RANSAC
-/// with the same hypotheses -- the library's draws and plane_through() -- and a brute-force
-/// count, no refinement), with its origin map.
+/// The paper chain written out point by point (drops, crop, map voxel grid with its
+/// max_voxels cap, z clip, RANSAC with the same hypotheses -- the library's draws and
+/// plane_through() -- and a brute-force count, the least-squares refit with branches over the
+/// inliers), with its origin map.
 struct ReferenceChain {
   std::vector<PointXYZI> out;
   std::vector<std::uint32_t> origin;
   Vec4f plane = Vec4f::Zero();
   bool found = false;
+  std::uint32_t refused = 0;  // points whose voxel was beyond max_voxels
+  std::uint32_t ground = 0;
 };
+
+/// The refit as algorithms.md states it: centred least squares z = alpha x + beta y + gamma
+/// over the points with |plane . p| < distance, visiting only those, in order.
+void reference_refit(const std::vector<PointXYZI>& points, Vec4f& plane, float distance) {
+  const auto inlier = [&](const PointXYZI& p) {
+    return std::fabs(plane.x() * p.x + plane.y() * p.y + plane.z() * p.z + plane.w()) < distance;
+  };
+  const PointXYZI* ref = nullptr;
+  Vec3f mean = Vec3f::Zero();
+  std::uint32_t count = 0;
+  for (const PointXYZI& p : points) {
+    if (!inlier(p)) continue;
+    if (ref == nullptr) ref = &p;
+    mean += Vec3f(p.x - ref->x, p.y - ref->y, p.z - ref->z);
+    ++count;
+  }
+  if (count < 3) return;
+  mean /= static_cast<float>(count);
+  mean += Vec3f(ref->x, ref->y, ref->z);
+  float sxx = 0.0F, sxy = 0.0F, syy = 0.0F, sxz = 0.0F, syz = 0.0F;
+  for (const PointXYZI& p : points) {
+    if (!inlier(p)) continue;
+    const float dx = p.x - mean.x(), dy = p.y - mean.y(), dz = p.z - mean.z();
+    sxx += dx * dx;
+    sxy += dx * dy;
+    syy += dy * dy;
+    sxz += dx * dz;
+    syz += dy * dz;
+  }
+  const float det = sxx * syy - sxy * sxy;
+  if (!(det > 1e-12F * (sxx * syy + 1e-30F))) return;
+  const float alpha = (sxz * syy - syz * sxy) / det;
+  const float beta = (syz * sxx - sxz * sxy) / det;
+  const float norm = std::sqrt(alpha * alpha + beta * beta + 1.0F);
+  const Vec3f n(-alpha / norm, -beta / norm, 1.0F / norm);
+  plane = Vec4f(n.x(), n.y(), n.z(), -(n.x() * mean.x() + n.y() * mean.y() + n.z() * mean.z()));
+}
 
 ReferenceChain reference_chain(const std::vector<PointXYZI>& in, const PreprocessConfig& c) {
   ReferenceChain r;
@@ -247,7 +360,7 @@ ReferenceChain reference_chain(const std::vector<PointXYZI>& in, const Preproces
     index.push_back(keep ? static_cast<std::uint32_t>(kept.size()) : kRemoved);
     if (keep) kept.push_back(p);
   }
-  const ReferenceVoxels voxels = reference_voxels(kept, c.voxel_leaf_m);
+  const ReferenceVoxels voxels = reference_voxels(kept, c.voxel_leaf_m, c.cloud_capacity(), &r.refused);
   std::vector<std::uint32_t> step(voxels.out.size(), kRemoved);  // voxel -> after z clip
   std::vector<PointXYZI> clipped;
   for (std::size_t v = 0; v < voxels.out.size(); ++v) {
@@ -276,30 +389,37 @@ ReferenceChain reference_chain(const std::vector<PointXYZI>& in, const Preproces
     }
   }
   r.found = best > 0;
+  if (r.found && c.ground_refine) reference_refit(clipped, r.plane, c.ground_distance_m);
   std::vector<std::uint32_t> final_index(clipped.size(), kRemoved);
   for (std::size_t q = 0; q < clipped.size(); ++q) {
     const PointXYZI& p = clipped[q];
     const float d = r.plane.x() * p.x + r.plane.y() * p.y + r.plane.z() * p.z + r.plane.w();
-    if (r.found && std::fabs(d) < c.ground_distance_m) continue;
+    if (r.found && std::fabs(d) < c.ground_distance_m) {
+      ++r.ground;
+      continue;
+    }
     final_index[q] = static_cast<std::uint32_t>(r.out.size());
     r.out.push_back(p);
   }
   for (const std::uint32_t j : index) {
     std::uint32_t o = kRemoved;
-    if (j != kRemoved && step[voxels.voxel_of[j]] != kRemoved) o = final_index[step[voxels.voxel_of[j]]];
+    const std::uint32_t v = j != kRemoved ? voxels.voxel_of[j] : kRemoved;
+    if (v != kRemoved && step[v] != kRemoved) o = final_index[step[v]];
     r.origin.push_back(o);
   }
   return r;
 }
 
-void check_chain(const std::vector<PointXYZI>& in, const std::string& name) {
-  PreprocessConfig config = PreprocessConfig::paper();
-  config.ground_refine = false;
+void check_chain(const std::vector<PointXYZI>& in, const std::string& name, const PreprocessConfig& config) {
   oracle::PreprocessHarness h(config);
   REQUIRE(h.init_status == Status::ok);
-  h.run(in);
+  const Status status = h.run(in);
   const ReferenceChain ref = reference_chain(in, config);
-  INFO(name);
+  INFO(name << ", max_voxels " << config.max_voxels << ", refit " << config.ground_refine);
+  if (config.max_voxels != 0) CHECK(ref.refused > 0);  // the cap is reached
+  CHECK(status == (ref.refused > 0 ? Status::capacity_exceeded : Status::ok));
+  CHECK(h.pre.stats().over_capacity_points == ref.refused);
+  CHECK(h.pre.stats().ground_points == ref.ground);
   REQUIRE(h.out.size() == ref.out.size());
   CHECK(h.pre.stats().ground_found == ref.found);
   CHECK(std::memcmp(h.pre.stats().ground_plane.data(), ref.plane.data(), sizeof(float) * 4) == 0);
@@ -307,6 +427,21 @@ void check_chain(const std::vector<PointXYZI>& in, const std::string& name) {
   for (std::size_t q = 0; q < ref.out.size(); ++q) differing += same_bits(h.out[q], ref.out[q]) ? 0U : 1U;
   CHECK(differing == 0);
   CHECK(h.origin == ref.origin);
+}
+
+/// The configurations the chain is compared in: paper without and with the refit, and the
+/// paper chain with max_voxels below the cloud's voxel count (the cap reached: what fits is
+/// kept and the rest reported).
+std::vector<PreprocessConfig> chain_configs(std::uint32_t capped_voxels) {
+  PreprocessConfig no_refit = PreprocessConfig::paper();
+  no_refit.ground_refine = false;
+  PreprocessConfig capped = PreprocessConfig::paper();
+  capped.max_voxels = capped_voxels;
+  return {no_refit, PreprocessConfig::paper(), capped};
+}
+
+void check_chain(const std::vector<PointXYZI>& in, const std::string& name, std::uint32_t capped_voxels) {
+  for (const PreprocessConfig& config : chain_configs(capped_voxels)) check_chain(in, name, config);
 }
 
 std::string data_dir() {
@@ -328,7 +463,7 @@ TEST_CASE("paper chain = point-by-point reference chain, bit for bit (synthetic 
   in[20] = PointXYZI{};
   in[30] = PointXYZI{1.0F, 1.0F, 1e30F, 0.0F};
   in[40] = PointXYZI{5.0F, 5.0F, -1.0F, std::numeric_limits<float>::infinity()};
-  check_chain(in, "synthetic");
+  check_chain(in, "synthetic", 5000);
 }
 
 TEST_CASE("paper chain = point-by-point reference chain on the real KITTI frames", "[cluster][preprocess][kitti]") {
@@ -343,6 +478,6 @@ TEST_CASE("paper chain = point-by-point reference chain on the real KITTI frames
   for (const std::string& frame : frames) {
     auto cloud = kitti::read_velodyne(root + frame);
     REQUIRE(cloud.ok());
-    check_chain(cloud.take().points, frame);
+    check_chain(cloud.take().points, frame, 30000);  // a sweep has 38-55 k voxels of 0.1 m
   }
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "otl/core/random.hpp"
 
@@ -50,6 +51,18 @@ void draw_three_distinct(Pcg32& rng, std::uint32_t n, std::uint32_t index[3]) no
 
 namespace {
 
+/// The smallest float s >= 0 with sqrt(s) > m (strict) or sqrt(s) >= m.  sqrt is correctly
+/// rounded (IEEE 754), hence non-decreasing in s, so "sqrt(s) > m" holds exactly for the s at
+/// or above this threshold: the range crop compares squares instead of taking a root per
+/// point, with the same result bit for bit.  m * m is within an ulp or two of the answer.
+float first_square_with_root_above(float m, bool strict) noexcept {
+  const auto above = [m, strict](float s) { return strict ? std::sqrt(s) > m : std::sqrt(s) >= m; };
+  float s = m * m;
+  while (s > 0.0F && above(s)) s = std::nextafter(s, 0.0F);
+  while (!above(s)) s = std::nextafter(s, std::numeric_limits<float>::infinity());
+  return s;
+}
+
 
 /// True iff p is subject to none of the always-on drops (finite, not at the origin, every
 /// |coordinate| <= the limit), on the bits without branches: for non-negative floats the
@@ -67,22 +80,28 @@ bool passes_drops(const PointXYZI& p, std::uint32_t limit_bits) noexcept {
 }
 
 /// Keeps the points for which keep(p) holds, in order; remap[k] = new index or kRemoved.
+/// Without a branch on keep(p): the kept share is often near one half (ground removal), where
+/// a branch mispredicts every other point; the write to points[write] is harmless when the
+/// point is not kept (write <= k, the slot is overwritten or beyond the new size).
 template <class Keep>
 std::uint32_t compact(VectorRef<PointXYZI>& points, std::uint32_t* remap, Keep&& keep) noexcept {
   std::uint32_t write = 0;
   const std::size_t n = points.size();
+  PointXYZI* data = points.data();
   for (std::size_t k = 0; k < n; ++k) {
-    if (!keep(points[k])) {
-      remap[k] = kRemoved;
-      continue;
-    }
-    remap[k] = write;
-    points[write++] = points[k];
+    const PointXYZI p = data[k];
+    const bool kept = keep(p);
+    data[write] = p;
+    remap[k] = kept ? write : kRemoved;
+    write += kept ? 1U : 0U;
   }
   const auto removed = static_cast<std::uint32_t>(n - write);
   points.resize(write);
   return removed;
 }
+
+/// Streaming chunk of the fused drop + crop + voxel pass (a stack buffer: 1 KiB).
+constexpr std::uint32_t kFilterChunk = 64;
 
 }  // namespace
 
@@ -104,14 +123,17 @@ Status Preprocessor::init(const PreprocessConfig& config, Arena& arena) noexcept
   if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   if (voxel_of_ == nullptr || step_ == nullptr || tail_ == nullptr) return Status::capacity_exceeded;
   min_normal_z_ = detail::deterministic_cos(config.ground_max_tilt_rad);
+  min_square_ = first_square_with_root_above(config.min_range_m, true);
+  max_square_ = first_square_with_root_above(config.max_range_m, false);
   initialized_ = true;
   return Status::ok;
 }
 
 bool Preprocessor::in_range_crop(const PointXYZI& p) const noexcept {
   if (!config_.range_crop) return true;
-  const float range = std::sqrt(p.x * p.x + p.y * p.y);
-  return (range > config_.min_range_m) & (range < config_.max_range_m);
+  // min < sqrt(s) < max as min_square <= s < max_square (see init()): the same decision.
+  const float s = p.x * p.x + p.y * p.y;
+  return (s >= min_square_) & (s < max_square_);
 }
 
 void Preprocessor::count_dropped(const PointXYZI& p) noexcept {
@@ -124,23 +146,64 @@ void Preprocessor::count_dropped(const PointXYZI& p) noexcept {
   }
 }
 
+bool Preprocessor::keep_input(const PointXYZI& p, std::uint32_t limit_bits) noexcept {
+  if (!passes_drops(p, limit_bits)) {
+    count_dropped(p);
+    return false;
+  }
+  if (!in_range_crop(p)) {
+    ++stats_.range_cropped;
+    return false;
+  }
+  return true;
+}
+
+std::uint32_t Preprocessor::limit_bits() const noexcept {
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &config_.max_abs_coordinate_m, sizeof bits);
+  return bits;
+}
+
 template <bool kMap>
 void Preprocessor::drop_input(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out,
                               std::uint32_t* map) noexcept {
-  std::uint32_t limit_bits = 0;
-  std::memcpy(&limit_bits, &config_.max_abs_coordinate_m, sizeof limit_bits);
+  const std::uint32_t limit = limit_bits();
   for (std::size_t i = 0; i < n; ++i) {
     const PointXYZI& p = in[i];
-    bool keep = passes_drops(p, limit_bits);
-    if (!keep) {
-      count_dropped(p);
-    } else if (!in_range_crop(p)) {
-      ++stats_.range_cropped;
-      keep = false;
-    }
+    const bool keep = keep_input(p, limit);
     if (kMap) map[i] = keep ? static_cast<std::uint32_t>(out.size()) : kRemoved;
     if (keep) out.push_back(p);
   }
+}
+
+template <bool kMap>
+void Preprocessor::drop_into_voxels(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out,
+                                    std::uint32_t* map) noexcept {
+  // The drops and the crop feed the voxel grid 64 kept points at a time from a stack
+  // buffer, so the filtered cloud is never written out and read back (1.9 MB a sweep);
+  // the points, their order and the grid's arithmetic are those of the unfused chain.
+  const std::uint32_t limit = limit_bits();
+  voxels_.begin(n, config_.voxel_leaf_m);
+  PointXYZI chunk[kFilterChunk];
+  std::uint32_t kept = 0;
+  for (std::size_t begin = 0; begin < n; begin += kFilterChunk) {
+    const std::size_t end = n - begin < kFilterChunk ? n : begin + kFilterChunk;
+    std::uint32_t m = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const PointXYZI& p = in[i];
+      const bool keep = keep_input(p, limit);
+      if (kMap) map[i] = keep ? kept + m : kRemoved;
+      chunk[m] = p;
+      m += keep ? 1U : 0U;
+    }
+    voxels_.add(chunk, m, voxel_of_ + kept);
+    kept += m;
+  }
+  const std::uint32_t count = voxels_.voxels();
+  out.resize(count);
+  voxels_.finish(out.data());
+  stats_.over_capacity_points += voxels_.last_refused();
+  stats_.voxel_merged = kept - count - voxels_.last_refused();
 }
 
 void Preprocessor::start_tail(std::size_t n) noexcept {
@@ -166,13 +229,6 @@ void Preprocessor::finish_origin(std::uint32_t* origin, std::size_t n) const noe
   }
 }
 
-void Preprocessor::voxelize(VectorRef<PointXYZI>& points) noexcept {
-  const std::size_t n = points.size();
-  const std::uint32_t count = voxels_.apply(points, config_.voxel_leaf_m, voxel_of_);
-  stats_.over_capacity_points += voxels_.last_refused();
-  stats_.voxel_merged = static_cast<std::uint32_t>(n - count - voxels_.last_refused());
-}
-
 void Preprocessor::clip_z(VectorRef<PointXYZI>& points) noexcept {
   const float lo = config_.z_min_m;
   const float hi = config_.z_max_m;
@@ -187,28 +243,39 @@ bool Preprocessor::is_inlier(const PointXYZI& p, const Vec4f& plane) const noexc
 
 bool Preprocessor::refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) const noexcept {
   // Least squares z = alpha x + beta y + gamma over the inliers, centred for conditioning;
-  // only + - * / and sqrt, so every platform refines to the same bits.
-  Vec3f mean = Vec3f::Zero();
+  // only + - * / and sqrt, so every platform refines to the same bits.  The sums run over
+  // every point with a non-inlier's term replaced by +0: each sum starts at +0 and a sum of
+  // floats that starts at +0 is never -0 in round-to-nearest, so adding +0 leaves it bit for
+  // bit as skipping the point would (and no branch mispredicts on the ~50 % inliers).
+  const std::size_t size = points.size();
+  std::size_t first = 0;
+  while (first < size && !is_inlier(points[first], plane)) ++first;
+  if (first == size) return false;
+  const PointXYZI ref = points[first];
+  float mx = 0.0F, my = 0.0F, mz = 0.0F;
   std::uint32_t count = 0;
-  const PointXYZI* ref = nullptr;
-  for (const PointXYZI& p : points) {
-    if (!is_inlier(p, plane)) continue;
-    if (ref == nullptr) ref = &p;
-    mean += Vec3f(p.x - ref->x, p.y - ref->y, p.z - ref->z);
-    ++count;
+  for (std::size_t k = first; k < size; ++k) {
+    const PointXYZI& p = points[k];
+    const bool in = is_inlier(p, plane);
+    mx += in ? p.x - ref.x : 0.0F;
+    my += in ? p.y - ref.y : 0.0F;
+    mz += in ? p.z - ref.z : 0.0F;
+    count += in ? 1U : 0U;
   }
-  if (count < 3 || ref == nullptr) return false;
+  if (count < 3) return false;
+  Vec3f mean(mx, my, mz);
   mean /= static_cast<float>(count);
-  mean += Vec3f(ref->x, ref->y, ref->z);
+  mean += Vec3f(ref.x, ref.y, ref.z);
   float sxx = 0.0F, sxy = 0.0F, syy = 0.0F, sxz = 0.0F, syz = 0.0F;
-  for (const PointXYZI& p : points) {
-    if (!is_inlier(p, plane)) continue;
+  for (std::size_t k = first; k < size; ++k) {
+    const PointXYZI& p = points[k];
+    const bool in = is_inlier(p, plane);
     const float dx = p.x - mean.x(), dy = p.y - mean.y(), dz = p.z - mean.z();
-    sxx += dx * dx;
-    sxy += dx * dy;
-    syy += dy * dy;
-    sxz += dx * dz;
-    syz += dy * dz;
+    sxx += in ? dx * dx : 0.0F;
+    sxy += in ? dx * dy : 0.0F;
+    syy += in ? dy * dy : 0.0F;
+    sxz += in ? dx * dz : 0.0F;
+    syz += in ? dy * dz : 0.0F;
   }
   const float det = sxx * syy - sxy * sxy;
   if (!(det > 1e-12F * (sxx * syy + 1e-30F))) return false;
@@ -260,12 +327,17 @@ Status Preprocessor::run(PointView in, VectorRef<PointXYZI>& out, Span<std::uint
   stats_.input_points = static_cast<std::uint32_t>(in.size());
   stats_.over_capacity_points = static_cast<std::uint32_t>(in.size() - used);
   if (map != nullptr) {
-    drop_input<true>(in.data(), used, out, map);
+    if (config_.voxel_grid) {
+      drop_into_voxels<true>(in.data(), used, out, map);
+    } else {
+      drop_input<true>(in.data(), used, out, map);
+    }
     for (std::size_t i = used; i < in.size(); ++i) map[i] = kRemoved;
+  } else if (config_.voxel_grid) {
+    drop_into_voxels<false>(in.data(), used, out, map);
   } else {
     drop_input<false>(in.data(), used, out, map);
   }
-  if (config_.voxel_grid) voxelize(out);
   start_tail(out.size());
   if (config_.z_clip) clip_z(out);
   if (config_.remove_ground) remove_ground(out);

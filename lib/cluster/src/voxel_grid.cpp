@@ -115,16 +115,32 @@ std::uint32_t VoxelGrid::find_or_insert(std::uint64_t key) noexcept {
   return id;
 }
 
-void VoxelGrid::accumulate(const PointXYZI* points, std::uint32_t n, float inv_leaf,
+void VoxelGrid::begin(std::size_t expected_points, float leaf_m) noexcept {
+  voxels_ = 0;
+  refused_ = 0;
+  max_probe_ = 0;
+  points_ = 0;
+  inv_leaf_ = 1.0F / leaf_m;
+  use_slots(slot_count(expected_points));
+}
+
+void VoxelGrid::add(const PointXYZI* points, std::uint32_t n, std::uint32_t* voxel_of) noexcept {
+  for (std::uint32_t at = 0; at < n; at += kKeyChunk) {
+    const std::uint32_t count = n - at < kKeyChunk ? n - at : kKeyChunk;
+    std::uint64_t keys[kKeyChunk];
+    voxel_keys(points + at, count, inv_leaf_, keys);
+    accumulate(points + at, keys, count, voxel_of + at);
+  }
+}
+
+void VoxelGrid::accumulate(const PointXYZI* points, const std::uint64_t* keys, std::uint32_t n,
                            std::uint32_t* voxel_of) noexcept {
-  std::uint64_t last_key = 0;
-  std::uint32_t v = 0;
-  std::uint64_t keys[kKeyChunk];
+  std::uint64_t last_key = last_key_;
+  std::uint32_t v = last_voxel_;
   for (std::uint32_t k = 0; k < n; ++k) {
-    if (k % kKeyChunk == 0) voxel_keys(points + k, n - k < kKeyChunk ? n - k : kKeyChunk, inv_leaf, keys);
     const PointXYZI& p = points[k];
-    const std::uint64_t key = keys[k % kKeyChunk];
-    if (k == 0 || key != last_key) {  // consecutive scan points often share a voxel
+    const std::uint64_t key = keys[k];
+    if (points_ + k == 0 || key != last_key) {  // consecutive scan points often share a voxel
       last_key = key;
       v = find_or_insert(key);
       if (v == voxels_) {
@@ -146,21 +162,26 @@ void VoxelGrid::accumulate(const PointXYZI* points, std::uint32_t n, float inv_l
     ++voxel_count_[v];
     voxel_of[k] = v;
   }
+  points_ += n;
+  last_key_ = last_key;
+  last_voxel_ = v;
 }
 
-std::uint32_t VoxelGrid::apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept {
-  voxels_ = 0;
-  refused_ = 0;
-  max_probe_ = 0;
-  use_slots(slot_count(points.size()));
-  accumulate(points.data(), static_cast<std::uint32_t>(points.size()), 1.0F / leaf_m, voxel_of);
-  PointXYZI* out = points.data();
+void VoxelGrid::finish(PointXYZI* out) const noexcept {
   for (std::uint32_t v = 0; v < voxels_; ++v) {
     const float inv = 1.0F / static_cast<float>(voxel_count_[v]);
     const PointXYZI& r = voxel_ref_[v];
     const Vec4f& s = voxel_sum_[v];
     out[v] = PointXYZI{r.x + s.x() * inv, r.y + s.y() * inv, r.z + s.z() * inv, r.intensity + s.w() * inv};
   }
+}
+
+std::uint32_t VoxelGrid::apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept {
+  begin(points.size(), leaf_m);
+  add(points.data(), static_cast<std::uint32_t>(points.size()), voxel_of);
+  // In place: voxel v's first point is point v or a later one, so out[v] overwrites only
+  // points already visited; the means come from the voxel arrays, not from points.
+  finish(points.data());
   points.resize(voxels_);
   return voxels_;
 }

@@ -55,9 +55,14 @@ class Preprocessor {
  private:
   template <bool kMap>
   void drop_input(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out, std::uint32_t* map) noexcept;
+  /// The drops, the crop and the voxel grid in one pass over the input.
+  template <bool kMap>
+  void drop_into_voxels(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out, std::uint32_t* map) noexcept;
+  /// Whether p passes the drops and the crop (counting it in the stats when not).
+  bool keep_input(const PointXYZI& p, std::uint32_t limit_bits) noexcept;
+  std::uint32_t limit_bits() const noexcept;
   void count_dropped(const PointXYZI& p) noexcept;
   bool in_range_crop(const PointXYZI& p) const noexcept;
-  void voxelize(VectorRef<PointXYZI>& points) noexcept;
   void clip_z(VectorRef<PointXYZI>& points) noexcept;
   void remove_ground(VectorRef<PointXYZI>& points) noexcept;
   bool sample_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) noexcept;
@@ -79,6 +84,9 @@ class Preprocessor {
   std::uint32_t* tail_ = nullptr;
   std::size_t tail_size_ = 0;
   float min_normal_z_ = 1.0F;
+  // Range crop on x*x + y*y: kept iff min_square_ <= s < max_square_.
+  float min_square_ = 0.0F;
+  float max_square_ = 0.0F;
   bool initialized_ = false;
 };
 

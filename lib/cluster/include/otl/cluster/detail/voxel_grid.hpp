@@ -36,6 +36,15 @@ class VoxelGrid {
   /// result, or 0xFFFFFFFF for a point whose voxel would have been beyond max_voxels (dropped,
   /// counted in last_refused()).  Returns the voxel count.
   std::uint32_t apply(VectorRef<PointXYZI>& points, float leaf_m, std::uint32_t* voxel_of) noexcept;
+
+  /// The same in pieces, for a caller that streams the points (the Preprocessor filters the
+  /// input chunk by chunk straight into the grid: no copy of the filtered cloud): begin()
+  /// (the table sized for expected_points, a hint), add() the points in order in any number
+  /// of pieces, voxel_of[k] for piece point k, then finish() writes voxels() means to out.
+  void begin(std::size_t expected_points, float leaf_m) noexcept;
+  void add(const PointXYZI* points, std::uint32_t n, std::uint32_t* voxel_of) noexcept;
+  void finish(PointXYZI* out) const noexcept;
+  std::uint32_t voxels() const noexcept { return voxels_; }
   /// Points the last apply() dropped because every voxel slot was taken.
   std::uint32_t last_refused() const noexcept { return refused_; }
 
@@ -55,7 +64,7 @@ class VoxelGrid {
   void insert_slot(std::uint64_t key, std::uint32_t id) noexcept;
   /// Doubles the slots in use and re-inserts voxels [0, voxels).
   void grow(std::uint32_t voxels) noexcept;
-  void accumulate(const PointXYZI* points, std::uint32_t n, float inv_leaf, std::uint32_t* voxel_of) noexcept;
+  void accumulate(const PointXYZI* points, const std::uint64_t* keys, std::uint32_t n, std::uint32_t* voxel_of) noexcept;
 
   std::uint32_t* slots_ = nullptr;  // voxel id or kEmpty
   std::uint32_t full_slots_ = 0;
@@ -69,6 +78,11 @@ class VoxelGrid {
   std::uint32_t max_voxels_ = 0;
   std::uint32_t refused_ = 0;
   std::uint32_t max_probe_ = 0;
+  // Streaming state between add() calls.
+  std::uint32_t points_ = 0;  // points added since begin()
+  std::uint64_t last_key_ = 0;
+  std::uint32_t last_voxel_ = 0;
+  float inv_leaf_ = 0.0F;
 };
 
 }  // namespace otl::cluster::detail
