@@ -146,16 +146,19 @@ void Preprocessor::count_dropped(const PointXYZI& p) noexcept {
   }
 }
 
-bool Preprocessor::keep_input(const PointXYZI& p, std::uint32_t limit_bits) noexcept {
-  if (!passes_drops(p, limit_bits)) {
+inline bool Preprocessor::keep_input(const PointXYZI& p, std::uint32_t limit_bits) noexcept {
+  const bool drop = !passes_drops(p, limit_bits);
+  if (!drop && in_range_crop(p)) return true;  // nearly every point: a short inlined test
+  count_removed(p, drop);
+  return false;
+}
+
+void Preprocessor::count_removed(const PointXYZI& p, bool dropped) noexcept {
+  if (dropped) {
     count_dropped(p);
-    return false;
-  }
-  if (!in_range_crop(p)) {
+  } else {
     ++stats_.range_cropped;
-    return false;
   }
-  return true;
 }
 
 std::uint32_t Preprocessor::limit_bits() const noexcept {
@@ -243,39 +246,28 @@ bool Preprocessor::is_inlier(const PointXYZI& p, const Vec4f& plane) const noexc
 
 bool Preprocessor::refine_plane(const VectorRef<PointXYZI>& points, Vec4f& plane) const noexcept {
   // Least squares z = alpha x + beta y + gamma over the inliers, centred for conditioning;
-  // only + - * / and sqrt, so every platform refines to the same bits.  The sums run over
-  // every point with a non-inlier's term replaced by +0: each sum starts at +0 and a sum of
-  // floats that starts at +0 is never -0 in round-to-nearest, so adding +0 leaves it bit for
-  // bit as skipping the point would (and no branch mispredicts on the ~50 % inliers).
-  const std::size_t size = points.size();
-  std::size_t first = 0;
-  while (first < size && !is_inlier(points[first], plane)) ++first;
-  if (first == size) return false;
-  const PointXYZI ref = points[first];
-  float mx = 0.0F, my = 0.0F, mz = 0.0F;
+  // only + - * / and sqrt, so every platform refines to the same bits.
+  Vec3f mean = Vec3f::Zero();
   std::uint32_t count = 0;
-  for (std::size_t k = first; k < size; ++k) {
-    const PointXYZI& p = points[k];
-    const bool in = is_inlier(p, plane);
-    mx += in ? p.x - ref.x : 0.0F;
-    my += in ? p.y - ref.y : 0.0F;
-    mz += in ? p.z - ref.z : 0.0F;
-    count += in ? 1U : 0U;
+  const PointXYZI* ref = nullptr;
+  for (const PointXYZI& p : points) {
+    if (!is_inlier(p, plane)) continue;
+    if (ref == nullptr) ref = &p;
+    mean += Vec3f(p.x - ref->x, p.y - ref->y, p.z - ref->z);
+    ++count;
   }
-  if (count < 3) return false;
-  Vec3f mean(mx, my, mz);
+  if (count < 3 || ref == nullptr) return false;
   mean /= static_cast<float>(count);
-  mean += Vec3f(ref.x, ref.y, ref.z);
+  mean += Vec3f(ref->x, ref->y, ref->z);
   float sxx = 0.0F, sxy = 0.0F, syy = 0.0F, sxz = 0.0F, syz = 0.0F;
-  for (std::size_t k = first; k < size; ++k) {
-    const PointXYZI& p = points[k];
-    const bool in = is_inlier(p, plane);
+  for (const PointXYZI& p : points) {
+    if (!is_inlier(p, plane)) continue;
     const float dx = p.x - mean.x(), dy = p.y - mean.y(), dz = p.z - mean.z();
-    sxx += in ? dx * dx : 0.0F;
-    sxy += in ? dx * dy : 0.0F;
-    syy += in ? dy * dy : 0.0F;
-    sxz += in ? dx * dz : 0.0F;
-    syz += in ? dy * dz : 0.0F;
+    sxx += dx * dx;
+    sxy += dx * dy;
+    syy += dy * dy;
+    sxz += dx * dz;
+    syz += dy * dz;
   }
   const float det = sxx * syy - sxy * sxy;
   if (!(det > 1e-12F * (sxx * syy + 1e-30F))) return false;

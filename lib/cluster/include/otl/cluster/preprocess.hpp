@@ -60,6 +60,8 @@ class Preprocessor {
   void drop_into_voxels(const PointXYZI* in, std::size_t n, VectorRef<PointXYZI>& out, std::uint32_t* map) noexcept;
   /// Whether p passes the drops and the crop (counting it in the stats when not).
   bool keep_input(const PointXYZI& p, std::uint32_t limit_bits) noexcept;
+  /// keep_input()'s slow path: counts a removed point (dropped, or else cropped).
+  void count_removed(const PointXYZI& p, bool dropped) noexcept;
   std::uint32_t limit_bits() const noexcept;
   void count_dropped(const PointXYZI& p) noexcept;
   bool in_range_crop(const PointXYZI& p) const noexcept;
