@@ -4,6 +4,10 @@
 // copy of the input into the output buffer plus one pass over the points (the memory traffic
 // any preprocessing must pay).  The chain is also timed cumulatively, step by step (drops
 // only, + range crop, + voxel grid, + z clip, + RANSAC ground), to show where the time goes.
+// Then the voxel grid alone on the tracking frames' cropped clouds: the library's table beside
+// the alternatives issue 21 measured (bench copies: voxel_grid_records.hpp, voxel_sort.hpp),
+// thread CPU time, outputs checked identical (exit 1 if not).  docs/benchmarks.md,
+// "### Preprocessing".
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
