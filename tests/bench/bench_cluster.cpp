@@ -4,12 +4,15 @@
 // (nanoflann) BFS, and for the synthetic cases a single pass over the points.  Also a digest of
 // the grid's output on every sample frame, so a speed round can show it changed nothing, and
 // the KD-tree on degenerate clouds (identical points, points within 1 cm), which its region
-// growing once did in n² (issue 17).
+// growing once did in n² (issue 17).  And the grid probe (issue 21 item 3): the same
+// clustering by a direct-indexed dense grid, standalone here, which the clusterer is timed
+// against on 13 frames in the same run.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -18,6 +21,7 @@
 
 #include "bench.hpp"
 #include "otl/cluster/clusterer.hpp"
+#include "otl/cluster/detail/assembler.hpp"
 #include "otl/cluster/grid_clusterer.hpp"
 #include "otl/cluster/kdtree_clusterer.hpp"
 #include "otl/cluster/preprocess.hpp"
@@ -224,6 +228,234 @@ void print_output_digest(const std::string& root, bool with_kdtree) {
               kdtree.single == grid.single && kdtree.rings == grid.rings ? "equal to" : "DIFFERENT FROM");
 }
 
+
+/// The grid probe (issue 21 item 3): the same clustering done the direct way, standalone in
+/// this bench.  The points' cells (the clusterer's side, tolerance * 15 / (16 sqrt 2), so a
+/// cell is connected) index a dense table over the frame's x-y extent: one counting sort
+/// (count, prefix sum, scatter), each occupied cell's bounding box, then its 12 forward
+/// neighbour cells (at most 2 apart per axis) looked up by index, joined by union-find when a
+/// pair of their points is within tolerance (box distance first, then each point's distance
+/// to the other box, first pair found stops),
+/// and every point labelled with its component.  The library's own Assembler turns the labels
+/// into the ClusterSet, so probe and clusterer produce the same output (checked on every
+/// probe frame) and differ only in how the grid is built and walked: the grid limit the
+/// clusterer is held to.  Single tolerance only; tables sized once for the largest frame.
+class GridProbe {
+ public:
+  GridProbe(const ClusterConfig& config, const std::vector<std::vector<PointXYZI>>& frames)
+      : config_(config),
+        bytes_(cluster::detail::Assembler::required_bytes(config) + ClusterSet::required_bytes(config.max_clusters, config.max_input_points)),
+        buffer_(new unsigned char[bytes_]),
+        arena_(buffer_.get(), bytes_) {
+    inv_cell_ = 1.0F / (config.tolerance_m * 0.70710678F * 15.0F / 16.0F);
+    tol_squared_ = config.tolerance_m * config.tolerance_m;
+    std::size_t cells = 0, points = 0;
+    for (const auto& f : frames) {
+      extent(f);
+      cells = std::max(cells, static_cast<std::size_t>(nx_) * ny_);
+      points = std::max(points, f.size());
+    }
+    count_.resize(cells + 1);
+    occupied_id_.resize(cells);
+    cell_of_.resize(points);
+    order_.resize(points);
+    xy_.resize(2 * points);
+    label_.resize(points);
+    occupied_.resize(points);
+    parent_.resize(points);
+    box_.resize(points);
+    if (assembler_.init(config, arena_) != Status::ok || set.init(arena_, config.max_clusters, config.max_input_points) != Status::ok) {
+      std::fprintf(stderr, "grid probe init failed\n");
+      std::exit(1);
+    }
+  }
+
+  void run(const std::vector<PointXYZI>& f) {
+    const auto n = static_cast<std::uint32_t>(f.size());
+    const PointView view(f.data(), f.size());
+    cluster::detail::begin_frame(view, config_, set);
+    extent(f);
+    std::fill(count_.begin(), count_.begin() + static_cast<std::ptrdiff_t>(nx_ * ny_ + 1), 0U);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t cell = static_cast<std::uint32_t>(cell_of(f[i].x) - x0_) * ny_ + static_cast<std::uint32_t>(cell_of(f[i].y) - y0_);
+      cell_of_[i] = cell;
+      ++count_[cell + 1];
+    }
+    for (std::uint32_t c = 0; c < nx_ * ny_; ++c) count_[c + 1] += count_[c];  // count_[c]: first slot of cell c
+    std::uint32_t occupied = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t slot = count_[cell_of_[i]]++;  // count_[c] ends at the first slot of c + 1
+      order_[slot] = i;
+      xy_[2 * slot] = f[i].x;
+      xy_[2 * slot + 1] = f[i].y;
+    }
+    // Occupied cells in table order: the ones whose [start, end) is not empty.
+    std::uint32_t start = 0;
+    for (std::uint32_t c = 0; c < nx_ * ny_; ++c) {
+      const std::uint32_t end = count_[c];
+      occupied_id_[c] = end > start ? occupied : kEmpty;
+      if (end > start) {
+        Box b{xy_[2 * start], xy_[2 * start + 1], xy_[2 * start], xy_[2 * start + 1], start, end};
+        for (std::uint32_t k = start + 1; k < end; ++k) {
+          b.x0 = std::min(b.x0, xy_[2 * k]);
+          b.x1 = std::max(b.x1, xy_[2 * k]);
+          b.y0 = std::min(b.y0, xy_[2 * k + 1]);
+          b.y1 = std::max(b.y1, xy_[2 * k + 1]);
+        }
+        box_[occupied] = b;
+        occupied_[occupied] = c;
+        parent_[occupied] = occupied;
+        ++occupied;
+      }
+      start = end;
+    }
+    static const int kForward[12][2] = {{0, 1}, {0, 2}, {1, -2}, {1, -1}, {1, 0}, {1, 1}, {1, 2}, {2, -2}, {2, -1}, {2, 0}, {2, 1}, {2, 2}};
+    for (std::uint32_t a = 0; a < occupied; ++a) {
+      std::uint32_t ra = find(a);
+      const std::int32_t cx = static_cast<std::int32_t>(occupied_[a] / ny_), cy = static_cast<std::int32_t>(occupied_[a] % ny_);
+      for (const auto& d : kForward) {
+        const std::int32_t ox = cx + d[0], oy = cy + d[1];
+        if (ox >= static_cast<std::int32_t>(nx_) || oy < 0 || oy >= static_cast<std::int32_t>(ny_)) continue;
+        const std::uint32_t b = occupied_id_[static_cast<std::uint32_t>(ox) * ny_ + static_cast<std::uint32_t>(oy)];
+        if (b == kEmpty) continue;
+        const std::uint32_t rb = find(b);
+        if (ra == rb || !touch(box_[a], box_[b])) continue;
+        parent_[std::max(ra, rb)] = std::min(ra, rb);
+        ra = std::min(ra, rb);
+      }
+    }
+    for (std::uint32_t a = 0; a < occupied; ++a) {
+      const std::uint32_t root = find(a);
+      for (std::uint32_t k = box_[a].begin; k < box_[a].end; ++k) label_[order_[k]] = root;
+    }
+    set.set_status(assembler_.assemble(view, label_.data(), n, occupied, set));
+  }
+
+  ClusterSet set;
+
+ private:
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFU;
+  struct Box {
+    float x0, y0, x1, y1;
+    std::uint32_t begin, end;
+  };
+  /// floor(v * inv_cell) as the clusterer computes it (truncation, minus one where it rounded
+  /// up: std::floor without SSE4.1 is a long sequence).
+  std::int32_t cell_of(float v) const {
+    const float s = v * inv_cell_;
+    const auto t = static_cast<std::int32_t>(s);
+    return static_cast<float>(t) > s ? t - 1 : t;
+  }
+  void extent(const std::vector<PointXYZI>& f) {
+    float lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+    for (const auto& p : f) {
+      lo_x = std::min(lo_x, p.x);
+      hi_x = std::max(hi_x, p.x);
+      lo_y = std::min(lo_y, p.y);
+      hi_y = std::max(hi_y, p.y);
+    }
+    x0_ = cell_of(lo_x);
+    y0_ = cell_of(lo_y);
+    nx_ = static_cast<std::uint32_t>(cell_of(hi_x) - x0_ + 1);
+    ny_ = static_cast<std::uint32_t>(cell_of(hi_y) - y0_ + 1);
+  }
+  std::uint32_t find(std::uint32_t a) {
+    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
+    return a;
+  }
+  bool touch(const Box& a, const Box& b) const {
+    const float gx = std::max(0.0F, std::max(b.x0 - a.x1, a.x0 - b.x1));
+    const float gy = std::max(0.0F, std::max(b.y0 - a.y1, a.y0 - b.y1));
+    if (!(gx * gx + gy * gy < tol_squared_)) return false;
+    for (std::uint32_t i = a.begin; i < a.end; ++i) {
+      const float px = std::max(0.0F, std::max(b.x0 - xy_[2 * i], xy_[2 * i] - b.x1));
+      const float py = std::max(0.0F, std::max(b.y0 - xy_[2 * i + 1], xy_[2 * i + 1] - b.y1));
+      if (!(px * px + py * py < tol_squared_)) continue;  // no point of b is near this one
+      for (std::uint32_t j = b.begin; j < b.end; ++j) {
+        if (cluster::detail::are_neighbours(xy_[2 * i], xy_[2 * i + 1], xy_[2 * j], xy_[2 * j + 1], tol_squared_)) return true;
+      }
+    }
+    return false;
+  }
+
+  ClusterConfig config_;
+  std::size_t bytes_;
+  std::unique_ptr<unsigned char[]> buffer_;
+  Arena arena_;
+  cluster::detail::Assembler assembler_;
+  float inv_cell_ = 0.0F, tol_squared_ = 0.0F;
+  std::int32_t x0_ = 0, y0_ = 0;
+  std::uint32_t nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> count_, occupied_id_, cell_of_, order_, label_, occupied_, parent_;
+  std::vector<float> xy_;
+  std::vector<Box> box_;
+};
+
+/// Thread CPU time in microseconds (the shared machine preempts us; wall times would include
+/// other processes' slices).
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+/// The clusterer (GridClusterer, the bench's `otl cluster` config) against the grid probe on
+/// the probe frames: both outputs compared frame by frame (digest), then per repetition the
+/// probe and the clusterer over all frames one after the other (thread CPU time), and the
+/// median of the per-repetition ratios, plus per frame the median ratio.
+void bench_grid_probe(const std::vector<std::string>& files, int repeat) {
+  std::vector<std::vector<PointXYZI>> frames;
+  for (const std::string& file : files) frames.push_back(crop(read_velodyne(file)));
+  const ClusterConfig config = command_config(Method::grid);
+  BasicRunner<GridClusterer> grid(config);
+  GridProbe probe(config, frames);
+  bool same = true;
+  for (const auto& f : frames) {
+    grid.run(f);
+    probe.run(f);
+    Crc32 a, b;
+    feed(a, grid.set);
+    feed(b, probe.set);
+    same = same && a.value() == b.value();
+  }
+  std::vector<double> grid_us, probe_us, ratio;
+  std::vector<std::vector<double>> frame_ratio(frames.size());
+  for (int r = 0; r <= repeat; ++r) {  // r == 0: warm-up
+    double g = 0.0, p = 0.0;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const double t0 = thread_cpu_us();
+      probe.run(frames[k]);
+      const double t1 = thread_cpu_us();
+      grid.run(frames[k]);
+      const double t2 = thread_cpu_us();
+      p += t1 - t0;
+      g += t2 - t1;
+      if (r > 0) frame_ratio[k].push_back((t2 - t1) / (t1 - t0));
+    }
+    if (r == 0) continue;
+    grid_us.push_back(g);
+    probe_us.push_back(p);
+    ratio.push_back(g / p);
+  }
+  double lo = 1e30, hi = 0.0;
+  for (const auto& v : frame_ratio) {
+    lo = std::min(lo, median_of(v));
+    hi = std::max(hi, median_of(v));
+  }
+  std::printf("grid probe on %zu frames (cropped, thread CPU time per repetition of all frames, %d repetitions): "
+              "same output as the clusterer: %s\n",
+              frames.size(), repeat, same ? "yes" : "NO");
+  std::printf("  grid probe (baseline)                          median %10.2f us\n", median_of(probe_us));
+  std::printf("  grid clusterer                                 median %10.2f us  x%.3f of baseline "
+              "(median of per-repetition ratios; per frame %.3f .. %.3f)\n",
+              median_of(grid_us), median_of(ratio), lo, hi);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -263,6 +495,23 @@ int main(int argc, char** argv) {
     bench::report("  grid, rings + merge", ring_time);
     bench::report("  grid, single 0.5 m (pipeline default)", single_time);
     print_output_digest(root, !options.smoke);
+    // The 13 probe frames: every non-tracking frame of the sample (object, reduced, raw) and
+    // tracking 0000 frames 20, 40, .., 120.
+    std::vector<std::string> probe_files;
+    for (const char* f : {"/object/training/velodyne/000000.bin", "/object/training/velodyne/000001.bin",
+                          "/object/training/velodyne/000002.bin", "/object/training/velodyne_reduced/000134.bin"}) {
+      probe_files.push_back(root + f);
+    }
+    for (int k = 0; k < 3; ++k) {
+      probe_files.push_back(root + "/raw/2011_09_26/2011_09_26_drive_unknown_sync/velodyne_points/data/000000000" +
+                            std::to_string(k) + ".bin");
+    }
+    for (int frame = 20; frame <= 120; frame += 20) {
+      char path[96];
+      std::snprintf(path, sizeof path, "/tracking/training/velodyne/0000/%06d.bin", frame);
+      probe_files.push_back(root + path);
+    }
+    bench_grid_probe(probe_files, options.smoke ? 1 : options.repeat);
   } else {
     std::printf("KITTI frames not found under %s: real-frame cases skipped\n", root.c_str());
   }
