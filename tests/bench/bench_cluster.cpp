@@ -406,7 +406,7 @@ double median_of(std::vector<double> v) {
 
 /// The clusterer (GridClusterer, the bench's `otl cluster` config) against the grid probe on
 /// the probe frames: both outputs compared frame by frame (digest), then per repetition the
-/// probe and the clusterer over all frames one after the other (thread CPU time), and the
+/// probe over all frames, then the clusterer over all frames (thread CPU time), and the
 /// median of the per-repetition ratios, plus per frame the median ratio.
 void bench_grid_probe(const std::vector<std::string>& files, int repeat) {
   std::vector<std::vector<PointXYZI>> frames;
@@ -425,17 +425,23 @@ void bench_grid_probe(const std::vector<std::string>& files, int repeat) {
   }
   std::vector<double> grid_us, probe_us, ratio;
   std::vector<std::vector<double>> frame_ratio(frames.size());
+  std::vector<double> probe_frame_us(frames.size());
   for (int r = 0; r <= repeat; ++r) {  // r == 0: warm-up
+    // All frames by one method, then by the other: each finds a frame after the 12 others
+    // (neither runs on a frame the other just pulled into the cache).
     double g = 0.0, p = 0.0;
     for (std::size_t k = 0; k < frames.size(); ++k) {
       const double t0 = thread_cpu_us();
       probe.run(frames[k]);
-      const double t1 = thread_cpu_us();
+      probe_frame_us[k] = thread_cpu_us() - t0;
+      p += probe_frame_us[k];
+    }
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const double t0 = thread_cpu_us();
       grid.run(frames[k]);
-      const double t2 = thread_cpu_us();
-      p += t1 - t0;
-      g += t2 - t1;
-      if (r > 0) frame_ratio[k].push_back((t2 - t1) / (t1 - t0));
+      const double t = thread_cpu_us() - t0;
+      g += t;
+      if (r > 0) frame_ratio[k].push_back(t / probe_frame_us[k]);
     }
     if (r == 0) continue;
     grid_us.push_back(g);
