@@ -83,21 +83,28 @@ namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
+/// How many sorted points ahead build_cells() prefetches the input point it will gather.
+constexpr std::uint32_t kPrefetchAhead = 16;
+
 }  // namespace
 
 bool GridClusterer::all_usual(PointView points, std::uint32_t n, Eigen::Array4f& lo, Eigen::Array4f& hi) const noexcept {
   // Vector min / max ignore NaN, so finiteness is checked apart: v - v is 0 for a finite
   // value and NaN for NaN or an infinity, and a NaN stays in the sum.
   const PointXYZI* const data = points.data();  // n <= points.size()
-  lo = Eigen::Array4f::Constant(kInfinity);
-  hi = -lo;
+  // Local accumulators: through the references every step would store and reload (the
+  // point loads could alias them), a store-to-load chain per point.
+  Eigen::Array4f low = Eigen::Array4f::Constant(kInfinity);
+  Eigen::Array4f high = -low;
   Eigen::Array4f nan_sum = Eigen::Array4f::Zero();
   for (std::uint32_t i = 0; i < n; ++i) {
     const Eigen::Array4f v = detail::lanes_of(data[i]);
-    lo = lo.min(v);
-    hi = hi.max(v);
+    low = low.min(v);
+    high = high.max(v);
     nan_sum += v - v;
   }
+  lo = low;
+  hi = high;
   const float limit = config_.max_abs_coordinate_m;
   for (int k = 0; k < 3; ++k) {
     if (!(nan_sum[k] == 0.0F && -lo[k] <= limit && hi[k] <= limit)) return false;
@@ -113,8 +120,8 @@ std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, Clu
   std::uint32_t m = 0;
   const float limit = config_.max_abs_coordinate_m;
   const PointXYZI* const data = points.data();  // n <= points.size(): no per-point bounds check
-  lo = Eigen::Array4f::Constant(kInfinity);
-  hi = -lo;
+  Eigen::Array4f low = Eigen::Array4f::Constant(kInfinity);  // locals, as in all_usual()
+  Eigen::Array4f high = -low;
   for (std::uint32_t i = 0; i < n; ++i) {
     label_[i] = detail::kNoLabel;
     const PointXYZI& p = data[i];
@@ -122,14 +129,16 @@ std::uint32_t GridClusterer::admit_points(PointView points, std::uint32_t n, Clu
     const bool usual = std::fabs(p.x) <= limit && std::fabs(p.y) <= limit && std::fabs(p.z) <= limit;
     if (!usual && !detail::admit(p, config_, stats)) continue;
     const Eigen::Array4f v = detail::lanes_of(p);
-    lo = lo.min(v);
-    hi = hi.max(v);
+    low = low.min(v);
+    high = high.max(v);
     const std::uint32_t ring = detail::ring_of(p, config_);
     max_ring_ = ring > max_ring_ ? ring : max_ring_;
     admitted_ring_[m] = static_cast<std::uint8_t>(ring);
     admitted_index_[m] = i;
     ++m;
   }
+  lo = low;
+  hi = high;
   return m;
 }
 
@@ -240,6 +249,9 @@ std::uint32_t GridClusterer::build_cells(PointView points, std::uint32_t m) noex
   std::uint64_t cell_key = 0;
   for (std::uint32_t k = 0; k < m; ++k) {
     const std::uint64_t entry = sorted_[k];
+    // The gather is in cell order, scattered over the input: ask for a point well ahead
+    // (sorted_ has m entries; the last ones prefetch nothing new).
+    __builtin_prefetch(&data[sorted_[k + kPrefetchAhead < m ? k + kPrefetchAhead : k] & index_mask]);
     const PointXYZI& p = data[entry & index_mask];
     sorted_xy_[2 * k] = p.x;
     sorted_xy_[2 * k + 1] = p.y;
