@@ -26,3 +26,14 @@ foreach(source ${OTL_BENCH_SOURCES})
   add_test(NAME ${target}_smoke COMMAND ${target} --smoke)
   set_tests_properties(${target}_smoke PROPERTIES TIMEOUT 300)
 endforeach()
+
+# tests/bench/arm_relative.sh's comparison step on fixed outputs (the qemu runs themselves take
+# minutes and stay out of ctest): every row's ARM/x86 ratio, their mean, a differing digest.
+find_program(OTL_BENCH_PYTHON3 python3)
+if(OTL_BENCH_PYTHON3 AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME otl_bench_arm_compare
+    COMMAND ${OTL_BENCH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tools/arm_compare.py demo
+            ${CMAKE_CURRENT_SOURCE_DIR}/tools/testdata aarch64)
+  set_tests_properties(otl_bench_arm_compare PROPERTIES PASS_REGULAR_EXPRESSION
+    "geometric mean of 3 row ratios x4[.]00[^\n]*CPU 8[.]0 s / 2[.]0 s = x4[.]00[^\n]*DIFFERENT from x86")
+endif()
