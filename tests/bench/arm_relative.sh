@@ -6,7 +6,8 @@
 # geometric mean, plus whether the result fingerprints (cluster digests, pipeline model CRC)
 # are the same on all three.
 #
-# What the figure is: WALL-TIME ratios, ARM under qemu-user (TCG) / native x86, on this
+# What the figure is: TIME ratios (wall, or thread CPU where a bench prints it), ARM under
+# qemu-user (TCG) / native x86, on this
 # machine in this run.  Debian 12's qemu 7.2 ships no TCG plugins (no libinsn.so; `-plugin`
 # finds nothing), so no guest instruction counts.  The ratio says nothing about real ARM
 # silicon; it moves when the ARM build's code gets slower relative to the x86 build's

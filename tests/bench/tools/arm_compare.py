@@ -2,7 +2,8 @@
 """Compares one bench program's x86 output with its ARM outputs (tests/bench/arm_relative.sh).
 
 arm_compare.py BENCH DIR ARCH...: reads DIR/BENCH.x86.txt and DIR/BENCH.ARCH.txt (+ .cpu),
-prints per timed row the ARM / x86 ratio of its median (wall time, as the bench measured it),
+prints per timed row the ARM / x86 ratio of its median (as the bench measured it: wall time,
+or thread CPU time where the row has both),
 the geometric mean over the rows, the ratio of the processes' CPU seconds, and whether the
 result fingerprint lines (digest / fingerprint) are identical.  Exit status 1 when a row is
 missing on one side.
@@ -12,8 +13,10 @@ import re
 import sys
 
 # bench.hpp rows: "NAME   median   123.45 us  (p10 ...)"; the pipeline bench's rows:
-# "  NAME   wall   1234 /   2345 us  cpu ..." (median / p99; the median is taken).
+# "  NAME   wall   1234 /   2345 us  cpu   1100 /   2000 us" (median / p99): there the thread
+# CPU median is taken, which other processes on a loaded machine disturb less.
 ROW = re.compile(r"^(?P<name>.*?)\s+(?:median|wall)\s+(?P<us>[0-9]+(?:\.[0-9]+)?)\s*(?:us|/)")
+CPU = re.compile(r"\scpu\s+(?P<us>[0-9]+(?:\.[0-9]+)?)\s*/")
 FINGERPRINT = re.compile(r"digest|fingerprint", re.IGNORECASE)
 
 
@@ -31,7 +34,8 @@ def parse(path):
             seen[name] = seen.get(name, 0) + 1
             if seen[name] > 1:  # a repeated name (e.g. per-clock tables): keep them apart
                 name = f"{name} #{seen[name]}"
-            rows[name] = float(m.group("us"))
+            cpu = CPU.search(line)
+            rows[name] = float((cpu or m).group("us"))
     return rows, prints
 
 
@@ -52,7 +56,7 @@ def main():
     x86_rows, x86_prints = parse(f"{base}.x86.txt")
     runs = {arch: parse(f"{base}.{arch}.txt") for arch in arches}
     ok = True
-    print(f"\n## otl_bench_{bench}: ARM under qemu-user / native x86, wall-time median per row")
+    print(f"\n## otl_bench_{bench}: ARM under qemu-user / native x86, median per row (wall; thread CPU where printed)")
     width = max([len(n) for n in x86_rows] + [20])
     print(f"{'row':<{width}}  {'x86 us':>10}" + "".join(f"  {a + ' us':>12}  {'ratio':>7}" for a in arches))
     logs = {arch: [] for arch in arches}
