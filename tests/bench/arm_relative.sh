@@ -7,8 +7,7 @@
 # are the same on all three.
 #
 # What the figure is: TIME ratios (wall, or thread CPU where a bench prints it), ARM under
-# qemu-user (TCG) / native x86, on this
-# machine in this run.  Debian 12's qemu 7.2 ships no TCG plugins (no libinsn.so; `-plugin`
+# qemu-user (TCG) / native x86, on this machine in this run.  Debian 12's qemu 7.2 ships no TCG plugins (no libinsn.so; `-plugin`
 # finds nothing), so no guest instruction counts.  The ratio says nothing about real ARM
 # silicon; it moves when the ARM build's code gets slower relative to the x86 build's
 # (a lost NEON path, a slow libm call, a scalar fallback), which is what it is for.
@@ -20,7 +19,8 @@
 #   --repeat N   passed to every bench (default 5; benches time N runs after a warm-up)
 #   --no-build   use the binaries already in build/{release,aarch64-bench,armhf-bench}/bin
 # Data: $OTL_DATA_DIR or ../shared/data/kitti (the benches' default); benches without it
-# run their synthetic cases only.  Takes ~10-20 min with the defaults on the 2-core VM.
+# run their synthetic cases only.  Takes ~30 min at --repeat 3 on the shared 2-core VM
+# under load (each qemu run of the cluster bench ~5-10 min); less with --benches / --arch.
 # Not part of ctest or CI (qemu runs are minutes).  Outputs land in build/arm-relative/.
 set -euo pipefail
 
@@ -36,7 +36,7 @@ while [ $# -gt 0 ]; do
     --repeat) repeat="$2"; shift ;;
     --arch) if [ "$2" = both ]; then arches="aarch64 armhf"; else arches="$2"; fi; shift ;;
     --benches) benches="$2"; shift ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | grep '^#'; exit 0 ;;
     *) echo "$0: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
