@@ -1,7 +1,8 @@
-// Model format stability (issue 20): the golden compact model and checkpoint of the current
-// formats (tests/data/golden, made by make_golden.sh) must keep reading, on every target,
-// with the predictions stored beside them; a file of another format version is refused with
-// a sentence naming the writer's and this build's versions (docs/model-format.md).
+// Model format stability (issue 20): the golden compact models and checkpoints of the current
+// and every earlier readable format (tests/data/golden, made by make_golden.sh) must keep
+// reading, on every target, with the predictions stored beside them; the writer's release is
+// read from the stamp of the newer formats; a file of another format version is refused with
+// a sentence naming the writer's and this build's releases (docs/model-format.md).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -91,13 +92,42 @@ std::string unreadable(const Bytes& b) {
   return std::string(text, n);
 }
 
-}  // namespace
+std::string writer_of(const Bytes& b) {
+  char text[128];
+  const std::size_t n = otl::orf::describe_writer(orf_test::view(b), text, sizeof text);
+  return std::string(text, n);
+}
 
-TEST_CASE("golden compact model (format 1): CRC, header and the stored predictions") {
-  const Bytes bytes = read_golden("model-v1.otlm");
+/// A golden file of a stamped format as this build writes it: this release in the stamp,
+/// resealed.  (The goldens keep the release that made them; everything else is the same.)
+Bytes restamped(const Bytes& golden) {
+  Bytes b = golden;
+  otl::orf::write_release_stamp(b.data());
+  orf_test::reseal(b);
+  return b;
+}
+
+/// A patched copy with the writer's release in the stamp and a fresh CRC.
+Bytes with_writer(const Bytes& b, otl::orf::Release r) {
+  Bytes patched = b;
+  const std::uint16_t fields[3] = {r.major, r.minor, r.patch};
+  for (std::size_t i = 0; i < 3; ++i) {
+    patched[otl::orf::kReleaseStampAt + 2 * i] = static_cast<std::uint8_t>(fields[i]);
+    patched[otl::orf::kReleaseStampAt + 2 * i + 1] = static_cast<std::uint8_t>(fields[i] >> 8);
+  }
+  orf_test::reseal(patched);
+  return patched;
+}
+
+/// The release that made the stamped goldens (make_golden.sh, run with otl 0.3.0).
+constexpr otl::orf::Release kGoldenWriter{0, 3, 0};
+
+/// Opens a golden compact model and checks it against the stored predictions.
+void check_golden_model(const Bytes& bytes, std::uint16_t version) {
   CHECK(otl::crc32(ConstByteSpan(bytes.data(), bytes.size() - 4)) == stored_crc(bytes));
   otl::orf::CompactModel model;
   REQUIRE(model.open(orf_test::view(bytes)) == Status::ok);
+  CHECK(model.format_version() == version);
   CHECK(model.num_classes() == 3U);
   CHECK(model.num_features() == 61U);
   CHECK(model.num_trees() == 6U);
@@ -119,6 +149,35 @@ TEST_CASE("golden compact model (format 1): CRC, header and the stored predictio
   CHECK(classes_vary);  // the probes exercise more than one class
 }
 
+}  // namespace
+
+TEST_CASE("golden compact model (format 2, current): CRC, header, the writer's release and the stored predictions") {
+  const Bytes bytes = read_golden("model-v2.otlm");
+  check_golden_model(bytes, 2);
+  otl::orf::CompactModel model;
+  REQUIRE(model.open(orf_test::view(bytes)) == Status::ok);
+  CHECK(model.writer_release() == kGoldenWriter);
+  CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).writer == kGoldenWriter);
+  CHECK(writer_of(bytes) == "otl 0.3.0");
+  CHECK(otl::orf::kCompactModelVersion == 2U);
+}
+
+TEST_CASE("golden compact model (format 1, otl 0.1.0 to 0.3.0): still read; the same forest as the format-2 golden") {
+  const Bytes bytes = read_golden("model-v1.otlm");
+  check_golden_model(bytes, 1);
+  otl::orf::CompactModel model;
+  REQUIRE(model.open(orf_test::view(bytes)) == Status::ok);
+  CHECK_FALSE(model.writer_release().known());
+  CHECK(writer_of(bytes) == "not recorded in compact model format 1 (written from otl 0.1.0 on)");
+  // Format 2 is format 1 with the stamp inserted: one forest, one fingerprint.
+  const Bytes v2 = read_golden("model-v2.otlm");
+  CHECK(orf_test::without_release_stamp(v2, 1) == bytes);
+  otl::orf::CompactModel current;
+  REQUIRE(current.open(orf_test::view(v2)) == Status::ok);
+  CHECK(model.fingerprint() == current.fingerprint());
+  CHECK(model.fingerprint() == otl::orf::content_fingerprint(orf_test::view(bytes)));
+}
+
 /// Restores a golden checkpoint; checks what the training run left in it and that it gives
 /// the golden model back.
 std::unique_ptr<orf_test::OwnedForest> check_golden_checkpoint(const Bytes& bytes) {
@@ -133,8 +192,9 @@ std::unique_ptr<orf_test::OwnedForest> check_golden_checkpoint(const Bytes& byte
   REQUIRE(forest.forest.restore_checkpoint(orf_test::view(bytes)) == Status::ok);
   CHECK(forest.forest.stats().samples_learned == 1000U);
   // The model and the checkpoint come from one training run: decoding the one and encoding
-  // the other reproduces it exactly (feature map, every node, every quantized leaf).
-  CHECK(orf_test::compact_bytes(forest.forest) == read_golden("model-v1.otlm"));
+  // the other reproduces it exactly (feature map, every node, every quantized leaf), with this
+  // build's release in the stamp.
+  CHECK(orf_test::compact_bytes(forest.forest) == restamped(read_golden("model-v2.otlm")));
   // The full forest agrees with the stored classes on the probes.
   const orf_test::Samples probes = read_probes();
   const std::vector<Expected> expected = read_expected();
@@ -147,59 +207,97 @@ std::unique_ptr<orf_test::OwnedForest> check_golden_checkpoint(const Bytes& byte
   return owned;
 }
 
-TEST_CASE("golden checkpoint (format 3, current): restores, writes itself and the golden model again") {
-  const Bytes bytes = read_golden("checkpoint-v3.otlc");
-  CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).version == otl::orf::kCheckpointVersion);
+TEST_CASE("golden checkpoint (format 4, current): restores, writes itself and the golden model again") {
+  const Bytes bytes = read_golden("checkpoint-v4.otlc");
+  const otl::orf::FileFormat format = otl::orf::identify_model_file(orf_test::view(bytes));
+  CHECK(format.version == otl::orf::kCheckpointVersion);
+  CHECK(format.writer == kGoldenWriter);
+  CHECK(writer_of(bytes) == "otl 0.3.0");
   const std::unique_ptr<orf_test::OwnedForest> forest = check_golden_checkpoint(bytes);
-  CHECK(orf_test::checkpoint_bytes(forest->forest) == bytes);
+  CHECK(orf_test::checkpoint_bytes(forest->forest) == restamped(bytes));
 }
 
-TEST_CASE("golden checkpoint (format 2, otl 0.2.0): still read, and written again it is the format-3 golden") {
-  const Bytes bytes = read_golden("checkpoint-v2.otlc");
-  CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).version == 2U);
-  const std::unique_ptr<orf_test::OwnedForest> forest = check_golden_checkpoint(bytes);
-  CHECK(orf_test::checkpoint_bytes(forest->forest) == read_golden("checkpoint-v3.otlc"));
+TEST_CASE("golden checkpoints (format 3, and 2 as otl 0.2.0 wrote it): still read, written again as format 4") {
+  const Bytes v4 = read_golden("checkpoint-v4.otlc");
+  for (const std::uint16_t version : {std::uint16_t{3}, std::uint16_t{2}}) {
+    const Bytes bytes = read_golden("checkpoint-v" + std::to_string(version) + ".otlc");
+    INFO("checkpoint format " << version);
+    CHECK(otl::orf::identify_model_file(orf_test::view(bytes)).version == version);
+    CHECK_FALSE(otl::orf::identify_model_file(orf_test::view(bytes)).writer.known());
+    // The same run: format 4 is format 3 with the stamp inserted.
+    CHECK(orf_test::without_release_stamp(v4, version) == bytes);
+    CHECK(otl::orf::content_fingerprint(orf_test::view(bytes)) == otl::orf::content_fingerprint(orf_test::view(v4)));
+    const std::unique_ptr<orf_test::OwnedForest> forest = check_golden_checkpoint(bytes);
+    CHECK(orf_test::checkpoint_bytes(forest->forest) == restamped(v4));
+  }
+  CHECK(writer_of(read_golden("checkpoint-v2.otlc")) == "not recorded in checkpoint format 2 (written from otl 0.2.0 on)");
 }
 
-TEST_CASE("a file of another format version is refused, naming both otl versions") {
-  const Bytes model = read_golden("model-v1.otlm");
-  const Bytes checkpoint = read_golden("checkpoint-v3.otlc");
+TEST_CASE("a file of another format version is refused, naming both otl releases") {
+  const Bytes model = read_golden("model-v2.otlm");
+  const Bytes checkpoint = read_golden("checkpoint-v4.otlc");
   const std::string here = std::string("; this is otl ") + otl::kVersion;
-  CHECK(unreadable(model).empty());  // readable versions need no sentence
-  CHECK(unreadable(checkpoint).empty());
+  for (const char* name : {"model-v1.otlm", "model-v2.otlm", "checkpoint-v2.otlc", "checkpoint-v3.otlc", "checkpoint-v4.otlc"}) {
+    INFO(name);
+    CHECK(unreadable(read_golden(name)).empty());  // readable versions need no sentence
+  }
 
-  const Bytes future_model = with_version(model, 2);
+  // A newer format names its writer from the stamp every later format keeps.
+  const otl::orf::Release later{0, 5, 1};
+  const Bytes future_model = with_writer(with_version(model, 3), later);
   otl::orf::CompactModel m;
   CHECK(m.open(orf_test::view(future_model)) == Status::unsupported_version);
   CHECK(unreadable(future_model) ==
-        "compact model format 2 was written by an otl newer than this one" + here + ", which reads compact model format 1");
+        "compact model format 3 was written by otl 0.5.1" + here + ", which reads compact model formats 1, 2");
+  // ... and without a plausible stamp it says what it knows.
+  CHECK(unreadable(with_writer(future_model, otl::orf::Release{})) ==
+        "compact model format 3 was written by an otl newer than this one" + here +
+            ", which reads compact model formats 1, 2");
+  CHECK(unreadable(Bytes(future_model.begin(), future_model.begin() + 10)) ==
+        "compact model format 3 was written by an otl newer than this one" + here +
+            ", which reads compact model formats 1, 2");
 
-  const Bytes future = with_version(checkpoint, 4);
+  const Bytes future = with_writer(with_version(checkpoint, 5), later);
   otl::orf::ForestConfig config;
   CHECK(otl::orf::Forest::read_checkpoint_config(orf_test::view(future), config) == Status::unsupported_version);
   REQUIRE(otl::orf::Forest::read_checkpoint_config(orf_test::view(checkpoint), config) == Status::ok);
   orf_test::OwnedForest forest(config);
   CHECK(forest.forest.restore_checkpoint(orf_test::view(future)) == Status::unsupported_version);
   CHECK(unreadable(future) ==
-        "checkpoint format 4 was written by an otl newer than this one" + here + ", which reads checkpoint formats 2, 3");
+        "checkpoint format 5 was written by otl 0.5.1" + here + ", which reads checkpoint formats 2, 3, 4");
   // Format 1 (otl 0.1.0's fixed pools) is named as such; 0 was never written.
-  const Bytes old = with_version(checkpoint, 1);
+  const Bytes old = with_version(read_golden("checkpoint-v3.otlc"), 1);
   CHECK(forest.forest.restore_checkpoint(orf_test::view(old)) == Status::unsupported_version);
-  CHECK(unreadable(old) == "checkpoint format 1 was written by otl 0.1.0" + here + ", which reads checkpoint formats 2, 3");
-  CHECK(unreadable(with_version(checkpoint, 0)) ==
-        "checkpoint format 0 is no format any otl wrote" + here + ", which reads checkpoint formats 2, 3");
+  CHECK(unreadable(old) == "checkpoint format 1 was written by otl 0.1.0" + here + ", which reads checkpoint formats 2, 3, 4");
+  CHECK(unreadable(with_version(old, 0)) ==
+        "checkpoint format 0 is no format any otl wrote" + here + ", which reads checkpoint formats 2, 3, 4");
+  CHECK(unreadable(with_version(model, 0)) ==
+        "compact model format 0 is no format any otl wrote" + here + ", which reads compact model formats 1, 2");
   // The sentence is cut to the buffer, never overruns it.
   char small[8];
   CHECK(otl::orf::describe_unreadable_format(orf_test::view(future), small, sizeof small) == 7U);
   CHECK(std::string(small) == "checkpo");
+  CHECK(otl::orf::describe_writer(orf_test::view(model), small, sizeof small) == 7U);
+  CHECK(std::string(small) == "otl 0.3");
   CHECK(otl::orf::release_of_format(otl::orf::ModelFileKind::compact_model, 1) == std::string("0.1.0"));
+  CHECK(otl::orf::release_of_format(otl::orf::ModelFileKind::compact_model, 3) == nullptr);
+  char text[16];
+  CHECK(otl::orf::format_release(otl::orf::kThisRelease, text, sizeof text) == std::string(otl::kVersion).size());
+  CHECK(std::string(text) == otl::kVersion);
   // describe_refusal: the sentence for a version this build does not read, else the status name.
   char why[256];
   CHECK(otl::orf::describe_refusal(orf_test::view(old), Status::unsupported_version, why, sizeof why) > 0U);
   CHECK(std::string(why) == unreadable(old));
   otl::orf::describe_refusal(orf_test::view(checkpoint), Status::checksum_mismatch, why, sizeof why);
   CHECK(std::string(why) == "checksum_mismatch");
-  CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 2));
-  CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 3));
+  for (const std::uint16_t v : {std::uint16_t{2}, std::uint16_t{3}, std::uint16_t{4}}) CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, v));
   CHECK_FALSE(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 1));
+  CHECK_FALSE(otl::orf::reads_format(otl::orf::ModelFileKind::checkpoint, 5));
+  CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::compact_model, 1));
+  CHECK(otl::orf::reads_format(otl::orf::ModelFileKind::compact_model, 2));
+  // Bytes of no model file: no writer, no fingerprint, no sentence.
+  const Bytes text_file(64, 'x');
+  CHECK(writer_of(text_file).empty());
+  CHECK(otl::orf::content_fingerprint(orf_test::view(text_file)) == 0U);
+  CHECK(unreadable(text_file).empty());
 }

@@ -37,11 +37,11 @@ void put(Bytes& b, std::size_t at, std::uint64_t v, std::size_t width) {
 /// the file itself.
 struct CheckpointMap {
   explicit CheckpointMap(const Bytes& b) {
-    k = get_size(b, 16, 4);
-    f = get_size(b, 20, 4);
-    const std::size_t t = get_size(b, 24, 4);
-    n = get_size(b, 32, 4);
-    p = get_size(b, 36, 4);
+    k = get_size(b, At::kClasses, 4);
+    f = get_size(b, At::kFeatures, 4);
+    const std::size_t t = get_size(b, At::kTrees, 4);
+    n = get_size(b, At::kTests, 4);
+    p = get_size(b, At::kProjection, 4);
     node_bytes = 10 + 3 * p;
     test_bytes = 3 * p + 2;
     leaf_bytes = 8 + 4 * k + n * (test_bytes + 8 * k);
@@ -53,8 +53,9 @@ struct CheckpointMap {
     }
     end = at;
   }
-  static constexpr std::size_t kStats = 100;      // 9 x u64 after the config and the forest's PCG32
-  static constexpr std::size_t kTrees = 172;      // + 8F (feature ranges)
+  using At = orf_test::CheckpointAt;
+  static constexpr std::size_t kStats = At::kStats;          // 9 x u64 after the config and the forest's PCG32
+  static constexpr std::size_t kTrees = At::kFeatureRanges;  // + 8F (feature ranges)
   static constexpr std::size_t kTreeHeader = 80;  // PCG32, 6 x u64 counters, 2 x u32 window, 2 x u32 counts
   static constexpr std::size_t kNodeCount = 72;   // within the tree header; the leaf count follows
   static constexpr std::size_t kWindow = 64;      // window OOB samples, errors (u32 each)
@@ -218,9 +219,10 @@ TEST_CASE("hostile checkpoint: depths and feature ids are checked field by field
   CHECK(with_field(fx.checkpoint, test, fx.map.f, 2) == Status::corrupt_data);
   CHECK(with_field(fx.checkpoint, test + 2, 0, 1) == Status::corrupt_data);
   // The stored config: one that fails validate() is corrupt, a valid other one a mismatch.
-  CHECK(with_field(fx.checkpoint, 28, 256, 4) == Status::corrupt_data);  // max_depth > 255
-  CHECK(with_field(fx.checkpoint, 16, 0, 4) == Status::corrupt_data);    // K = 0
-  CHECK(with_field(fx.checkpoint, 28, 11, 4) == Status::invalid_argument);
+  using At = orf_test::CheckpointAt;
+  CHECK(with_field(fx.checkpoint, At::kMaxDepth, 256, 4) == Status::corrupt_data);  // max_depth > 255
+  CHECK(with_field(fx.checkpoint, At::kClasses, 0, 4) == Status::corrupt_data);     // K = 0
+  CHECK(with_field(fx.checkpoint, At::kMaxDepth, 11, 4) == Status::invalid_argument);
   // A split at the depth limit: the deepest split's depth d becomes max_depth (in the file
   // and in the forest restoring it), so that split may not exist; max_depth d + 1 is fine.
   std::uint64_t deepest = 0;
@@ -236,7 +238,7 @@ TEST_CASE("hostile checkpoint: depths and feature ids are checked field by field
     otl::orf::ForestConfig config = orf_test::tiny_config();
     config.max_depth = static_cast<std::uint32_t>(limit);
     Bytes b = fx.checkpoint;
-    put(b, 28, limit, 4);
+    put(b, orf_test::CheckpointAt::kMaxDepth, limit, 4);
     INFO("max_depth " << limit << ", deepest split at " << deepest);
     CHECK(restore(b, config) == (limit == deepest ? Status::corrupt_data : Status::ok));
   }
@@ -403,7 +405,7 @@ TEST_CASE("hostile checkpoint: every field set to all-ones or zero is refused or
   std::size_t refused = 0;
   std::size_t accepted = 0;
   orf_test::OwnedForest target(orf_test::tiny_config());  // a restore replaces its whole state
-  for (std::size_t at = 16; at + 4 <= fx.map.end; ++at) {
+  for (std::size_t at = otl::orf::kReleaseStampAt; at + 4 <= fx.map.end; ++at) {
     for (const std::size_t width : {std::size_t{4}, std::size_t{8}}) {
       if (at + width > fx.map.end) continue;
       for (const std::uint64_t v : std::initializer_list<std::uint64_t>{~0ULL, 0ULL, 0x80000001ULL}) {
@@ -435,11 +437,11 @@ TEST_CASE("hostile checkpoint: tree age, replacement and window counters are che
   CHECK(with_field(good, m.tree_counter(0, 5), samples - 1, 8) == Status::ok);
   CHECK(with_field(good, m.tree_counter(0, 5), samples + 1, 8) == Status::corrupt_data);
   {  // ... except in format 2, written before fleet merges: there it aged with every sample
-    Bytes b = good;
-    put(b, 4, 2, 2);
-    CHECK(restore(b) == Status::ok);
-    put(b, m.tree_counter(0, 5), samples - 1, 8);
-    CHECK(restore(b) == Status::corrupt_data);
+    Bytes younger = good;
+    put(younger, m.tree_counter(0, 5), samples - 1, 8);
+    CHECK(restore(orf_test::without_release_stamp(good, 2)) == Status::ok);
+    CHECK(restore(orf_test::without_release_stamp(younger, 2)) == Status::corrupt_data);
+    CHECK(restore(orf_test::without_release_stamp(younger, 3)) == Status::ok);
   }
   // A replacement needs a full interval (1000 samples) of age: not reachable at 300 samples.
   {
@@ -482,26 +484,63 @@ TEST_CASE("hostile checkpoint: the trees' leaves must fit the shared slot pool o
     config.memory_budget_bytes = otl::orf::Forest::budget_for_leaf_slots(config, slots);
     REQUIRE(otl::orf::Forest::pools(config).leaf_slots == slots);
     Bytes b = fx.checkpoint;
-    put(b, 68, config.memory_budget_bytes, 8);  // the stored config's budget
+    put(b, orf_test::CheckpointAt::kBudget, config.memory_budget_bytes, 8);  // the stored config's budget
     INFO("slots " << slots << ", leaves " << leaves);
     // (the per-tree node pool is twice the fair share, so no single tree is over its own)
     CHECK(restore(b, config) == (slots < leaves ? Status::corrupt_data : Status::ok));
   }
 }
 
-TEST_CASE("hostile checkpoint: versions 1, 0 and 4 are refused as unsupported_version, 2 and 3 read") {
+TEST_CASE("hostile checkpoint: versions 1, 0, 5 are refused as unsupported_version, 2, 3 and 4 read") {
   Fixture fx;
   Bytes b = fx.checkpoint;
-  REQUIRE(get(b, 4, 2) == 3);
-  for (const std::uint64_t version : {1U, 0U, 4U, 0xFFFFU}) {
+  REQUIRE(get(b, 4, 2) == 4);
+  for (const std::uint64_t version : {1U, 0U, 5U, 0xFFFFU}) {
     put(b, 4, version, 2);
     CHECK(restore(b) == Status::unsupported_version);
     otl::orf::ForestConfig config;
     orf_test::reseal(b);
     CHECK(otl::orf::Forest::read_checkpoint_config(orf_test::view(b), config) == Status::unsupported_version);
   }
-  put(b, 4, 2, 2);
-  CHECK(restore(b) == Status::ok);
+  CHECK(restore(fx.checkpoint) == Status::ok);
+  CHECK(restore(orf_test::without_release_stamp(fx.checkpoint, 3)) == Status::ok);
+  CHECK(restore(orf_test::without_release_stamp(fx.checkpoint, 2)) == Status::ok);
+  // Format 4 read as 3 (no stamp where the size is expected) or 3 as 4: refused.
+  put(b, 4, 3, 2);
+  CHECK(restore(b) != Status::ok);
+  Bytes old = orf_test::without_release_stamp(fx.checkpoint, 3);
+  put(old, 4, 4, 2);
+  CHECK(restore(old) != Status::ok);
+}
+
+TEST_CASE("hostile checkpoint: the release stamp is checked field by field") {
+  Fixture fx;
+  const Bytes& good = fx.checkpoint;
+  otl::orf::Release writer;
+  REQUIRE(otl::orf::read_release_stamp(orf_test::view(good), writer) == Status::ok);
+  CHECK(writer == otl::orf::kThisRelease);
+  CHECK(otl::orf::identify_model_file(orf_test::view(good)).writer == otl::orf::kThisRelease);
+  const std::size_t at = otl::orf::kReleaseStampAt;
+  CHECK(with_field(good, at + 6, 1, 2) == Status::corrupt_data);   // the stamp's reserved field
+  CHECK(with_field(good, at + 8, 1, 2) == Status::corrupt_data);   // the framing's reserved field
+  CHECK(with_field(good, at, 0, 6) == Status::corrupt_data);       // 0.0.0: no release
+  Bytes before_stamps = good;  // a release before the first that stamps: no such writer
+  put(before_stamps, at, 0, 2);
+  put(before_stamps, at + 2, 2, 2);
+  put(before_stamps, at + 4, 9, 2);  // 0.2.9
+  CHECK(restore(before_stamps) == Status::corrupt_data);
+  Bytes later = good;  // a later release writing the same format: read
+  put(later, at, 7, 2);
+  put(later, at + 2, 0xFFFF, 2);
+  put(later, at + 4, 0xFFFF, 2);
+  CHECK(restore(later) == Status::ok);
+  orf_test::reseal(later);
+  CHECK(otl::orf::identify_model_file(orf_test::view(later)).writer == (otl::orf::Release{7, 0xFFFF, 0xFFFF}));
+  // The content after the framing is the same, so is the fingerprint, in every format.
+  const std::uint32_t fingerprint = otl::orf::content_fingerprint(orf_test::view(good));
+  CHECK(fingerprint != 0U);
+  CHECK(otl::orf::content_fingerprint(orf_test::view(later)) == fingerprint);
+  CHECK(otl::orf::content_fingerprint(orf_test::view(orf_test::without_release_stamp(good, 3))) == fingerprint);
 }
 
 // ---- compact model -------------------------------------------------------------------
@@ -540,18 +579,19 @@ TEST_CASE("hostile compact model: header counts that wrap 32-bit size arithmetic
   orf_test::TinyForest tiny;
   const Bytes good = orf_test::compact_bytes(tiny.owned.forest);
   REQUIRE(open_model(good) == Status::ok);
-  const std::uint64_t nodes = get(good, 12, 4);
-  const std::uint64_t leaves = get(good, 16, 4);
+  using At = orf_test::CompactModelAt;
+  const std::uint64_t nodes = get(good, At::kTotalNodes, 4);
+  const std::uint64_t leaves = get(good, At::kTotalLeaves, 4);
   // Node records are 8 bytes (P = 2) and leaf payloads 4 (K = 2): 2^29 more nodes or 2^30
   // more leaves add exactly 2^32 bytes, which a 32-bit size formula would not notice.
-  CHECK(model_with_field(good, 12, nodes + (1ULL << 29), 4) == Status::corrupt_data);
-  CHECK(model_with_field(good, 16, leaves + (1ULL << 30), 4) == Status::corrupt_data);
+  CHECK(model_with_field(good, At::kTotalNodes, nodes + (1ULL << 29), 4) == Status::corrupt_data);
+  CHECK(model_with_field(good, At::kTotalLeaves, leaves + (1ULL << 30), 4) == Status::corrupt_data);
   for (const std::uint64_t v : std::initializer_list<std::uint64_t>{0ULL, 0xFFFFFFFFULL}) {
-    CHECK(model_with_field(good, 12, v, 4) == Status::corrupt_data);
-    CHECK(model_with_field(good, 16, v, 4) == Status::corrupt_data);
+    CHECK(model_with_field(good, At::kTotalNodes, v, 4) == Status::corrupt_data);
+    CHECK(model_with_field(good, At::kTotalLeaves, v, 4) == Status::corrupt_data);
   }
   // Tree table: node count and leaf count 0xFFFF.
-  const std::size_t table = 24 + 8 * 3;
+  const std::size_t table = At::kFeatureMap + 8 * 3;
   CHECK(model_with_field(good, table, 0xFFFF, 2) == Status::corrupt_data);
   CHECK(model_with_field(good, table + 2, 0xFFFF, 2) == Status::corrupt_data);
 }
@@ -559,8 +599,9 @@ TEST_CASE("hostile compact model: header counts that wrap 32-bit size arithmetic
 TEST_CASE("hostile compact model: leaf frequencies that do not sum to one are refused") {
   orf_test::TinyForest tiny;
   const Bytes good = orf_test::compact_bytes(tiny.owned.forest);
-  const std::size_t leaves_at = good.size() - 4 - 4 * get_size(good, 16, 4);  // K = 2: 4 bytes a leaf
-  for (std::size_t leaf = 0; leaf < get(good, 16, 4); ++leaf) {
+  const std::size_t total_leaves = get_size(good, orf_test::CompactModelAt::kTotalLeaves, 4);
+  const std::size_t leaves_at = good.size() - 4 - 4 * total_leaves;  // K = 2: 4 bytes a leaf
+  for (std::size_t leaf = 0; leaf < total_leaves; ++leaf) {
     const std::uint64_t sum = get(good, leaves_at + 4 * leaf, 2) + get(good, leaves_at + 4 * leaf + 2, 2);
     CHECK(sum >= 65535 - 1);
     CHECK(sum <= 65535 + 1);
@@ -588,6 +629,69 @@ TEST_CASE("hostile compact model: every field set to all-ones or zero is refused
         refused += open_model(b) != Status::ok ? 1U : 0U;
       }
     }
+  }
+  CHECK(refused > 0);
+}
+
+TEST_CASE("hostile compact model: the release stamp and the format-1 header are checked field by field") {
+  orf_test::TinyForest tiny;
+  const Bytes good = orf_test::compact_bytes(tiny.owned.forest);
+  REQUIRE(get(good, 4, 2) == 2);
+  const std::size_t at = otl::orf::kReleaseStampAt;
+  CHECK(model_with_field(good, at + 6, 1, 2) == Status::corrupt_data);  // the stamp's reserved field
+  CHECK(model_with_field(good, at, 0, 6) == Status::corrupt_data);      // 0.0.0: no release
+  Bytes before_stamps = good;                                           // 0.2.9: before the first stamping release
+  put(before_stamps, at + 2, 2, 2);
+  put(before_stamps, at + 4, 9, 2);
+  CHECK(open_model(before_stamps) == Status::corrupt_data);
+  Bytes later = good;  // a later release writing the same format: read, and named
+  put(later, at, 1, 2);
+  CHECK(open_model(later) == Status::ok);
+  orf_test::reseal(later);
+  CompactModel model;
+  REQUIRE(model.open(orf_test::view(later)) == Status::ok);
+  CHECK(model.format_version() == 2U);
+  CHECK(model.writer_release() == (otl::orf::Release{1, otl::orf::kThisRelease.minor, otl::orf::kThisRelease.patch}));
+  // The same forest as format 1: read, no writer recorded, the same predictions and fingerprint.
+  const Bytes v1 = orf_test::without_release_stamp(good, 1);
+  CHECK(v1.size() + otl::orf::kReleaseStampBytes == good.size());
+  CompactModel old;
+  REQUIRE(old.open(orf_test::view(v1)) == Status::ok);
+  REQUIRE(model.open(orf_test::view(good)) == Status::ok);
+  CHECK(old.format_version() == 1U);
+  CHECK_FALSE(old.writer_release().known());
+  CHECK(model.writer_release() == otl::orf::kThisRelease);
+  CHECK(old.fingerprint() == model.fingerprint());
+  CHECK(old.fingerprint() == otl::orf::content_fingerprint(orf_test::view(good)));
+  const orf_test::Samples& s = more_samples();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    float a[2];
+    float b[2];
+    std::uint32_t la = 9;
+    std::uint32_t lb = 8;
+    REQUIRE(old.predict(s.row(i), Span<float>(a, 2), la) == Status::ok);
+    REQUIRE(model.predict(s.row(i), Span<float>(b, 2), lb) == Status::ok);
+    CHECK(la == lb);
+    CHECK(a[0] == b[0]);
+  }
+  // Format 1 bytes claiming format 2 and the reverse: refused, never misread.
+  Bytes v1_as_2 = v1;
+  put(v1_as_2, 4, 2, 2);
+  CHECK(open_model(v1_as_2) != Status::ok);
+  Bytes v2_as_1 = good;
+  put(v2_as_1, 4, 1, 2);
+  CHECK(open_model(v2_as_1) != Status::ok);
+  for (const std::uint64_t version : {0U, 3U, 0xFFFFU}) {
+    Bytes b = good;
+    put(b, 4, version, 2);
+    CHECK(open_model(b) == Status::unsupported_version);
+  }
+  // Every field of the format-1 copy set to all-ones or zero: refused or usable.
+  std::size_t refused = 0;
+  for (std::size_t field = 6; field + 4 <= v1.size() - 4; ++field) {
+    Bytes b = v1;
+    put(b, field, ~0ULL, 4);
+    if (b != v1) refused += open_model(b) != Status::ok ? 1U : 0U;
   }
   CHECK(refused > 0);
 }

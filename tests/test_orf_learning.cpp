@@ -78,11 +78,15 @@ TEST_CASE("determinism: same seed, same compact bytes, golden CRC shared by x86,
   orf_test::learn_all(other.forest, s);
   CHECK(bytes_a != orf_test::compact_bytes(other.forest));
   // Recorded on x86-64; the cross builds run this same test under qemu.
-  // The CRC of the content, without the file's own trailing CRC-32: over the whole file it is
-  // the CRC-32 residue 0x2144df1c for every valid file, which pinned nothing.
-  const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(bytes_a.data(), bytes_a.size() - 4));
-  INFO("compact model CRC 0x" << std::hex << crc << " size " << std::dec << bytes_a.size());
-  CHECK(crc == 0x2d840af6U);  // issue 15: beta = 0, scaling frozen after 50 samples, shared slot pool (was 0x85dc6766)
+  // The content fingerprint: CRC-32 of the bytes after the header and before the file's own
+  // trailing CRC (over the whole file it is the residue 0x2144df1c for every valid file), so
+  // it moves with the learned forest only, never with the writer's release stamp.
+  const std::uint32_t fingerprint = otl::orf::content_fingerprint(orf_test::view(bytes_a));
+  INFO("compact model fingerprint 0x" << std::hex << fingerprint << " size " << std::dec << bytes_a.size());
+  CHECK(fingerprint == 0xc5c45375U);  // issue 20: the body only (the header's CRC 0x2d840af6 of issue 15, below)
+  // The same model in format 1 is the file issue 15 recorded: header + body CRC 0x2d840af6.
+  const std::vector<std::uint8_t> v1 = orf_test::without_release_stamp(bytes_a, 1);
+  CHECK(otl::crc32(otl::ConstByteSpan(v1.data(), v1.size() - 4)) == 0x2d840af6U);
 }
 
 TEST_CASE("bad input is refused and counted: NaN, infinity, label >= K, feature count") {

@@ -102,7 +102,7 @@ void put(Bytes& b, std::size_t at, std::uint64_t v, std::size_t width) {
 }
 TreeOffsets tree_offsets(const Bytes& b, const ForestConfig& c) {
   TreeOffsets o;
-  std::size_t at = 172 + 8 * c.num_features;
+  std::size_t at = orf_test::CheckpointAt::kFeatureRanges + 8 * c.num_features;
   const std::size_t node = 10 + 3 * c.num_projection_features;
   const std::size_t leaf = 8 + 4 * c.num_classes + c.num_random_tests * (3 * c.num_projection_features + 2 + 8 * c.num_classes);
   for (std::uint32_t t = 0; t < c.num_trees; ++t) {
@@ -118,14 +118,17 @@ orf_test::Samples two_class(std::size_t n, std::uint64_t seed) {
   return s;
 }
 
-/// Content CRC-32 (the stored one) of the merge in the cross-target test below.
-constexpr std::uint32_t kMergedCheckpointCrc = 0x3534f428U;
+/// The merge in the cross-target test below: its content fingerprint (CRC-32 after the
+/// framing, the same in every checkpoint format and release), and the stored CRC-32 of the
+/// same merge in checkpoint format 3, as recorded before the release stamp (format 4).
+constexpr std::uint32_t kMergedCheckpointFingerprint = 0x4ba35bc7U;
+constexpr std::uint32_t kMergedCheckpointV3Crc = 0x3534f428U;
 
 constexpr std::size_t kOobSamples = 16;
 constexpr std::size_t kOobErrors = 24;
 constexpr std::size_t kAge = 56;
-constexpr std::size_t kForestOobSamples = 100 + 6 * 8;
-constexpr std::size_t kForestOobErrors = 100 + 7 * 8;
+constexpr std::size_t kForestOobSamples = orf_test::CheckpointAt::kStats + 6 * 8;
+constexpr std::size_t kForestOobErrors = orf_test::CheckpointAt::kStats + 7 * 8;
 
 }  // namespace
 
@@ -281,7 +284,7 @@ TEST_CASE("fleet merge: mismatched classes, features, parameters or scaling give
   }
   // Only the seed differs: mergeable (it seeds init() only; the generators are stored).
   Bytes reseeded = good;
-  put(reseeded, 60, fleet.config.seed + 1, 8);
+  put(reseeded, orf_test::CheckpointAt::kSeed, fleet.config.seed + 1, 8);
   orf_test::reseal(reseeded);
   CHECK(run_merge({&good, &reseeded}).status == Status::ok);
   CHECK(otl::orf::to_string(MergeProblem::feature_scaling_differs) == std::string("feature_scaling_differs"));
@@ -295,7 +298,7 @@ TEST_CASE("fleet merge: damaged checkpoints are refused with the decoder's statu
   Bytes truncated(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(good.size() / 2));
   Bytes too_old = good;  // a tree older than its forest: no forest reaches that state
   const TreeOffsets o = tree_offsets(too_old, fleet.config);
-  put(too_old, o.at[1] + kAge, get(too_old, 100, 8) + 1, 8);
+  put(too_old, o.at[1] + kAge, get(too_old, orf_test::CheckpointAt::kStats, 8) + 1, 8);
   orf_test::reseal(too_old);
   Bytes text(200, 'x');
   struct Case {
@@ -432,5 +435,7 @@ TEST_CASE("fleet merge: the same bytes on every target (from the golden checkpoi
   }
   const MergeResult r = run_merge({&vehicles[0], &vehicles[1], &vehicles[2]});
   REQUIRE(r.status == Status::ok);
-  CHECK(otl::crc32(ConstByteSpan(r.checkpoint.data(), r.checkpoint.size() - 4)) == kMergedCheckpointCrc);
+  CHECK(otl::orf::content_fingerprint(orf_test::view(r.checkpoint)) == kMergedCheckpointFingerprint);
+  const Bytes v3 = orf_test::without_release_stamp(r.checkpoint, 3);
+  CHECK(otl::crc32(ConstByteSpan(v3.data(), v3.size() - 4)) == kMergedCheckpointV3Crc);
 }

@@ -85,7 +85,7 @@ TEST_CASE("compact model: layout sizes, and the same class as the full forest on
     nodes += shape.node_count;
   }
   CHECK(model.total_nodes() == nodes);
-  CHECK(bytes.size() == 24 + 8 * 61 + 4 * 30 + 8 * nodes + 2 * 3 * model.total_leaves() + 4);
+  CHECK(bytes.size() == otl::orf::kCompactModelHeaderBytes + 8 * 61 + 4 * 30 + 8 * nodes + 2 * 3 * model.total_leaves() + 4);
 
   std::size_t agree = 0;
   float worst = 0.0F;
@@ -165,10 +165,10 @@ TEST_CASE("every single-bit flip and every truncation of a small compact model i
   bytes[0] ^= 1U;
   CHECK(model.open(view(bytes)) == Status::bad_magic);
   bytes[0] ^= 1U;
-  bytes[4] = 2;
+  bytes[4] = 3;
   CHECK(model.open(view(bytes)) == Status::unsupported_version);
-  bytes[4] = 1;
-  bytes[30] ^= 1U;
+  bytes[4] = 2;
+  bytes[orf_test::CompactModelAt::kFeatureMap + 6] ^= 1U;  // a feature scale
   CHECK(model.open(view(bytes)) == Status::checksum_mismatch);
 }
 
@@ -192,7 +192,8 @@ TEST_CASE("hostile compact models with a valid CRC: cycles, bad indices, depth b
   CompactModel model;
   REQUIRE(model.open(view(good)) == Status::ok);
   REQUIRE(model.tree_shape(0).node_count >= 3);
-  const std::size_t nodes_at = 24 + 8 * 3 + 4 * 3;  // F = 3, T = 3
+  const std::size_t table_at = orf_test::CompactModelAt::kFeatureMap + 8 * 3;  // F = 3
+  const std::size_t nodes_at = table_at + 4 * 3;                                // T = 3
   SECTION("right child pointing at itself (a cycle)") {
     std::vector<std::uint8_t> b = good;
     b[nodes_at] = 0;
@@ -214,7 +215,7 @@ TEST_CASE("hostile compact models with a valid CRC: cycles, bad indices, depth b
   }
   SECTION("node counts that do not add up") {
     std::vector<std::uint8_t> b = good;
-    b[24 + 8 * 3] = static_cast<std::uint8_t>(b[24 + 8 * 3] + 2U);
+    b[table_at] = static_cast<std::uint8_t>(b[table_at] + 2U);
     reseal(b);
     CHECK(model.open(view(b)) == Status::corrupt_data);
   }

@@ -7,7 +7,9 @@
 
 #include "otl/core/crc32.hpp"
 #include "otl/core/random.hpp"
+#include "otl/orf/compact_model.hpp"
 #include "otl/orf/forest.hpp"
+#include "otl/orf/format_version.hpp"
 
 namespace orf_test {
 
@@ -154,6 +156,50 @@ inline otl::ConstByteSpan view(const std::vector<std::uint8_t>& bytes) {
 inline void reseal(std::vector<std::uint8_t>& bytes) {
   const std::uint32_t crc = otl::crc32(otl::ConstByteSpan(bytes.data(), bytes.size() - 4));
   for (std::size_t i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+}
+
+/// Field offsets of the checkpoint format this build writes (format 4, docs/model-format.md):
+/// everything after the framing, a forest without the replay buffer.
+struct CheckpointAt {
+  static constexpr std::size_t kConfig = otl::orf::kCheckpointFramingBytes;
+  static constexpr std::size_t kClasses = kConfig;
+  static constexpr std::size_t kFeatures = kConfig + 4;
+  static constexpr std::size_t kTrees = kConfig + 8;
+  static constexpr std::size_t kMaxDepth = kConfig + 12;
+  static constexpr std::size_t kTests = kConfig + 16;
+  static constexpr std::size_t kProjection = kConfig + 20;
+  static constexpr std::size_t kSeed = kConfig + 44;
+  static constexpr std::size_t kBudget = kConfig + 52;
+  static constexpr std::size_t kStats = kConfig + 84;          ///< 9 x u64 after the forest's PCG32
+  static constexpr std::size_t kFeatureRanges = kConfig + 156;  ///< 2F x f32, then the tree records
+};
+/// Field offsets of the compact model format this build writes (format 2): the header counts.
+struct CompactModelAt {
+  static constexpr std::size_t kShift = otl::orf::kCompactModelHeaderBytes - otl::orf::kCompactModelV1HeaderBytes;
+  static constexpr std::size_t kClasses = 6 + kShift;
+  static constexpr std::size_t kTotalNodes = 12 + kShift;
+  static constexpr std::size_t kTotalLeaves = 16 + kShift;
+  static constexpr std::size_t kSize = 20 + kShift;
+  static constexpr std::size_t kFeatureMap = otl::orf::kCompactModelHeaderBytes;
+};
+
+/// `bytes` (a file of the format this build writes) as the format before the release stamp,
+/// as the releases before it wrote it: the 8 stamp bytes after the version removed, the
+/// version set to `version` (compact model 1; checkpoint 3 or 2: the same layout), the size
+/// field fixed and the CRC resealed.  So every test can also prove the old formats read.
+inline std::vector<std::uint8_t> without_release_stamp(const std::vector<std::uint8_t>& bytes, std::uint16_t version) {
+  constexpr std::size_t kAfterStamp = otl::orf::kReleaseStampAt + otl::orf::kReleaseStampBytes;
+  if (bytes.size() < kAfterStamp + 24U) return {};
+  std::vector<std::uint8_t> old(bytes.size() - otl::orf::kReleaseStampBytes);
+  for (std::size_t i = 0; i < old.size(); ++i) old[i] = bytes[i < otl::orf::kReleaseStampAt ? i : i + otl::orf::kReleaseStampBytes];
+  old[4] = static_cast<std::uint8_t>(version);
+  old[5] = static_cast<std::uint8_t>(version >> 8);
+  const bool checkpoint = otl::orf::identify_model_file(view(bytes)).kind == otl::orf::ModelFileKind::checkpoint;
+  const std::size_t size_at = checkpoint ? otl::orf::kCheckpointV3FramingBytes - 8U : 20U;
+  const std::uint64_t size = old.size();
+  for (std::size_t i = 0; i < (checkpoint ? 8U : 4U); ++i) old[size_at + i] = static_cast<std::uint8_t>(size >> (8 * i));
+  reseal(old);
+  return old;
 }
 
 template <class Model>

@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "otl/core/crc32.hpp"
+#include "otl/orf/format_version.hpp"
 #include "otl/test/alloc_counter.hpp"
 #include "otl/pipeline/pipeline.hpp"
 #include "otl/posix/arena_owned.hpp"
 #include "otl/pipeline/self_test.hpp"
 #include "test_pipeline_support.hpp"
+#include "test_orf_support.hpp"
 
 using otl::Status;
 using otl::pipeline::Frame;
@@ -627,12 +629,16 @@ TEST_CASE("pipeline golden: the 40-frame drive gives the same classes and model 
   }
   const std::vector<std::uint8_t> model = model_bytes(h.pipeline);
   const std::uint32_t classes_crc = otl::crc32(otl::ConstByteSpan(classes.data(), classes.size()));
-  // Content only: with its trailing CRC-32 every valid model hashes to the residue 0x2144df1c.
-  const std::uint32_t model_crc = otl::crc32(otl::ConstByteSpan(model.data(), model.size() - 4));
+  // The model's content fingerprint: CRC-32 after the header, without the trailing CRC (with
+  // it every valid model hashes to the residue 0x2144df1c), so no release stamp moves it.
+  const std::uint32_t model_crc = otl::orf::content_fingerprint(otl::ConstByteSpan(model.data(), model.size()));
   INFO("classes " << classes.size() << " crc 0x" << std::hex << classes_crc << ", model " << std::dec
-                  << model.size() << " bytes crc 0x" << std::hex << model_crc);
+                  << model.size() << " bytes fingerprint 0x" << std::hex << model_crc);
   CHECK(classes_crc == 0x8b9bfcc0U);  // issue 15 (was 0xaf19adf6)
-  CHECK(model_crc == 0xc5bb831fU);    // issue 15 (content CRC was 0xd6faae3d)
+  CHECK(model_crc == 0xfa033ffaU);    // issue 20: the body only
+  // The same model in format 1 is the file issue 15 recorded (CRC of header + body).
+  const std::vector<std::uint8_t> v1 = orf_test::without_release_stamp(model, 1);
+  CHECK(otl::crc32(otl::ConstByteSpan(v1.data(), v1.size() - 4)) == 0xc5bb831fU);  // issue 15 (was 0xd6faae3d)
 }
 
 TEST_CASE("pipeline self-test (the Cortex-M7 image's) passes on the host", "[pipeline][selftest]") {

@@ -432,6 +432,13 @@ std::string refusal(const std::vector<std::uint8_t>& bytes, Status s) {
   return text;
 }
 
+/// "writer otl 0.3.0, content fingerprint 1a2b3c4d" for `otl model info` (docs/model-format.md).
+void print_writer(ConstByteSpan bytes) {
+  char writer[128];
+  orf::describe_writer(bytes, writer, sizeof writer);
+  std::printf("writer %s, content fingerprint %08x\n", writer, orf::content_fingerprint(bytes));
+}
+
 /// A forest restored from a checkpoint file (its config wins over the flags).
 bool resume(const std::string& path, HostForest& host) {
   std::vector<std::uint8_t> bytes;
@@ -557,7 +564,7 @@ int run_orf_predict_impl(const Args& args) {
 
 void print_model_info(const orf::CompactModel& model) {
   std::printf("compact model v%u: K %u classes, F %u features, T %u trees, %u-feature tests\n",
-              orf::kCompactModelVersion, model.num_classes(), model.num_features(), model.num_trees(),
+              model.format_version(), model.num_classes(), model.num_features(), model.num_trees(),
               model.projection_features());
   std::printf("nodes %u (%u leaves, %u splits), %zu bytes: %zu per node record, %zu per leaf payload\n",
               model.total_nodes(), model.total_leaves(), model.total_nodes() - model.total_leaves(), model.size_bytes(),
@@ -577,6 +584,7 @@ void print_model_info(const orf::CompactModel& model) {
   std::printf("leaves per depth:");
   for (std::uint32_t d = 0; d <= deepest; ++d) std::printf(" %u:%u", d, histogram[d]);
   std::printf("\n");
+  print_writer(model.bytes());
 }
 
 /// Reads a checkpoint fully (CRC and structure); prints its config when info is set.
@@ -608,6 +616,7 @@ bool check_checkpoint(const std::string& path, const std::vector<std::uint8_t>& 
                 static_cast<unsigned long long>(st.samples_learned), static_cast<unsigned long long>(st.splits),
                 static_cast<unsigned long long>(st.oob_errors), static_cast<unsigned long long>(st.oob_samples),
                 bytes.size());
+    print_writer(span);
   }
   return true;
 }

@@ -24,8 +24,8 @@
 
 #include "bench.hpp"
 #include "otl/cluster/preprocess.hpp"
-#include "otl/core/crc32.hpp"
 #include "otl/kitti/label_input.hpp"
+#include "otl/orf/format_version.hpp"
 #include "otl/kitti/velodyne.hpp"
 #include "otl/pipeline/pipeline.hpp"
 #include "otl/posix/port.hpp"
@@ -190,9 +190,10 @@ void print_forest(const orf::Forest& forest) {
               static_cast<unsigned long long>(forest.stats().splits), depth, forest.compact_model_bytes());
 }
 
-/// What a speed change must leave alone: the CRC-32 of the final compact model (without its
-/// own trailing CRC, over which the CRC is the constant residue) and the run's counters (the
-/// same in every repetition: a fresh pipeline each time).
+/// What a speed change must leave alone: the content fingerprint of the final compact model
+/// (CRC-32 of its bytes after the header, without the trailing CRC: independent of the
+/// format's header and the writer's release stamp, docs/model-format.md) and the run's
+/// counters (the same in every repetition: a fresh pipeline each time).
 void print_fingerprint(const pipeline::Pipeline& p) {
   std::vector<std::uint8_t> model(p.compact_model_bytes());
   std::size_t written = 0;
@@ -201,8 +202,8 @@ void print_fingerprint(const pipeline::Pipeline& p) {
     std::exit(1);
   }
   const pipeline::RunCounters& c = p.counters();
-  std::printf("result fingerprint: compact model crc32 %08x, %llu clusters, %llu samples emitted, %llu kept\n",
-              crc32(ConstByteSpan(model.data(), written - 4)), static_cast<unsigned long long>(c.clusters),
+  std::printf("result fingerprint: compact model content crc32 %08x, %llu clusters, %llu samples emitted, %llu kept\n",
+              orf::content_fingerprint(ConstByteSpan(model.data(), written)), static_cast<unsigned long long>(c.clusters),
               static_cast<unsigned long long>(c.samples_emitted), static_cast<unsigned long long>(c.samples_kept));
 }
 

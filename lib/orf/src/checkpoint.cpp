@@ -15,8 +15,6 @@
 namespace otl::orf {
 namespace {
 
-
-constexpr std::size_t kFramingBytes = 16;  // magic, version, reserved, total size
 constexpr std::size_t kConfigBytes = 9 * 4 + 4 + 4 + 8 + 8 + 4 + 4;
 /// Bit 0 of the config's flags word (formerly reserved, 0): the replay buffer is on; its two
 /// config fields follow the config and its state the trees.  A forest without it writes the
@@ -103,16 +101,29 @@ void write_test(ByteWriter& w, const detail::RandomTest& test, std::uint32_t pro
   w.write_u16(static_cast<std::uint16_t>(test.threshold));
 }
 
-/// Framing (size, magic, version, CRC) of a whole checkpoint.
+/// Bytes before the config: magic, version, the release stamp (format 4), a reserved u16 and
+/// the total size.
+std::size_t framing_bytes(ConstByteSpan bytes) noexcept {
+  return header_bytes(ModelFileKind::checkpoint, detail::load_u16(bytes.data() + 4));
+}
+
+/// Framing (size, magic, version, release stamp, CRC) of a whole checkpoint.
 Status check_framing(ConstByteSpan bytes, bool verify_checksum) noexcept {
-  if (bytes.size() < kFramingBytes + kConfigBytes + 4U) return Status::truncated;
+  if (bytes.size() < kCheckpointV3FramingBytes + kConfigBytes + 4U) return Status::truncated;
   const std::uint8_t* p = bytes.data();
   if (detail::load_u32(p) != kCheckpointMagic) return Status::bad_magic;
   const std::uint16_t version = detail::load_u16(p + 4);
   if (version < kOldestCheckpointVersionRead || version > kCheckpointVersion) return Status::unsupported_version;
-  const std::uint64_t declared = detail::load_u32(p + 8) | (static_cast<std::uint64_t>(detail::load_u32(p + 12)) << 32);
+  const std::size_t framing = framing_bytes(bytes);
+  if (bytes.size() < framing + kConfigBytes + 4U) return Status::truncated;
+  const std::uint8_t* size_at = p + framing - 8U;
+  const std::uint64_t declared = detail::load_u32(size_at) | (static_cast<std::uint64_t>(detail::load_u32(size_at + 4)) << 32);
   if (declared > bytes.size()) return Status::truncated;
-  if (declared < bytes.size() || detail::load_u16(p + 6) != 0) return Status::corrupt_data;
+  if (declared < bytes.size() || detail::load_u16(size_at - 2) != 0) return Status::corrupt_data;
+  Release writer;
+  if (stamps_release(ModelFileKind::checkpoint, version) && read_release_stamp(bytes, writer) != Status::ok) {
+    return Status::corrupt_data;
+  }
   const std::size_t crc_at = bytes.size() - 4U;
   if (!verify_checksum) return Status::ok;
   return crc32(bytes.first(crc_at)) == detail::load_u32(p + crc_at) ? Status::ok : Status::checksum_mismatch;
@@ -184,7 +195,7 @@ namespace detail {
 struct CheckpointCodec {
   static std::size_t size(const Forest& f) noexcept {
     const ForestConfig& c = f.config_;
-    std::size_t n = kFramingBytes + kConfigBytes + 16U + 8U * kStatCount + 8U * c.num_features + 4U;
+    std::size_t n = kCheckpointFramingBytes + kConfigBytes + 16U + 8U * kStatCount + 8U * c.num_features + 4U;
     if (c.replay_capacity_samples != 0) {
       n += kReplayConfigBytes + kReplayStateBytes + static_cast<std::size_t>(f.replay_count_) * (4U * c.num_features + 1U);
     }
@@ -293,6 +304,9 @@ struct CheckpointCodec {
     ByteWriter w(out.first(total));
     w.write_u32(kCheckpointMagic);
     w.write_u16(kCheckpointVersion);
+    for (std::uint16_t v : {kThisRelease.major, kThisRelease.minor, kThisRelease.patch, std::uint16_t{0}}) {
+      w.write_u16(v);  // the release stamp (format_version.hpp)
+    }
     w.write_u16(0);
     w.write_u64(total);
     write_config(w, f.config_);
@@ -522,7 +536,7 @@ struct CheckpointCodec {
 
   static Status decode(Forest& f, ConstByteSpan bytes, bool apply) noexcept {
     ByteReader r(bytes.first(bytes.size() - 4U));
-    (void)r.skip(kFramingBytes);
+    (void)r.skip(framing_bytes(bytes));
     ForestConfig stored{};
     read_config(r, stored);
     if (stored.validate() != Status::ok) return Status::corrupt_data;
@@ -570,7 +584,7 @@ Status Forest::read_checkpoint_config(ConstByteSpan checkpoint, ForestConfig& co
   const Status framing = check_framing(checkpoint, true);
   if (framing != Status::ok) return framing;
   ByteReader r(checkpoint);
-  (void)r.skip(kFramingBytes);
+  (void)r.skip(framing_bytes(checkpoint));
   ForestConfig stored{};
   read_config(r, stored);
   if (r.status() != Status::ok || stored.validate() != Status::ok) return Status::corrupt_data;

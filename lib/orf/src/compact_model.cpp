@@ -26,12 +26,12 @@ struct Layout {
   std::uint64_t total;
 };
 
-Layout layout_of(std::uint64_t k, std::uint64_t p, std::uint64_t f, std::uint64_t t, std::uint64_t nodes,
-                 std::uint64_t leaves) noexcept {
+Layout layout_of(std::uint64_t header, std::uint64_t k, std::uint64_t p, std::uint64_t f, std::uint64_t t,
+                 std::uint64_t nodes, std::uint64_t leaves) noexcept {
   Layout l{};
   l.record_bytes = 4U + 2U * p;
   l.leaf_bytes = 2U * k;
-  l.features_at = kCompactModelHeaderBytes;
+  l.features_at = header;
   l.trees_at = l.features_at + 8U * f;
   l.nodes_at = l.trees_at + 4U * t;
   l.leaves_at = l.nodes_at + l.record_bytes * nodes;
@@ -115,23 +115,50 @@ Status walk_tree(const TreeBytes& tree, std::uint32_t* histogram, std::size_t hi
   return expected == tree.node_count && leaves == tree.leaf_count ? Status::ok : Status::corrupt_data;
 }
 
-Status check_header(ConstByteSpan bytes, Layout& layout) noexcept {
+std::size_t header_bytes_of(std::uint16_t version) noexcept {
+  return header_bytes(ModelFileKind::compact_model, version);
+}
+
+/// The header fields after the magic, version and (format 2) release stamp: at format 1's
+/// offsets from `fields`, which is the header start moved by the stamp's size.
+struct HeaderFields {
+  const std::uint8_t* fields;
+  std::uint32_t num_classes() const noexcept { return fields[6]; }
+  std::uint32_t projection() const noexcept { return fields[7]; }
+  std::uint32_t num_features() const noexcept { return detail::load_u16(fields + 8); }
+  std::uint32_t num_trees() const noexcept { return detail::load_u16(fields + 10); }
+  std::uint32_t total_nodes() const noexcept { return detail::load_u32(fields + 12); }
+  std::uint32_t total_leaves() const noexcept { return detail::load_u32(fields + 16); }
+  std::uint32_t declared_size() const noexcept { return detail::load_u32(fields + 20); }
+};
+
+HeaderFields header_fields(const std::uint8_t* p, std::uint16_t version) noexcept {
+  return HeaderFields{p + (header_bytes_of(version) - kCompactModelV1HeaderBytes)};
+}
+
+Status check_header(ConstByteSpan bytes, Layout& layout, std::uint16_t& version, Release& writer) noexcept {
   const std::uint8_t* p = bytes.data();
-  if (bytes.size() < kCompactModelHeaderBytes + 4U) return Status::truncated;
+  if (bytes.size() < kCompactModelV1HeaderBytes + 4U) return Status::truncated;
   if (detail::load_u32(p) != kCompactModelMagic) return Status::bad_magic;
-  if (detail::load_u16(p + 4) != kCompactModelVersion) return Status::unsupported_version;
-  const std::uint32_t declared = detail::load_u32(p + 20);
+  version = detail::load_u16(p + 4);
+  if (version != 1U && version != kCompactModelVersion) return Status::unsupported_version;
+  if (bytes.size() < header_bytes_of(version) + 4U) return Status::truncated;
+  const HeaderFields h = header_fields(p, version);
+  const std::uint32_t declared = h.declared_size();
   if (declared > bytes.size()) return Status::truncated;
   if (declared < bytes.size()) return Status::corrupt_data;
-  const std::uint32_t k = p[6];
-  const std::uint32_t proj = p[7];
-  const std::uint32_t f = detail::load_u16(p + 8);
-  const std::uint32_t t = detail::load_u16(p + 10);
+  if (stamps_release(ModelFileKind::compact_model, version) && read_release_stamp(bytes, writer) != Status::ok) {
+    return Status::corrupt_data;
+  }
+  const std::uint32_t k = h.num_classes();
+  const std::uint32_t proj = h.projection();
+  const std::uint32_t f = h.num_features();
+  const std::uint32_t t = h.num_trees();
   if (k < 2 || k > kMaxClasses || proj < 1 || proj > kMaxProjectionFeatures || f < proj || f > kMaxFeatures ||
       t < 1 || t > kMaxTrees) {
     return Status::corrupt_data;
   }
-  layout = layout_of(k, proj, f, t, detail::load_u32(p + 12), detail::load_u32(p + 16));
+  layout = layout_of(header_bytes_of(version), k, proj, f, t, h.total_nodes(), h.total_leaves());
   return layout.total == declared ? Status::ok : Status::corrupt_data;
 }
 
@@ -165,19 +192,20 @@ namespace detail {
 Status open_compact_model(ConstByteSpan bytes, bool verify_checksum, CompactModel& model) noexcept {
   model = CompactModel{};
   Layout layout{};
-  const Status header = check_header(bytes, layout);
+  CompactModel candidate;
+  const Status header = check_header(bytes, layout, candidate.format_version_, candidate.writer_);
   if (header != Status::ok) return header;
   const std::uint8_t* p = bytes.data();
   if (verify_checksum && crc32(bytes.first(static_cast<std::size_t>(layout.crc_at))) != load_u32(p + layout.crc_at)) {
     return Status::checksum_mismatch;
   }
-  CompactModel candidate;
-  candidate.num_classes_ = p[6];
-  candidate.projection_ = p[7];
-  candidate.num_features_ = load_u16(p + 8);
-  candidate.num_trees_ = load_u16(p + 10);
-  candidate.total_nodes_ = load_u32(p + 12);
-  candidate.total_leaves_ = load_u32(p + 16);
+  const HeaderFields h = header_fields(p, candidate.format_version_);
+  candidate.num_classes_ = h.num_classes();
+  candidate.projection_ = h.projection();
+  candidate.num_features_ = h.num_features();
+  candidate.num_trees_ = h.num_trees();
+  candidate.total_nodes_ = h.total_nodes();
+  candidate.total_leaves_ = h.total_leaves();
   if (!feature_table_valid(p + layout.features_at, candidate.num_features_)) return Status::corrupt_data;
   std::uint64_t first_node = 0;
   std::uint64_t first_leaf = 0;
@@ -261,7 +289,8 @@ Status CompactModel::predict(Span<const float> features, Span<float> distributio
   for (float v : features) {
     if (!std::isfinite(v)) return Status::non_finite_input;
   }
-  const Layout l = layout_of(num_classes_, projection_, num_features_, num_trees_, total_nodes_, total_leaves_);
+  const Layout l = layout_of(header_bytes_of(format_version_), num_classes_, projection_, num_features_, num_trees_,
+                             total_nodes_, total_leaves_);
   const std::uint8_t* p = bytes_.data();
   float scaled[kMaxFeatures];
   for (std::uint32_t f = 0; f < num_features_; ++f) {
@@ -302,7 +331,8 @@ Status CompactModel::predict(Span<const float> features, Span<float> distributio
 CompactTreeShape CompactModel::tree_shape(std::size_t tree) const noexcept {
   CompactTreeShape shape;
   if (!open_ || tree >= num_trees_) return shape;
-  const Layout l = layout_of(num_classes_, projection_, num_features_, num_trees_, total_nodes_, total_leaves_);
+  const Layout l = layout_of(header_bytes_of(format_version_), num_classes_, projection_, num_features_, num_trees_,
+                             total_nodes_, total_leaves_);
   std::uint64_t first = 0;
   for (std::size_t t = 0; t < tree; ++t) first += detail::load_u16(bytes_.data() + l.trees_at + 4U * t);
   const std::uint8_t* entry = bytes_.data() + l.trees_at + 4U * tree;
@@ -317,7 +347,8 @@ CompactTreeShape CompactModel::tree_shape(std::size_t tree) const noexcept {
 Status CompactModel::add_depth_histogram(std::size_t tree, Span<std::uint32_t> histogram) const noexcept {
   if (!open_) return Status::not_initialized;
   if (tree >= num_trees_ || histogram.empty()) return Status::invalid_argument;
-  const Layout l = layout_of(num_classes_, projection_, num_features_, num_trees_, total_nodes_, total_leaves_);
+  const Layout l = layout_of(header_bytes_of(format_version_), num_classes_, projection_, num_features_, num_trees_,
+                             total_nodes_, total_leaves_);
   std::uint64_t first = 0;
   for (std::size_t t = 0; t < tree; ++t) first += detail::load_u16(bytes_.data() + l.trees_at + 4U * t);
   const std::uint8_t* entry = bytes_.data() + l.trees_at + 4U * tree;
@@ -395,7 +426,7 @@ std::uint64_t total_nodes(const detail::Tree* trees, std::size_t count) noexcept
 
 Layout forest_layout(const ForestConfig& c, const detail::Tree* trees) noexcept {
   const std::uint64_t nodes = total_nodes(trees, c.num_trees);
-  return layout_of(c.num_classes, c.num_projection_features, c.num_features, c.num_trees, nodes, (nodes + c.num_trees) / 2U);
+  return layout_of(kCompactModelHeaderBytes, c.num_classes, c.num_projection_features, c.num_features, c.num_trees, nodes, (nodes + c.num_trees) / 2U);
 }
 
 }  // namespace
@@ -413,13 +444,15 @@ Status Forest::write_compact_model(ByteSpan out, std::size_t& written) const noe
   const std::uint64_t nodes = total_nodes(trees_, config_.num_trees);
   detail::store_u32(p, kCompactModelMagic);
   detail::store_u16(p + 4, kCompactModelVersion);
-  p[6] = static_cast<std::uint8_t>(config_.num_classes);
-  p[7] = static_cast<std::uint8_t>(config_.num_projection_features);
-  detail::store_u16(p + 8, config_.num_features);
-  detail::store_u16(p + 10, config_.num_trees);
-  detail::store_u32(p + 12, static_cast<std::uint32_t>(nodes));
-  detail::store_u32(p + 16, static_cast<std::uint32_t>((nodes + config_.num_trees) / 2U));
-  detail::store_u32(p + 20, static_cast<std::uint32_t>(l.total));
+  write_release_stamp(p);
+  std::uint8_t* h = p + (kCompactModelHeaderBytes - kCompactModelV1HeaderBytes);  // format 1's offsets from here
+  h[6] = static_cast<std::uint8_t>(config_.num_classes);
+  h[7] = static_cast<std::uint8_t>(config_.num_projection_features);
+  detail::store_u16(h + 8, config_.num_features);
+  detail::store_u16(h + 10, config_.num_trees);
+  detail::store_u32(h + 12, static_cast<std::uint32_t>(nodes));
+  detail::store_u32(h + 16, static_cast<std::uint32_t>((nodes + config_.num_trees) / 2U));
+  detail::store_u32(h + 20, static_cast<std::uint32_t>(l.total));
   for (std::uint32_t f = 0; f < config_.num_features; ++f) {
     detail::store_f32(p + l.features_at + 8U * f, offset_[f]);
     detail::store_f32(p + l.features_at + 8U * f + 4U, scale_[f]);

@@ -10,13 +10,17 @@
 
 #include "otl/core/span.hpp"
 #include "otl/core/status.hpp"
+#include "otl/orf/format_version.hpp"
 #include "otl/orf/orf_limits.hpp"
 
 namespace otl::orf {
 
 constexpr std::uint32_t kCompactModelMagic = 0x4D4C544FU;  // "OTLM" in file order
-constexpr std::uint16_t kCompactModelVersion = 1;
-constexpr std::size_t kCompactModelHeaderBytes = 24;
+/// Format written: 2, format 1 with the writer's release stamp (format_version.hpp) after the
+/// version field.  Format 1 is read as well.  docs/model-format.md.
+constexpr std::uint16_t kCompactModelVersion = 2;
+constexpr std::size_t kCompactModelHeaderBytes = 32;
+constexpr std::size_t kCompactModelV1HeaderBytes = 24;
 
 /// Shape of one tree inside a compact model.
 struct CompactTreeShape {
@@ -35,8 +39,8 @@ Status open_compact_model(ConstByteSpan bytes, bool verify_checksum, CompactMode
 class CompactModel {
  public:
   /// Validates bytes and keeps a view of them (the caller keeps them alive and unchanged).
-  /// truncated, bad_magic, unsupported_version, checksum_mismatch, corrupt_data; on any
-  /// failure the model is closed.
+  /// Reads formats 1 and 2.  truncated, bad_magic, unsupported_version, checksum_mismatch,
+  /// corrupt_data; on any failure the model is closed.
   Status open(ConstByteSpan bytes) noexcept { return detail::open_compact_model(bytes, true, *this); }
   bool is_open() const noexcept { return open_; }
 
@@ -47,6 +51,14 @@ class CompactModel {
   std::uint32_t total_nodes() const noexcept { return total_nodes_; }
   std::uint32_t total_leaves() const noexcept { return total_leaves_; }
   std::size_t size_bytes() const noexcept { return bytes_.size(); }
+  /// The bytes opened (empty for a closed model).
+  ConstByteSpan bytes() const noexcept { return bytes_; }
+  /// The file's format version (1 or 2).
+  std::uint16_t format_version() const noexcept { return format_version_; }
+  /// The otl release that wrote the file (its stamp); 0.0.0 for format 1, which records none.
+  Release writer_release() const noexcept { return writer_; }
+  /// content_fingerprint() of the bytes: the same for format 1 and 2 of one forest.
+  std::uint32_t fingerprint() const noexcept { return open_ ? content_fingerprint(bytes_) : 0U; }
   /// Bytes of one node record (4 + 2 P) and of one leaf payload (2 K).
   std::size_t node_record_bytes() const noexcept { return 4U + 2U * projection_; }
   std::size_t leaf_record_bytes() const noexcept { return 2U * num_classes_; }
@@ -72,6 +84,8 @@ class CompactModel {
   std::uint32_t projection_ = 0;
   std::uint32_t total_nodes_ = 0;
   std::uint32_t total_leaves_ = 0;
+  std::uint16_t format_version_ = 0;
+  Release writer_{};
 };
 
 }  // namespace otl::orf
