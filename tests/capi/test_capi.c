@@ -360,12 +360,28 @@ static void test_strided_points(void) {
   CHECK((flags & OTL_FRAME_POINTS_CAPPED) != 0);
 }
 
+/* otl_version() as numbers: the release the writers stamp. */
+static int stamped_by_this_release(const otl_file_info* info) {
+  uint32_t release[3] = {0, 0, 0};
+  const char* v = otl_version();
+  int part = 0;
+  for (; *v != '\0' && part < 3; ++v) {
+    if (*v == '.') {
+      ++part;
+    } else {
+      release[part] = release[part] * 10u + (uint32_t)(*v - '0');
+    }
+  }
+  return info->writer_major == release[0] && info->writer_minor == release[1] && info->writer_patch == release[2];
+}
+
 static void test_model_and_checkpoint(void) {
   static unsigned char model_handle[256] __attribute__((aligned(OTL_MODEL_ALIGNMENT)));
   const otl_config cfg = small_config();
   otl_config other = cfg;
   otl_pipeline *a = init_small(&g_a, &cfg), *b;
   otl_model* model = NULL;
+  otl_file_info info, peek;
   uint32_t tracked, agrees, labelled, na = 0, nb = 0, k, same_class = 0;
   size_t model_size = 0, written = 0, checkpoint_size = 0;
   float features[OTL_FEATURE_COUNT], distribution[OTL_CLASS_COUNT];
@@ -388,6 +404,20 @@ static void test_model_and_checkpoint(void) {
    * move a near tie, so at least all but one) */
   CHECK(otl_model_required_bytes() <= sizeof model_handle);
   CHECK_STATUS(otl_model_open(model_handle, sizeof model_handle, g_model, written, &model), OTL_OK);
+  /* who wrote it: this release, in compact model format 2; a peek at the bytes says the same */
+  CHECK_STATUS(otl_model_info(model, &info), OTL_OK);
+  CHECK(info.kind == OTL_FILE_COMPACT_MODEL && info.format_version == 2u);
+  CHECK(stamped_by_this_release(&info));
+  CHECK(info.content_fingerprint != 0u);
+  CHECK_STATUS(otl_identify_file(g_model, written, &peek), OTL_OK);
+  CHECK(memcmp(&peek, &info, sizeof info) == 0);
+  CHECK_STATUS(otl_model_info(NULL, &info), OTL_NULL_POINTER);
+  CHECK_STATUS(otl_model_info(model, NULL), OTL_NULL_POINTER);
+  CHECK_STATUS(otl_model_info((const otl_model*)g_zeros, &info), OTL_NOT_INITIALIZED);
+  CHECK_STATUS(otl_identify_file(NULL, written, &peek), OTL_NULL_POINTER);
+  CHECK_STATUS(otl_identify_file(g_model, written, NULL), OTL_NULL_POINTER);
+  CHECK_STATUS(otl_identify_file(g_model, 5, &peek), OTL_TRUNCATED);
+  CHECK_STATUS(otl_identify_file(g_zeros, 64, &peek), OTL_BAD_MAGIC);
   CHECK_STATUS(otl_pipeline_clusters(a, g_clusters, MAX_OUT, &na), OTL_OK);
   for (k = 0; k < na; ++k) {
     CHECK_STATUS(otl_pipeline_cluster_features(a, k, features, OTL_FEATURE_COUNT), OTL_OK);
@@ -426,6 +456,8 @@ static void test_model_and_checkpoint(void) {
   CHECK_STATUS(otl_pipeline_save_checkpoint(a, g_checkpoint, checkpoint_size - 1, &written), OTL_BUFFER_TOO_SMALL);
   CHECK_STATUS(otl_pipeline_save_checkpoint(a, g_checkpoint, sizeof g_checkpoint, &written), OTL_OK);
   CHECK(written == checkpoint_size);
+  CHECK_STATUS(otl_identify_file(g_checkpoint, written, &info), OTL_OK);
+  CHECK(info.kind == OTL_FILE_CHECKPOINT && info.format_version == 4u && stamped_by_this_release(&info));
   f = scene_frame(LEARN_FRAMES);
   CHECK_STATUS(otl_pipeline_reset(a), OTL_OK);
   CHECK_STATUS(otl_pipeline_step(a, &f), OTL_OK);

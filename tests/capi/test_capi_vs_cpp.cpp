@@ -8,7 +8,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ecu_scene.h"
@@ -174,4 +177,61 @@ TEST_CASE("a small C config equals the same fields set on PipelineConfig::paper(
   cpp.wiring = otl::pipeline::Wiring::no_tracker;
   const Comparison seen = compare(c, cpp, 30);
   CHECK(seen.predicted > 0);
+}
+
+namespace {
+
+std::vector<unsigned char> read_golden(const char* name) {
+  const std::string path = std::string(OTL_GOLDEN_DIR) + "/" + name;
+  std::ifstream in(path, std::ios::binary);
+  INFO("golden file " << path);
+  REQUIRE(in.good());
+  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST_CASE("golden model files through the C API: format and writer's release, both formats predict alike",
+          "[capi][golden]") {
+  alignas(OTL_MODEL_ALIGNMENT) static unsigned char handles[2][256];
+  REQUIRE(otl_model_required_bytes() <= sizeof handles[0]);
+  const std::vector<unsigned char> v1 = read_golden("model-v1.otlm");
+  const std::vector<unsigned char> v2 = read_golden("model-v2.otlm");
+  otl_model* m1 = nullptr;
+  otl_model* m2 = nullptr;
+  REQUIRE(otl_model_open(handles[0], sizeof handles[0], v1.data(), v1.size(), &m1) == OTL_OK);
+  REQUIRE(otl_model_open(handles[1], sizeof handles[1], v2.data(), v2.size(), &m2) == OTL_OK);
+  otl_file_info i1{};
+  otl_file_info i2{};
+  REQUIRE(otl_model_info(m1, &i1) == OTL_OK);
+  REQUIRE(otl_model_info(m2, &i2) == OTL_OK);
+  CHECK(i1.kind == OTL_FILE_COMPACT_MODEL);
+  CHECK(i1.format_version == 1U);
+  CHECK((i1.writer_major | i1.writer_minor | i1.writer_patch) == 0U);  // format 1 records no release
+  CHECK(i2.format_version == 2U);
+  CHECK(i2.writer_major == 0U);  // make_golden.sh ran with otl 0.3.0
+  CHECK(i2.writer_minor == 3U);
+  CHECK(i2.writer_patch == 0U);
+  CHECK(i1.content_fingerprint == i2.content_fingerprint);  // one forest
+  float x[OTL_FEATURE_COUNT];
+  for (int probe = 0; probe < 50; ++probe) {
+    for (int f = 0; f < OTL_FEATURE_COUNT; ++f) x[f] = static_cast<float>((probe * 37 + f * 11) % 23) * 0.5F - 3.0F;
+    float d1[OTL_CLASS_COUNT];
+    float d2[OTL_CLASS_COUNT];
+    std::int32_t c1 = -1;
+    std::int32_t c2 = -2;
+    REQUIRE(otl_model_predict(m1, x, OTL_FEATURE_COUNT, d1, OTL_CLASS_COUNT, &c1) == OTL_OK);
+    REQUIRE(otl_model_predict(m2, x, OTL_FEATURE_COUNT, d2, OTL_CLASS_COUNT, &c2) == OTL_OK);
+    CHECK(c1 == c2);
+    CHECK(std::memcmp(d1, d2, sizeof d1) == 0);
+  }
+  const char* const checkpoints[] = {"checkpoint-v2.otlc", "checkpoint-v3.otlc", "checkpoint-v4.otlc"};
+  for (std::uint32_t v = 2; v <= 4; ++v) {
+    const std::vector<unsigned char> bytes = read_golden(checkpoints[v - 2]);
+    otl_file_info info{};
+    REQUIRE(otl_identify_file(bytes.data(), bytes.size(), &info) == OTL_OK);
+    CHECK(info.kind == OTL_FILE_CHECKPOINT);
+    CHECK(info.format_version == v);
+    CHECK(info.writer_minor == (v == 4 ? 3U : 0U));
+  }
 }

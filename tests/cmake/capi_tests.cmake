@@ -18,6 +18,7 @@ if(TARGET otl::capi AND TARGET otl::ecu_scene)
   set_tests_properties(otl_capi_tests PROPERTIES FAIL_REGULAR_EXPRESSION "RESULT: FAIL" TIMEOUT 600)
 
   otl_add_test(otl_capi_oracle_tests SOURCES capi/test_capi_vs_cpp.cpp LIBS otl::capi otl::ecu_scene otl::pipeline)
+  target_compile_definitions(otl_capi_oracle_tests PRIVATE OTL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
 
   add_test(NAME otl_c_ecu_loop COMMAND otl_c_ecu_loop ${CMAKE_CURRENT_BINARY_DIR}/c_ecu_loop_model.bin)
   set_tests_properties(otl_c_ecu_loop PROPERTIES PASS_REGULAR_EXPRESSION "compact model [0-9]+ bytes" TIMEOUT 600)

@@ -29,5 +29,20 @@ if(TARGET otl AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME otl_cli_model_merge_rejects_model_exit
            COMMAND otl model merge ${_golden}/checkpoint-v3.otlc ${_golden}/model-v1.otlm --out ${_merge_dir}/never.ckpt)
   add_test(NAME otl_cli_model_merge_needs_out COMMAND otl model merge ${_golden}/checkpoint-v3.otlc)
+  # `otl model info` names the writer's release (the stamp of the newer formats) and the content
+  # fingerprint, the same for the golden run in every format.
+  add_test(NAME otl_cli_model_info_writer COMMAND otl model info ${_golden}/model-v2.otlm)
+  set_tests_properties(otl_cli_model_info_writer PROPERTIES
+                       PASS_REGULAR_EXPRESSION "compact model v2: .*writer otl 0\\.3\\.0, content fingerprint ab5a6aa5")
+  add_test(NAME otl_cli_model_info_writer_not_recorded COMMAND otl model info ${_golden}/model-v1.otlm)
+  set_tests_properties(otl_cli_model_info_writer_not_recorded PROPERTIES PASS_REGULAR_EXPRESSION
+                       "compact model v1: .*writer not recorded in compact model format 1 \\(written from otl 0\\.1\\.0 on\\), content fingerprint ab5a6aa5")
+  add_test(NAME otl_cli_model_info_checkpoint_writer COMMAND otl model info ${_golden}/checkpoint-v4.otlc)
+  set_tests_properties(otl_cli_model_info_checkpoint_writer PROPERTIES
+                       PASS_REGULAR_EXPRESSION "checkpoint v4: .*writer otl 0\\.3\\.0, content fingerprint 0a587e64")
+  add_test(NAME otl_cli_model_merge_v4 COMMAND otl model merge ${_golden}/checkpoint-v4.otlc ${_golden}/checkpoint-v3.otlc
+                                                 --out ${_merge_dir}/m4.ckpt)
+  set_tests_properties(otl_cli_model_merge_v4 PROPERTIES
+                       PASS_REGULAR_EXPRESSION "merged 2 checkpoint\\(s\\) into 6 trees: .*checkpoint-v4.otlc 6, .*checkpoint-v3.otlc 0, fresh 0")
   set_tests_properties(otl_cli_model_merge_rejects_model_exit otl_cli_model_merge_needs_out PROPERTIES WILL_FAIL TRUE)
 endif()

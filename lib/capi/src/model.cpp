@@ -7,6 +7,7 @@
 
 #include "capi_internal.hpp"
 #include "otl/core/span.hpp"
+#include "otl/orf/format_version.hpp"
 
 namespace otl::capi {
 namespace {
@@ -27,6 +28,21 @@ otl_status check_model(const otl_model* m) noexcept {
   if (m == nullptr) return OTL_NULL_POINTER;
   if (reinterpret_cast<std::uintptr_t>(m) % OTL_MODEL_ALIGNMENT != 0) return OTL_MISALIGNED;
   if (m->magic != kModelMagic || !m->model.is_open()) return OTL_NOT_INITIALIZED;
+  return OTL_OK;
+}
+
+/// The C view of a model file's header (orf::identify_model_file, content_fingerprint).
+otl_status identify(ConstByteSpan bytes, otl_file_info* out) noexcept {
+  if (out == nullptr) return OTL_NULL_POINTER;
+  *out = otl_file_info{};
+  const orf::FileFormat f = orf::identify_model_file(bytes);
+  if (f.kind == orf::ModelFileKind::unknown) return bytes.size() < orf::kReleaseStampAt ? OTL_TRUNCATED : OTL_BAD_MAGIC;
+  out->kind = f.kind == orf::ModelFileKind::checkpoint ? OTL_FILE_CHECKPOINT : OTL_FILE_COMPACT_MODEL;
+  out->format_version = f.version;
+  out->writer_major = f.writer.major;
+  out->writer_minor = f.writer.minor;
+  out->writer_patch = f.writer.patch;
+  out->content_fingerprint = orf::content_fingerprint(bytes);
   return OTL_OK;
 }
 
@@ -108,6 +124,20 @@ otl_status otl_model_predict(const otl_model* m, const float* features, uint32_t
   if (s != Status::ok) return to_c(s);
   *class_id = static_cast<std::int32_t>(label);
   return OTL_OK;
+}
+
+otl_status otl_identify_file(const void* data, size_t size, otl_file_info* out) {
+  if (data == nullptr) {
+    if (out != nullptr) *out = otl_file_info{};
+    return OTL_NULL_POINTER;
+  }
+  return capi::identify(ConstByteSpan(static_cast<const std::uint8_t*>(data), size), out);
+}
+
+otl_status otl_model_info(const otl_model* m, otl_file_info* out) {
+  const otl_status handle = capi::check_model(m);
+  if (handle != OTL_OK) return handle;
+  return capi::identify(m->model.bytes(), out);
 }
 
 }  // extern "C"

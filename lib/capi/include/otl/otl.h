@@ -290,6 +290,25 @@ otl_status otl_model_open(void* buffer, size_t size, const void* model, size_t m
 otl_status otl_model_predict(const otl_model* m, const float* features, uint32_t feature_count, float* distribution,
                              uint32_t capacity, int32_t* class_id);
 
+/* Which file and which otl release wrote it (docs/model-format.md, "Compatibility"). */
+typedef enum otl_file_kind { OTL_FILE_COMPACT_MODEL = 1, OTL_FILE_CHECKPOINT = 2 } otl_file_kind;
+typedef struct otl_file_info {
+  uint32_t kind;           /* otl_file_kind */
+  uint32_t format_version; /* as stored: compact model 1, 2; checkpoint 2, 3, 4 read by this build */
+  /* The writer's release from the file's stamp (compact model >= 2, checkpoint >= 4, and every
+   * later format); 0.0.0 when the file records none (compact model 1, checkpoint 2 and 3). */
+  uint32_t writer_major, writer_minor, writer_patch;
+  /* CRC-32 of the learned content (the bytes after the header, before the trailing CRC): the
+   * same for every format version and writer release of one forest. */
+  uint32_t content_fingerprint;
+} otl_file_info;
+/* Of model or checkpoint bytes, without validating them (to log who wrote a file, also one
+ * a load refuses with OTL_UNSUPPORTED_VERSION): OTL_NULL_POINTER, OTL_TRUNCATED (fewer than
+ * 6 bytes), OTL_BAD_MAGIC (no otl model or checkpoint). */
+otl_status otl_identify_file(const void* data, size_t size, otl_file_info* out);
+/* Of an open (so validated) compact model. */
+otl_status otl_model_info(const otl_model* m, otl_file_info* out);
+
 #ifdef __cplusplus
 }
 #endif
