@@ -243,14 +243,18 @@ TEST_CASE("a file of another format version is refused, naming both otl releases
   }
 
   // A newer format names its writer from the stamp every later format keeps.
-  const otl::orf::Release later{0, 5, 1};
+  const otl::orf::Release later{static_cast<std::uint16_t>(otl::orf::kThisRelease.major + 1U), 5, 1};
+  const std::string later_text = std::to_string(later.major) + ".5.1";
   const Bytes future_model = with_writer(with_version(model, 3), later);
   otl::orf::CompactModel m;
   CHECK(m.open(orf_test::view(future_model)) == Status::unsupported_version);
   CHECK(unreadable(future_model) ==
-        "compact model format 3 was written by otl 0.5.1" + here + ", which reads compact model formats 1, 2");
+        "compact model format 3 was written by otl " + later_text + here + ", which reads compact model formats 1, 2");
   // ... and without a plausible stamp it says what it knows.
   CHECK(unreadable(with_writer(future_model, otl::orf::Release{})) ==
+        "compact model format 3 was written by an otl newer than this one" + here +
+            ", which reads compact model formats 1, 2");
+  CHECK(unreadable(with_writer(future_model, otl::orf::kThisRelease)) ==  // only a later release writes it
         "compact model format 3 was written by an otl newer than this one" + here +
             ", which reads compact model formats 1, 2");
   CHECK(unreadable(Bytes(future_model.begin(), future_model.begin() + 10)) ==
@@ -264,7 +268,7 @@ TEST_CASE("a file of another format version is refused, naming both otl releases
   orf_test::OwnedForest forest(config);
   CHECK(forest.forest.restore_checkpoint(orf_test::view(future)) == Status::unsupported_version);
   CHECK(unreadable(future) ==
-        "checkpoint format 5 was written by otl 0.5.1" + here + ", which reads checkpoint formats 2, 3, 4");
+        "checkpoint format 5 was written by otl " + later_text + here + ", which reads checkpoint formats 2, 3, 4");
   // Format 1 (otl 0.1.0's fixed pools) is named as such; 0 was never written.
   const Bytes old = with_version(read_golden("checkpoint-v3.otlc"), 1);
   CHECK(forest.forest.restore_checkpoint(orf_test::view(old)) == Status::unsupported_version);

@@ -220,7 +220,8 @@ TEST_CASE("hostile compact models with a valid CRC: cycles, bad indices, depth b
     CHECK(model.open(view(b)) == Status::corrupt_data);
   }
   SECTION("a chain deeper than 255") {
-    // One tree: 300 splits each with its right child a leaf, left child the next split.
+    // One tree: 300 splits each with its right child a leaf, left child the next split; in
+    // format 1 (24-byte header, no release stamp), which the reader keeps checking alike.
     const std::uint32_t splits = 300;
     const std::uint32_t nodes = 2 * splits + 1;
     const std::uint32_t leaves = splits + 1;

@@ -207,13 +207,16 @@ std::size_t describe_unreadable_format(ConstByteSpan bytes, char* out, std::size
   text.add(name);
   text.add(" format ");
   text.add(f.version);
-  if (f.writer.known()) {
+  // Only a release after this one writes a format this build does not know: a stamp that
+  // says otherwise (a patched or damaged file, a development build) names no one.
+  const bool newer = f.version > newest->version;
+  if (newer && kThisRelease < f.writer) {
     text.add(" was written by otl ");
     text.add(f.writer);
   } else if (row != nullptr) {
     text.add(" was written by otl ");
     text.add(row->release);
-  } else if (f.version > newest->version) {
+  } else if (newer) {
     text.add(" was written by an otl newer than this one");
   } else {
     text.add(" is no format any otl wrote");

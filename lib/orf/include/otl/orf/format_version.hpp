@@ -109,8 +109,9 @@ std::size_t describe_writer(ConstByteSpan bytes, char* out, std::size_t capacity
 
 /// For a file whose version this build does not read, one sentence into out (NUL-terminated,
 /// cut to capacity - 1 characters), e.g. "checkpoint format 5 was written by otl 0.5.0; this
-/// is otl 0.3.0, which reads checkpoint formats 2, 3, 4" (the writer from the file's stamp,
-/// else from the history table, else "an otl newer than this one").  Returns its length;
+/// is otl 0.3.0, which reads checkpoint formats 2, 3, 4" (for a newer format the writer from
+/// the file's stamp when that names a release after this one, else "an otl newer than this
+/// one"; for an older format the release from the history table).  Returns its length;
 /// 0 (and out = "") when the version is readable or the kind unknown.
 std::size_t describe_unreadable_format(ConstByteSpan bytes, char* out, std::size_t capacity) noexcept;
 
