@@ -212,6 +212,60 @@ TEST_CASE("output set: tentative and confirmed tracks, static objects use the ca
   CHECK(small.size() == 1);
 }
 
+TEST_CASE("collect_live: slot, this frame's measurement, spawn, last update time and state of every live track",
+          "[track][output]") {
+  TrackerHarness h;
+  otl::StaticVector<TrackOutput, 8> live;
+  otl::StaticVector<TrackOutput, 8> out;
+  // A stands at (10, 5) from frame 0; B at (-20, 0) appears at frame 2; A misses frames 6 and 7.
+  for (std::uint32_t k = 0; k < 10; ++k) {
+    std::vector<Measurement> m;
+    const bool a_seen = k != 6 && k != 7;
+    if (a_seen) m.push_back(measurement(10.0F, 5.0F, 70 + k));
+    if (k >= 2) m.push_back(measurement(-20.0F, 0.0F, 90 + k));
+    const double t_s = 1.5 + k * kDt;
+    REQUIRE(h.step(t_s, k, m) == Status::ok);
+    REQUIRE(h.tracker.collect_live(live) == Status::ok);
+    REQUIRE(h.tracker.collect_output(out) == Status::ok);
+    REQUIRE(live.size() == (k >= 2 ? 2U : 1U));
+    std::size_t outputs = 0;
+    for (std::size_t i = 0; i < live.size(); ++i) {
+      const TrackOutput& o = live[i];
+      INFO("frame " << k << " track " << o.id);
+      // The oracle: the tracker's own table (slot, history).
+      REQUIRE(h.tracker.slot_alive(o.slot));
+      const Track& t = h.tracker.track(o.slot);
+      CHECK(t.id == o.id);
+      if (i > 0) CHECK(o.slot > live[i - 1].slot);
+      const bool updated = t.history.back().frame == k;
+      CHECK(o.measurement == (updated ? t.history.back().measurement_index : kNoMeasurement));
+      CHECK(o.state == t.x);
+      CHECK(o.is_output == t.is_output);
+      CHECK(o.phase == t.phase);
+      const bool is_a = o.id == 1;
+      CHECK(o.spawned == (is_a ? k == 0 : k == 2));
+      if (is_a) {
+        CHECK(o.measurement == (a_seen ? 70 + k : kNoMeasurement));
+        CHECK(o.last_update_s == 1.5 + (a_seen ? k : 5U) * kDt);
+      } else {
+        CHECK(o.measurement == 90 + k);
+        CHECK(o.last_update_s == t_s);
+      }
+      if (o.is_output) {
+        REQUIRE(outputs < out.size());
+        CHECK(out[outputs].id == o.id);
+        CHECK(out[outputs].slot == o.slot);
+        CHECK(out[outputs].measurement == o.measurement);
+        ++outputs;
+      }
+    }
+    CHECK(outputs == out.size());
+  }
+  otl::StaticVector<TrackOutput, 1> small;
+  CHECK(h.tracker.collect_live(small) == Status::capacity_exceeded);
+  CHECK(small.size() == 1);
+}
+
 TEST_CASE("redundancy removal keeps the oldest of overlapping outputs", "[track][output]") {
   TrackerHarness h;
   for (std::uint32_t k = 0; k < 6; ++k) h.step(k * kDt, k, {measurement(10.0F, 5.0F, 0)});

@@ -8,40 +8,17 @@
 #include <vector>
 
 #include "bench.hpp"
-#include "otl/core/random.hpp"
 #include "otl/track/tracker.hpp"
+#include "track_scenario.hpp"
 
 namespace {
 
 using namespace otl::track;
 
-constexpr int kTargets = 64;
-constexpr int kMeasurements = 200;
-constexpr double kDt = 0.1;
+using scenario::kLaneTargets;
+using scenario::ScenarioFrame;
+constexpr double kDt = scenario::kLaneDt;
 volatile std::size_t g_sink = 0;
-
-/// Frames of measurements: targets on a grid driving at 5..12 m/s, plus uniform clutter.
-std::vector<std::vector<Measurement>> make_frames(int count) {
-  otl::Pcg32 rng(6, 42);
-  std::vector<std::vector<Measurement>> frames(static_cast<std::size_t>(count));
-  for (int f = 0; f < count; ++f) {
-    auto& m = frames[static_cast<std::size_t>(f)];
-    for (int i = 0; i < kMeasurements; ++i) {
-      Measurement z;
-      if (i < kTargets) {
-        const float speed = 5.0F + 0.11F * static_cast<float>(i);
-        z.x_m = -60.0F + speed * static_cast<float>(f * kDt) + 0.15F * static_cast<float>(rng.normal());
-        z.y_m = -126.0F + 4.0F * static_cast<float>(i) + 0.15F * static_cast<float>(rng.normal());
-      } else {
-        z.x_m = rng.uniform_float(-80.0F, 80.0F);
-        z.y_m = rng.uniform_float(-130.0F, 130.0F);
-      }
-      z.index = static_cast<std::uint32_t>(i);
-      m.push_back(z);
-    }
-  }
-  return frames;
-}
 
 /// The baseline: x = (px, py, vx, vy), F = CV, Q white acceleration, H = position.
 struct CvKalman {
@@ -92,12 +69,8 @@ struct TrackerRun {
   FrameReport report;
   int frame = 0;
 
-  void step(const std::vector<std::vector<Measurement>>& frames) {
-    const auto& m = frames[static_cast<std::size_t>(frame)];
-    FrameInput in;
-    in.timestamp_s = frame * kDt;
-    in.frame = static_cast<std::uint32_t>(frame);
-    in.measurements = otl::Span<const Measurement>(m.data(), m.size());
+  void step(const std::vector<ScenarioFrame>& frames) {
+    const FrameInput in = frames[static_cast<std::size_t>(frame)].input(static_cast<std::uint32_t>(frame));
     tracker.step(in, report);
     g_sink = report.live_tracks;
     ++frame;
@@ -110,17 +83,17 @@ int main(int argc, char** argv) {
   const otl::bench::Options options = otl::bench::parse_options(argc, argv);
   const int warmup = 20;
   const int frames_needed = warmup + 2 * (options.repeat + 1) + 2;
-  const auto frames = make_frames(frames_needed);
+  const auto frames = scenario::lane_frames(frames_needed);
 
   // Baseline: 64 CV Kalman filters initialised on the targets.
-  std::vector<CvKalman> kfs(kTargets);
-  for (int i = 0; i < kTargets; ++i) {
-    kfs[static_cast<std::size_t>(i)].x << frames[0][static_cast<std::size_t>(i)].x_m,
-        frames[0][static_cast<std::size_t>(i)].y_m, 5.0F, 0.0F;
+  std::vector<CvKalman> kfs(kLaneTargets);
+  for (int i = 0; i < kLaneTargets; ++i) {
+    const Measurement& z = frames[0].measurements[static_cast<std::size_t>(i)];
+    kfs[static_cast<std::size_t>(i)].x << z.x_m, z.y_m, 5.0F, 0.0F;
   }
   int kf_frame = 1;
   const auto kf_time = otl::bench::time_runs(options.repeat, [&] {
-    const auto& m = frames[static_cast<std::size_t>(kf_frame++ % frames_needed)];
+    const auto& m = frames[static_cast<std::size_t>(kf_frame++ % frames_needed)].measurements;
     for (CvKalman& kf : kfs) kf.step(m, static_cast<float>(kDt));
   });
 
@@ -128,12 +101,18 @@ int main(int argc, char** argv) {
     TrackerRun run(config);
     for (int f = 0; f < warmup; ++f) run.step(frames);
     const auto t = otl::bench::time_runs(options.repeat, [&] { run.step(frames); });
-    std::printf("  (%s: %zu live tracks, %zu measurements, status %s)\n", name, run.report.live_tracks,
-                run.report.measurements_used, otl::to_string(run.report.status));
+    // The state digest of the last frame (tests/test_track_digest.cpp checks fixed runs):
+    // equal before and after a speed change at the same --repeat, or the tracks moved.
+    scenario::Digest digest;
+    scenario::add_report(digest, run.report);
+    scenario::add_tracker(digest, run.tracker);
+    std::printf("  (%s: %zu live tracks, %zu measurements, status %s, %d frames, state digest 0x%08x)\n", name,
+                run.report.live_tracks, run.report.measurements_used, otl::to_string(run.report.status), run.frame,
+                digest.value());
     return t;
   };
   TrackerConfig config;
-  config.max_tracks = kTargets;
+  config.max_tracks = kLaneTargets;
   const auto imm_time = run_tracker(config, "nearest");
   config.association = Association::all_gated;
   const auto all_time = run_tracker(config, "all_gated");

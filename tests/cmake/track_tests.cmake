@@ -2,7 +2,7 @@
 otl_add_test(otl_track_tests
   SOURCES
     test_track_models.cpp test_track_filter.cpp test_track_tracker.cpp test_track_scenarios.cpp
-    test_track_faults.cpp test_track_output_rules.cpp
+    test_track_faults.cpp test_track_output_rules.cpp test_track_digest.cpp
   LIBS otl::track otl::alloc_counter)
 target_include_directories(otl_track_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/track/src)
 otl_report_skips(otl_track_tests)

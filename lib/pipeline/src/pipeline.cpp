@@ -59,10 +59,9 @@ Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock)
       feature_rows_.init(arena, clusters * f),
       annotations_.init(arena, clusters),
       measurements_.init(arena, clusters),
-      track_outputs_.init(arena, tracks),
+      live_tracks_.init(arena, tracks),
       tracks_.init(arena, tracks),
       live_ids_.init(arena, tracks),
-      slot_ids_.init(arena, tracks),
       slot_votes_.init(arena, tracks * kK),
       cluster_slots_.init(arena, clusters),
   };
@@ -71,9 +70,7 @@ Status Pipeline::init(const PipelineConfig& config, Arena& arena, ClockUs clock)
   }
   if (arena.is_counting()) return Status::ok;  // required_bytes(): storage counted, nothing to set up
   feature_rows_.resize(clusters * f);
-  slot_ids_.resize(tracks);
   slot_votes_.resize(tracks * kK);
-  for (std::uint32_t& id : slot_ids_) id = 0;
   kept_learned_ = true;
   learning_enabled_ = true;
   counters_ = RunCounters{};
@@ -108,7 +105,7 @@ void Pipeline::reset() noexcept {
   tracker_.reset();
   live_ids_.clear();
   discriminator_.retire_absent(live_ids_.span());  // ids are never reused: slot votes restart by themselves
-  track_outputs_.clear();
+  live_tracks_.clear();
   tracks_.clear();
 }
 
@@ -265,8 +262,8 @@ void Pipeline::run_tracker(const Frame& frame) noexcept {
     m.index = static_cast<std::uint32_t>(i);
     measurements_.push_back(m);
   }
-  // The tracker's frame number is the pipeline's own step count: unique even when the
-  // caller's frame indices repeat, so "associated this frame" is exact.
+  // The tracker's frame number (its history) is the pipeline's own step count: unique even
+  // when the caller's frame indices repeat.
   const auto step_number = static_cast<std::uint32_t>(counters_.frames);
   const track::FrameInput input{frame.timestamp_s, step_number, measurements_.span(), frame.sensor_to_world};
   // Gaps and clock jumps are the tracker's (its fault rules); tracks it closes lose their
@@ -274,29 +271,21 @@ void Pipeline::run_tracker(const Frame& frame) noexcept {
   const Status s = tracker_.step(input, track_report_);
   if ((track_report_.faults & track::kFaultClockReanchored) != 0U) raise(kFrameTrackerGap, Status::ok);
   if ((track_report_.faults & ~track::kFaultClockReanchored) != 0U) raise(kFrameTrackerFault, s);
+  // Every live track (max_tracks fit): the discriminator follows tentative tracks too.
+  if (tracker_.collect_live(live_tracks_) != Status::ok) raise(kFrameTrackerFault, Status::capacity_exceeded);
   live_ids_.clear();
   cluster_slots_.clear();
   cluster_slots_.resize(clusters_.size());
   for (std::uint32_t& slot : cluster_slots_) slot = kNoSlot;
-  for (std::size_t slot = 0; slot < tracker_.slot_count(); ++slot) {
-    if (!tracker_.slot_alive(slot)) continue;
-    const track::Track& t = tracker_.track(slot);
+  for (const track::TrackOutput& t : live_tracks_) {
     live_ids_.push_back(t.id);
-    if (slot_ids_[slot] != t.id) {  // a new track in this slot: its learned-class vote starts empty
-      slot_ids_[slot] = t.id;
-      for (std::size_t k = 0; k < kK; ++k) slot_votes_[slot * kK + k] = 0.0F;
+    if (t.spawned) {  // a new track in its slot: its learned-class vote starts empty
+      for (std::size_t k = 0; k < kK; ++k) slot_votes_[t.slot * kK + k] = 0.0F;
     }
-    const std::int32_t c = associated_cluster(t);
-    if (c < 0 || static_cast<std::size_t>(c) >= clusters_.size()) continue;
-    clusters_[static_cast<std::size_t>(c)].track_id = t.id;
-    cluster_slots_[static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(slot);
+    if (t.measurement >= clusters_.size()) continue;  // coasted (track::kNoMeasurement)
+    clusters_[t.measurement].track_id = t.id;
+    cluster_slots_[t.measurement] = t.slot;
   }
-}
-
-std::int32_t Pipeline::associated_cluster(const track::Track& t) const noexcept {
-  // The tracker's frame number is the pipeline's step count (see run_tracker).
-  if (t.history.empty() || t.history.back().frame != static_cast<std::uint32_t>(counters_.frames)) return -1;
-  return static_cast<std::int32_t>(t.history.back().measurement_index);
 }
 
 void Pipeline::discriminate(const Frame& frame) noexcept {
@@ -352,7 +341,7 @@ void Pipeline::select_samples() noexcept {
 
 void Pipeline::predict_tracks() noexcept {
   // Per-slot vote: the sum of the learned distributions of the clusters the track was
-  // associated with (reset in run_tracker when the slot's id changes).
+  // associated with (emptied in run_tracker when a track spawns in the slot).
   for (std::size_t i = 0; i < clusters_.size(); ++i) {
     const ClusterOutput& c = clusters_[i];
     if (cluster_slots_[i] == kNoSlot || c.predicted_class == label::kUnknownClass) continue;
@@ -360,12 +349,11 @@ void Pipeline::predict_tracks() noexcept {
     for (std::size_t k = 0; k < kK; ++k) votes[k] += c.distribution[k];
   }
   tracks_.clear();
-  if (tracker_.collect_output(track_outputs_) != Status::ok) raise(kFrameTrackerFault, Status::capacity_exceeded);
-  for (const track::TrackOutput& out : track_outputs_) {
+  for (const track::TrackOutput& out : live_tracks_) {
+    if (!out.is_output) continue;
     TrackOutput t;
     t.track = out;
-    const auto slot = static_cast<std::size_t>(out.track - &tracker_.track(0));
-    t.cluster = associated_cluster(*out.track);
+    t.cluster = out.measurement == track::kNoMeasurement ? -1 : static_cast<std::int32_t>(out.measurement);
     for (std::int32_t k = 0; k < static_cast<std::int32_t>(kK); ++k) {
       const float p = discriminator_.probability(out.id, k);
       if (p > t.probability) {
@@ -373,7 +361,7 @@ void Pipeline::predict_tracks() noexcept {
         t.accepted_class = p > config_.discriminator.track_probability_min ? k : label::kUnknownClass;
       }
     }
-    const float* votes = slot_votes_.data() + slot * kK;
+    const float* votes = slot_votes_.data() + out.slot * kK;
     float sum = 0.0F;
     for (std::size_t k = 0; k < kK; ++k) sum += votes[k];
     if (sum > 0.0F) {

@@ -142,6 +142,10 @@ Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
   report = FrameReport{};
   report.faults = clock.faults;
   report.dt_s = clock.dt_s;
+  for (Track& t : tracks_) {  // this frame's association starts empty
+    t.frame_measurement = kNoMeasurement;
+    t.spawned = false;
+  }
   // The output warm-up (output_at_start) restarts with the clock: first frame, reset(), gap.
   const bool restart = !has_time_ || (clock.faults & kFaultTimeGap) != 0U;
   frames_since_start_ = restart ? 0U : (frames_since_start_ < 0xFFFFFFFFU ? frames_since_start_ + 1U : frames_since_start_);
@@ -457,6 +461,8 @@ void Tracker::associate(Track& track, const Gated& best, const FrameInput& input
   update_box(track, m, input, first);
   track.last_nis = best.nis;
   track.misses = 0;
+  track.frame_measurement = m.index;
+  track.last_update_s = input.timestamp_s;
   if (m.annotator_class != kUnknownClass) {
     track.label = m.annotator_class;
     track.label_score = m.annotator_score;
@@ -582,6 +588,7 @@ void Tracker::spawn(const FrameInput& input, std::uint32_t measurement) noexcept
   t.speeds.clear();
   t.first_position = z;
   t.frozen_noise_dt_s = 0.0F;
+  t.spawned = true;
   associate(t, Gated{measurement, 0.0F}, input);
   update_static_and_output(t);
 }
@@ -649,29 +656,43 @@ void Tracker::release_dead() noexcept {
   }
 }
 
-Status Tracker::collect_output(VectorRef<TrackOutput>& out) const noexcept {
+Status Tracker::collect_output(VectorRef<TrackOutput>& out) const noexcept { return collect(out, true); }
+
+Status Tracker::collect_live(VectorRef<TrackOutput>& out) const noexcept { return collect(out, false); }
+
+Status Tracker::collect(VectorRef<TrackOutput>& out, bool output_only) const noexcept {
   out.clear();
   Status status = Status::ok;
   for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
     const Track& t = tracks_[slot];
-    if (t.stage == kStageDead || !t.is_output) continue;
-    TrackOutput o;
-    o.id = t.id;
-    o.phase = t.phase;
-    o.position = t.output_position;
-    o.z_m = t.z_m;
-    o.size_m = t.size_m;
-    o.yaw_rad = t.output_yaw_rad;
-    o.speed_mps = t.x(kSpeed);
-    o.yaw_rate_radps = t.x(kYawRate);
-    o.is_static = t.is_static;
-    o.label = t.label;
-    o.label_score = t.label_score;
-    o.model = t.dominant_model();
-    o.track = &t;
-    if (out.push_back(o) != Status::ok) status = Status::capacity_exceeded;
+    if (t.stage == kStageDead || (output_only && !t.is_output)) continue;
+    if (out.push_back(output_of(slot)) != Status::ok) status = Status::capacity_exceeded;
   }
   return status;
+}
+
+TrackOutput Tracker::output_of(std::size_t slot) const noexcept {
+  const Track& t = tracks_[slot];
+  TrackOutput o;
+  o.id = t.id;
+  o.slot = static_cast<std::uint32_t>(slot);
+  o.measurement = t.frame_measurement;
+  o.spawned = t.spawned;
+  o.is_output = t.is_output;
+  o.last_update_s = t.last_update_s;
+  o.state = t.x;
+  o.phase = t.phase;
+  o.position = t.output_position;
+  o.z_m = t.z_m;
+  o.size_m = t.size_m;
+  o.yaw_rad = t.output_yaw_rad;
+  o.speed_mps = t.x(kSpeed);
+  o.yaw_rate_radps = t.x(kYawRate);
+  o.is_static = t.is_static;
+  o.label = t.label;
+  o.label_score = t.label_score;
+  o.model = t.dominant_model();
+  return o;
 }
 
 }  // namespace otl::track

@@ -251,8 +251,6 @@ class Pipeline {
   void label_clusters_directly(const Frame& frame) noexcept;
   void select_samples() noexcept;
   void predict_tracks() noexcept;
-  /// The cluster t was associated with in this step, -1 when it coasted.
-  std::int32_t associated_cluster(const track::Track& t) const noexcept;
   Status learn_kept() noexcept;
   void finish_frame() noexcept;
 
@@ -277,11 +275,11 @@ class Pipeline {
   BoundedVector<float> feature_rows_;        ///< max_clusters x F
   BoundedVector<label::Annotation> annotations_;
   BoundedVector<track::Measurement> measurements_;
-  BoundedVector<track::TrackOutput> track_outputs_;
+  BoundedVector<track::TrackOutput> live_tracks_;  ///< every live track after this step (the tracker's view)
   BoundedVector<TrackOutput> tracks_;
   BoundedVector<std::uint32_t> live_ids_;
-  /// Per tracker slot: the id it held and the sum of its clusters' predicted distributions.
-  BoundedVector<std::uint32_t> slot_ids_;
+  /// Per tracker slot: the sum of its track's clusters' predicted distributions (emptied
+  /// when a track spawns in the slot).
   BoundedVector<float> slot_votes_;
   BoundedVector<std::uint32_t> cluster_slots_;  ///< per cluster: the tracker slot associated with it, or none
   label::SampleBatch emitted_;               ///< the label source's samples of this frame

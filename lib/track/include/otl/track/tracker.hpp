@@ -7,8 +7,10 @@
 //   otl::Arena arena(buffer.data(), buffer.size());
 //   tracker.init(config, arena);
 //   per frame: FrameInput in{t_s, frame, measurements, &sensor_to_world /* or nullptr */};
-//              FrameReport report; tracker.step(in, report);
-//              for (i < tracker.slot_count()) if (tracker.slot_alive(i)) read tracker.track(i)
+//              FrameReport report; tracker.step(in, report);      // gaps, clock faults: report.faults
+//              tracker.collect_output(out);   // the output set; collect_live(out): every live track
+//   Each TrackOutput says which measurement updated the track this frame (Measurement::index),
+//   its slot, when it was last updated and its state: a caller needs nothing else.
 
 #include <cstddef>
 #include <cstdint>
@@ -39,8 +41,11 @@ struct Measurement {
   Box3 box;                                     ///< carried along, never used by the filter
   std::int32_t annotator_class = kUnknownClass; ///< 0 car, 1 pedestrian, 2 cyclist, kUnknownClass
   float annotator_score = 1.0F;                 ///< the annotator's score (IoU), 1.0 for unknown
-  std::uint32_t index = 0;                      ///< caller's id (cluster index); echoed in the history
+  std::uint32_t index = 0;                      ///< caller's id (cluster index), not kNoMeasurement; echoed in the history and TrackOutput::measurement
 };
+
+/// TrackOutput::measurement of a track no measurement updated this frame (it coasted).
+constexpr std::uint32_t kNoMeasurement = 0xFFFFFFFFU;
 
 /// One frame of input.  timestamp_s should increase by at most config.max_dt_s; longer gaps,
 /// repeated and backward timestamps are handled by the fault rules of docs/design/track.md.
@@ -109,6 +114,10 @@ struct Track {
   Vec2f first_position = Vec2f::Zero();  ///< spawn measurement, for the second initialisation
   float frozen_noise_dt_s = 0.0F;        ///< reference_process_noise: the dt Q was frozen at (0 = not yet)
   StaticRingBuffer<float, kMaxSpeedHistory> speeds;  ///< |v| history for the static test
+  // This frame's association, for TrackOutput (set by step()).
+  std::uint32_t frame_measurement = kNoMeasurement;  ///< Measurement::index associated this frame, or none
+  double last_update_s = 0.0;                     ///< timestamp of the last frame with an association
+  bool spawned = false;                           ///< started this frame
 };
 
 /// Health bits of one step (stable positions).
@@ -155,9 +164,22 @@ struct FrameReport {
   std::size_t output_tracks = 0;
 };
 
-/// One output object (tracks with is_output), tracking frame.
+/// One track as the tracker hands it out after a step (collect_output: the output set,
+/// collect_live: every live track), tracking frame.  Everything a caller needs to follow a
+/// track from frame to frame; the Track behind it stays the tracker's.
 struct TrackOutput {
   std::uint32_t id = 0;
+  /// Its row of the track table, stable while the track lives; a later track may take the
+  /// slot once it died (spawned says when), so per-track storage of a caller can be indexed
+  /// by slot (< TrackerConfig::max_tracks).
+  std::uint32_t slot = 0;
+  /// Measurement::index of the measurement this frame's step updated it with (on its first
+  /// frame the one it started from), kNoMeasurement when it coasted.
+  std::uint32_t measurement = kNoMeasurement;
+  bool spawned = false;     ///< started in this step (a new occupant of its slot)
+  bool is_output = false;   ///< in the output set (collect_output's tracks)
+  double last_update_s = 0.0;  ///< FrameInput::timestamp_s of the last step that updated it with a measurement
+  StateVec state = StateVec::Zero();  ///< merged IMM mean [px, py, v, yaw, yaw rate] (state.hpp)
   TrackPhase phase = TrackPhase::dead;
   Vec2f position = Vec2f::Zero();
   float z_m = 0.0F;               ///< filtered box centre height
@@ -169,7 +191,6 @@ struct TrackOutput {
   std::int32_t label = kUnknownClass;
   float label_score = 0.0F;
   MotionModel model = MotionModel::cv;
-  const Track* track = nullptr;  ///< valid until the next step()/reset()
 };
 
 class Tracker {
@@ -212,7 +233,11 @@ class Tracker {
   /// Copies the output set of the last step (tracks in slot order); capacity_exceeded when
   /// out is too small (what fits is kept).
   Status collect_output(VectorRef<TrackOutput>& out) const noexcept;
+  /// Copies every live track of the last step, output or not (is_output says), in slot
+  /// order; capacity_exceeded when out is too small (what fits is kept; max_tracks always fits).
+  Status collect_live(VectorRef<TrackOutput>& out) const noexcept;
 
+  // Inspection of the track table (tests, tools); collect_output / collect_live are the API.
   std::size_t slot_count() const noexcept { return tracks_.size(); }
   bool slot_alive(std::size_t slot) const noexcept { return slot < tracks_.size() && tracks_[slot].stage != 0; }
   const Track& track(std::size_t slot) const noexcept { return tracks_[slot]; }
@@ -263,6 +288,9 @@ class Tracker {
   void remove_redundant(FrameReport& report) noexcept;
   void kill(Track& track) noexcept;
   void release_dead() noexcept;
+  /// Appends the live tracks with is_output (output_only) or all of them to out.
+  Status collect(VectorRef<TrackOutput>& out, bool output_only) const noexcept;
+  TrackOutput output_of(std::size_t slot) const noexcept;
 
   TrackerConfig config_{};
   UnscentedWeights weights_{};
