@@ -1,5 +1,6 @@
 #include "otl/track/tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "imm_pda.hpp"
@@ -83,6 +84,7 @@ Status Tracker::init(const TrackerConfig& config, Arena& arena) noexcept {
                           positions_.init(arena, config.max_measurements) == Status::ok &&
                           source_.init(arena, config.max_measurements) == Status::ok &&
                           used_.init(arena, config.max_measurements) == Status::ok &&
+                          by_x_.init(arena, config.max_measurements) == Status::ok &&
                           output_slots_.init(arena, config.max_tracks) == Status::ok &&
                           unique_positions_.init(arena, config.max_tracks) == Status::ok &&
                           redundant_.init(arena, config.max_tracks) == Status::ok;
@@ -216,6 +218,7 @@ void Tracker::bridge_gap(const ClockStep& clock, float step_dt, const FrameInput
   positions_.clear();  // the missed frames are empty: nothing gates, nothing spawns
   source_.clear();
   used_.clear();
+  by_x_.clear();
   for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
     if (!slot_alive(slot)) continue;
     Track& track = tracks_[slot];
@@ -268,6 +271,11 @@ void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) 
     used_.push_back(0U);
   }
   report.measurements_used = positions_.size();
+  by_x_.clear();
+  for (std::size_t i = 0; i < positions_.size(); ++i) {
+    by_x_.push_back(ByX{positions_[i].x(), static_cast<std::uint32_t>(i)});
+  }
+  std::sort(by_x_.begin(), by_x_.end(), [](const ByX& a, const ByX& b) { return a.x < b.x; });
 }
 
 void Tracker::update_track(Track& track, float dt, const FrameInput& input, FrameReport& report) noexcept {
@@ -369,26 +377,61 @@ bool Tracker::innovations_for(Track& track, Innovations& inn, FrameReport& repor
 void Tracker::gate(const PositionInnovation& inn, StaticVector<Gated, kMaxGated>& gated, FrameReport& report) noexcept {
   const std::size_t cap = config_.max_gated_per_track;
   std::size_t overflow = 0;
-  for (std::size_t i = 0; i < positions_.size(); ++i) {
+  std::size_t first = 0;
+  std::size_t last = 0;
+  gate_window(inn, first, last);
+  // Smallest NIS first, equal NIS lower measurement index first (the order the window is
+  // visited in does not matter: the cap keeps the smallest by this order).
+  const auto before = [](const Gated& a, const Gated& b) {
+    return a.nis < b.nis || (a.nis == b.nis && a.measurement < b.measurement);
+  };
+  for (std::size_t k = first; k < last; ++k) {
+    const std::uint32_t i = by_x_[k].measurement;
     const float nis = inn.nis(positions_[i]);
     if (!(nis < config_.gate_threshold)) continue;
+    const Gated candidate{i, nis};
     if (gated.size() == cap) {
       ++overflow;
-      if (!(nis < gated.back().nis)) continue;
+      if (!before(candidate, gated.back())) continue;
       gated.pop_back();
     }
-    // Sorted insertion, smallest NIS first; equal NIS keeps the lower measurement index first.
-    gated.push_back(Gated{static_cast<std::uint32_t>(i), nis});
-    for (std::size_t k = gated.size() - 1; k > 0 && gated[k].nis < gated[k - 1].nis; --k) {
-      const Gated tmp = gated[k];
-      gated[k] = gated[k - 1];
-      gated[k - 1] = tmp;
+    gated.push_back(candidate);
+    for (std::size_t m = gated.size() - 1; m > 0 && before(gated[m], gated[m - 1]); --m) {
+      const Gated tmp = gated[m];
+      gated[m] = gated[m - 1];
+      gated[m - 1] = tmp;
     }
   }
   if (overflow > 0) {
     report.gated_overflow += overflow;
     report.faults |= kFaultGatedCap;
   }
+}
+
+void Tracker::gate_window(const PositionInnovation& inn, std::size_t& first, std::size_t& last) const noexcept {
+  first = 0;
+  last = by_x_.size();
+  // NIS = nu^T A nu with A = S^-1 (a, b; b, c) is at least nu_x^2 (ac - b^2) / c whatever
+  // nu_y, so a measurement gates only where nu_x^2 < gamma c / (ac - b^2).  The float NIS
+  // differs from that exact form by at most 4 ulp times (1 + |rho|) / (1 - |rho|) of it
+  // (rho = b / sqrt(ac)): with rho^2 <= 0.998 below 0.05 %, so a 1 % wider window holds every
+  // measurement the NIS test can pass.  Nearly degenerate S (or one not finite): the whole frame.
+  const double a = static_cast<double>(inn.inverse(0, 0));
+  const double c = static_cast<double>(inn.inverse(1, 1));
+  const double b = 0.5 * (static_cast<double>(inn.inverse(0, 1)) + static_cast<double>(inn.inverse(1, 0)));
+  const double det = a * c - b * b;
+  if (!(a > 0.0) || !(c > 0.0) || !std::isfinite(det) || !(det > 0.002 * a * c)) return;
+  const double half_width = std::sqrt(1.01 * static_cast<double>(config_.gate_threshold) * c / det) * 1.001;
+  const double centre = static_cast<double>(inn.predicted(kMx));
+  if (!std::isfinite(half_width) || !std::isfinite(centre)) return;
+  const double low = centre - half_width;
+  const double high = centre + half_width;
+  const ByX* begin = by_x_.begin();
+  const ByX* end = by_x_.end();
+  const ByX* from = std::lower_bound(begin, end, low, [](const ByX& m, double v) { return static_cast<double>(m.x) < v; });
+  const ByX* to = std::upper_bound(from, end, high, [](double v, const ByX& m) { return v < static_cast<double>(m.x); });
+  first = static_cast<std::size_t>(from - begin);
+  last = static_cast<std::size_t>(to - begin);
 }
 
 void Tracker::second_initialisation(Track& track, const Gated& best, float dt) noexcept {

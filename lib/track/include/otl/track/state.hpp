@@ -38,9 +38,16 @@ static_assert(kPx + 1 == kPy, "the measurement is the leading position block of 
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// a wrapped to [-pi, pi] (IEEE remainder: exact, the same on every platform).
-inline float wrap_angle(float a) noexcept { return std::remainder(a, static_cast<float>(2.0 * kPi)); }
-inline double wrap_angle(double a) noexcept { return std::remainder(a, 2.0 * kPi); }
+/// a wrapped to [-pi, pi] (IEEE remainder: exact, the same on every platform).  An angle
+/// already within half the period is its own remainder (quotient 0; +-half rounds to the even
+/// quotient 0), so it skips the library call — the same value bit for bit, and the tracker's
+/// angles nearly always are.
+template <class Scalar>
+Scalar wrap_angle_to(Scalar a, Scalar period) noexcept {
+  return std::fabs(a) <= period * Scalar(0.5) ? a : std::remainder(a, period);
+}
+inline float wrap_angle(float a) noexcept { return wrap_angle_to(a, static_cast<float>(2.0 * kPi)); }
+inline double wrap_angle(double a) noexcept { return wrap_angle_to(a, 2.0 * kPi); }
 
 /// True when every coefficient is finite.
 template <class Derived>

@@ -252,6 +252,11 @@ class Tracker {
     std::uint32_t measurement = 0;  ///< index into the frame's accepted measurements
     float nis = 0.0F;
   };
+  /// An accepted measurement keyed by its tracking-frame x (the gate's sorted index).
+  struct ByX {
+    float x = 0.0F;
+    std::uint32_t measurement = 0;  ///< index into the frame's accepted measurements
+  };
   struct Innovations {
     PositionInnovation model[kModelCount];
     int widest = 0;  ///< model whose S has the largest determinant (gating)
@@ -276,6 +281,8 @@ class Tracker {
   bool predict_track(Track& track, float dt, FrameReport& report) noexcept;
   bool innovations_for(Track& track, Innovations& inn, FrameReport& report) noexcept;
   void gate(const PositionInnovation& inn, StaticVector<Gated, kMaxGated>& gated, FrameReport& report) noexcept;
+  /// The run [first, last) of by_x_ holding every measurement that can gate against inn.
+  void gate_window(const PositionInnovation& inn, std::size_t& first, std::size_t& last) const noexcept;
   void second_initialisation(Track& track, const Gated& best, float dt) noexcept;
   void filter_update(Track& track, const Innovations& inn, const StaticVector<Gated, kMaxGated>& gated) noexcept;
   void associate(Track& track, const Gated& best, const FrameInput& input) noexcept;
@@ -302,6 +309,7 @@ class Tracker {
   BoundedVector<Vec2f> positions_;           ///< tracking frame
   BoundedVector<std::uint32_t> source_;      ///< index into FrameInput::measurements
   BoundedVector<std::uint8_t> used_;         ///< gated by some track: does not spawn
+  BoundedVector<ByX> by_x_;                  ///< the accepted measurements sorted by x (gating)
   BoundedVector<std::uint32_t> output_slots_;  ///< redundancy removal: slots of the output set
   BoundedVector<Vec2f> unique_positions_;      ///< redundancy removal: position pool
   BoundedVector<std::uint8_t> redundant_;      ///< redundancy removal: per output, loses a group

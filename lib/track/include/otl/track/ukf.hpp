@@ -61,20 +61,40 @@ bool cholesky_lower(const Eigen::Matrix<Scalar, N, N>& a, Eigen::Matrix<Scalar, 
 /// positive and finite (a covariance must be positive definite).  det_out receives det(m).
 bool invert_spd2(const MeasCov& m, MeasCov& inverse, float& det_out) noexcept;
 
+namespace detail {
+
+/// Rows of the sigma-point column arrays below: kStateDim padded to whole SIMD pairs of
+/// doubles (the pad row is 0 and never read back).
+constexpr int kPaddedStateDim = kStateDim + 1;
+/// One column per sigma-point deviation (i >= 1), contiguous, so that the covariance sum
+/// below runs as plain column loops (SSE2 / NEON on hosts that have them; the same scalar
+/// operations on every target, only their grouping into registers differs).
+using SigmaColumns = double[2 * kStateDim][kPaddedStateDim];
+
+}  // namespace detail
+
 /// UKF prediction with an arbitrary increment function inc(x) = f(x) - x (double in,
 /// double out; see state_increment), additive noise q.  On success x, p hold the predicted
 /// mean (yaw wrapped) and the symmetrised covariance; Status::numerical_failure (x, p
 /// untouched) when p has no Cholesky factor or the result is not finite.
+///
+/// Arithmetic (fixed: results are compared bit for bit, tests/test_track_digest.cpp): with
+/// e_i = Wi d_i, mean = (x0 + f(x0) - x0) + sum_i e_i (summed in sigma-point order) and
+/// P(r, c) = (beta - alpha^2) dbar_r dbar_c + sum_i e_i(r) d_i(c), each product formed as
+/// (weight * first factor) * second factor, the terms added in sigma-point order.
 template <class Increment>
 Status unscented_predict(const UnscentedWeights& w, const Increment& increment, const StateCov& q, StateVec& x,
                          StateCov& p) noexcept {
   using Vec = StateVecT<double>;
   using Mat = StateCovT<double>;
+  constexpr int kSigma = 2 * kStateDim;
+  constexpr int kRows = detail::kPaddedStateDim;
   const Vec x0 = x.cast<double>();
   Mat root;
   if (!cholesky_lower(Mat(p.cast<double>()), root)) return Status::numerical_failure;
   const Vec base = increment(x0);
-  Vec deviation[2 * kStateDim];
+  alignas(16) detail::SigmaColumns deviation;  // d_i
+  alignas(16) detail::SigmaColumns weighted;   // e_i = Wi d_i
   Vec mean_deviation = Vec::Zero();
   for (int k = 0; k < kStateDim; ++k) {
     for (int side = 0; side < 2; ++side) {
@@ -83,16 +103,38 @@ Status unscented_predict(const UnscentedWeights& w, const Increment& increment, 
       sigma(kYaw) = wrap_angle(sigma(kYaw));
       Vec d = delta + (increment(sigma) - base);
       d(kYaw) = wrap_angle(d(kYaw));
-      deviation[2 * k + side] = d;
-      mean_deviation += w.outer * d;
+      double* dev = deviation[2 * k + side];
+      double* wdev = weighted[2 * k + side];
+      for (int r = 0; r < kStateDim; ++r) {
+        dev[r] = d(r);
+        wdev[r] = w.outer * d(r);
+        mean_deviation(r) += wdev[r];
+      }
+      dev[kStateDim] = 0.0;
+      wdev[kStateDim] = 0.0;
     }
   }
-  Mat cov = w.center_excess * (mean_deviation * mean_deviation.transpose());
-  for (const Vec& d : deviation) cov += w.outer * (d * d.transpose());
+  alignas(16) double cov[kStateDim][kRows];  // column c, row r
+  double scaled_mean[kRows];
+  for (int r = 0; r < kStateDim; ++r) scaled_mean[r] = w.center_excess * mean_deviation(r);
+  scaled_mean[kStateDim] = 0.0;
+  for (int c = 0; c < kStateDim; ++c) {
+    for (int r = 0; r < kRows; ++r) cov[c][r] = scaled_mean[r] * mean_deviation(c);
+  }
+  for (int i = 0; i < kSigma; ++i) {
+    for (int c = 0; c < kStateDim; ++c) {
+      const double factor = deviation[i][c];
+      for (int r = 0; r < kRows; ++r) cov[c][r] += weighted[i][r] * factor;
+    }
+  }
   Vec mean = x0 + base + mean_deviation;
   mean(kYaw) = wrap_angle(mean(kYaw));
+  StateCov cov_f;
+  for (int c = 0; c < kStateDim; ++c) {
+    for (int r = 0; r < kStateDim; ++r) cov_f(r, c) = static_cast<float>(cov[c][r]) + q(r, c);
+  }
   const StateVec mean_f = mean.cast<float>();
-  const StateCov cov_f = symmetrized<float, kStateDim>(cov.cast<float>() + q);
+  cov_f = symmetrized<float, kStateDim>(cov_f);
   if (!all_finite(mean_f) || !all_finite(cov_f)) return Status::numerical_failure;
   x = mean_f;
   p = cov_f;
