@@ -4,40 +4,6 @@
 
 namespace otl::track {
 
-template <class Scalar>
-StateVecT<Scalar> state_increment(MotionModel model, const StateVecT<Scalar>& x, Scalar dt) noexcept {
-  StateVecT<Scalar> inc = StateVecT<Scalar>::Zero();
-  const Scalar v = x(kSpeed);
-  const Scalar yaw = x(kYaw);
-  const Scalar yaw_rate = x(kYawRate);
-  switch (model) {
-    case MotionModel::cv:
-      inc(kPx) = v * std::cos(yaw) * dt;
-      inc(kPy) = v * std::sin(yaw) * dt;
-      inc(kYawRate) = -yaw_rate;
-      break;
-    case MotionModel::ctrv:
-      if (std::fabs(yaw_rate) > static_cast<Scalar>(kCtrvMinYawRate)) {
-        const Scalar end_yaw = yaw + yaw_rate * dt;
-        inc(kPx) = v / yaw_rate * (std::sin(end_yaw) - std::sin(yaw));
-        inc(kPy) = v / yaw_rate * (std::cos(yaw) - std::cos(end_yaw));
-      } else {
-        inc(kPx) = v * std::cos(yaw) * dt;
-        inc(kPy) = v * std::sin(yaw) * dt;
-      }
-      inc(kYaw) = yaw_rate * dt;
-      break;
-    case MotionModel::rm:
-      inc(kSpeed) = -v;
-      inc(kYawRate) = -yaw_rate;
-      break;
-  }
-  return inc;
-}
-
-template StateVecT<float> state_increment<float>(MotionModel, const StateVecT<float>&, float) noexcept;
-template StateVecT<double> state_increment<double>(MotionModel, const StateVecT<double>&, double) noexcept;
-
 StateVec predict_state(MotionModel model, const StateVec& x, float dt) noexcept {
   StateVec out = x + state_increment(model, x, dt);
   out(kYaw) = wrap_angle(out(kYaw));

@@ -34,8 +34,20 @@ bool invert_spd2(const MeasCov& m, MeasCov& inverse, float& det_out) noexcept {
 Status ukf_predict(const UnscentedWeights& w, MotionModel model, float dt_s, const StateCov& q, StateVec& x,
                    StateCov& p) noexcept {
   const double dt = static_cast<double>(dt_s);
-  const auto increment = [model, dt](const StateVecT<double>& s) { return state_increment<double>(model, s, dt); };
-  return unscented_predict(w, increment, q, x, p);
+  // One instantiation per model: the model's branch is resolved once, not per sigma point.
+  switch (model) {
+    case MotionModel::cv:
+      return unscented_predict(w, [dt](const StateVecT<double>& s) { return state_increment(MotionModel::cv, s, dt); },
+                               q, x, p);
+    case MotionModel::ctrv:
+      return unscented_predict(w, [dt](const StateVecT<double>& s) { return state_increment(MotionModel::ctrv, s, dt); },
+                               q, x, p);
+    case MotionModel::rm:
+      return unscented_predict(w, [dt](const StateVecT<double>& s) { return state_increment(MotionModel::rm, s, dt); },
+                               q, x, p);
+  }
+  return unscented_predict(w, [model, dt](const StateVecT<double>& s) { return state_increment(model, s, dt); }, q,
+                           x, p);
 }
 
 Status position_innovation(const StateVec& x, const StateCov& p, const MeasCov& r, PositionInnovation& out) noexcept {

@@ -2,6 +2,7 @@
 // The three motion models of the IMM (CV, CTRV, RM) and their additive process noise.
 // algorithms.md §6.2; docs/design/track.md gives the equations.
 
+#include <cmath>
 #include <cstdint>
 
 #include "otl/track/state.hpp"
@@ -23,7 +24,35 @@ constexpr float kCtrvMinYawRate = 0.001F;
 /// not wrapped).  Position never enters the increment, which lets the unscented transform
 /// work on sigma-point deviations only (see ukf.hpp).
 template <class Scalar>
-StateVecT<Scalar> state_increment(MotionModel model, const StateVecT<Scalar>& x, Scalar dt) noexcept;
+inline StateVecT<Scalar> state_increment(MotionModel model, const StateVecT<Scalar>& x, Scalar dt) noexcept {
+  StateVecT<Scalar> inc = StateVecT<Scalar>::Zero();
+  const Scalar v = x(kSpeed);
+  const Scalar yaw = x(kYaw);
+  const Scalar yaw_rate = x(kYawRate);
+  switch (model) {
+    case MotionModel::cv:
+      inc(kPx) = v * std::cos(yaw) * dt;
+      inc(kPy) = v * std::sin(yaw) * dt;
+      inc(kYawRate) = -yaw_rate;
+      break;
+    case MotionModel::ctrv:
+      if (std::fabs(yaw_rate) > static_cast<Scalar>(kCtrvMinYawRate)) {
+        const Scalar end_yaw = yaw + yaw_rate * dt;
+        inc(kPx) = v / yaw_rate * (std::sin(end_yaw) - std::sin(yaw));
+        inc(kPy) = v / yaw_rate * (std::cos(yaw) - std::cos(end_yaw));
+      } else {
+        inc(kPx) = v * std::cos(yaw) * dt;
+        inc(kPy) = v * std::sin(yaw) * dt;
+      }
+      inc(kYaw) = yaw_rate * dt;
+      break;
+    case MotionModel::rm:
+      inc(kSpeed) = -v;
+      inc(kYawRate) = -yaw_rate;
+      break;
+  }
+  return inc;
+}
 
 /// f(x) itself, heading wrapped to [-pi, pi].
 StateVec predict_state(MotionModel model, const StateVec& x, float dt) noexcept;
