@@ -308,3 +308,56 @@ TEST_CASE("IMM merge, mode probabilities and floor", "[track][imm]") {
   detail::update_mode_probabilities(mu, prior, nothing, 1e-4F);
   CHECK(mu[0] == before);
 }
+
+TEST_CASE("gate window: every measurement the float NIS test passes lies within the x half-width", "[track][gate]") {
+  // Random S from round to nearly degenerate (|rho| up to 0.9995), points sampled on and
+  // around the gate ellipse where its x extent is largest (the worst case of the bound),
+  // plus uniform points.  The bound may decline (nearly degenerate S): then the tracker
+  // scans the whole frame, so only a returned bound is checked.
+  otl::Pcg32 rng(21, 4);
+  const MeasCov r = MeasCov::Identity() * 0.0225F;
+  int bounded = 0;
+  int near_edge = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const float sx = std::pow(10.0F, rng.uniform_float(-2.0F, 2.0F));
+    const float sy = std::pow(10.0F, rng.uniform_float(-2.0F, 2.0F));
+    const float rho = rng.uniform_float(-0.9995F, 0.9995F);
+    StateCov p = StateCov::Identity();
+    p(kPx, kPx) = sx * sx;
+    p(kPy, kPy) = sy * sy;
+    p(kPx, kPy) = p(kPy, kPx) = rho * sx * sy;
+    StateVec x = StateVec::Zero();
+    x(kPx) = rng.uniform_float(-80.0F, 80.0F);
+    x(kPy) = rng.uniform_float(-80.0F, 80.0F);
+    PositionInnovation inn;
+    if (position_innovation(x, p, r, inn) != otl::Status::ok) continue;
+    const float gamma = 9.22F;
+    double half_width = 0.0;
+    if (!detail::gate_half_width_x(inn, gamma, half_width)) continue;
+    ++bounded;
+    // The ellipse nu^T S^-1 nu = gamma reaches its largest |nu_x| = sqrt(gamma S_xx) at
+    // nu = sqrt(gamma / S_xx) S e_x.
+    const double s_xx = static_cast<double>(inn.covariance(0, 0));
+    const double scale = std::sqrt(static_cast<double>(gamma) / s_xx);
+    for (int k = 0; k < 64; ++k) {
+      const double stretch = k < 48 ? 1.0 + 1e-4 * (static_cast<double>(rng.uniform_float()) - 0.5) : 1.0;
+      const double wobble = k < 48 ? 1e-3 * (static_cast<double>(rng.uniform_float()) - 0.5) : 0.0;
+      MeasVec z;
+      if (k < 48) {
+        z(0) = static_cast<float>(static_cast<double>(inn.predicted(0)) + stretch * scale * s_xx);
+        z(1) = static_cast<float>(static_cast<double>(inn.predicted(1)) +
+                                  stretch * scale * static_cast<double>(inn.covariance(1, 0)) * (1.0 + wobble));
+      } else {
+        z(0) = inn.predicted(0) + rng.uniform_float(-3.0F, 3.0F) * std::sqrt(inn.covariance(0, 0)) * 1.5F;
+        z(1) = inn.predicted(1) + rng.uniform_float(-3.0F, 3.0F) * std::sqrt(inn.covariance(1, 1)) * 1.5F;
+      }
+      if (!(inn.nis(z) < gamma)) continue;
+      ++near_edge;
+      const float nu_x = z(0) - inn.predicted(0);
+      INFO("trial " << trial << " rho " << rho << " nu_x " << nu_x << " half width " << half_width);
+      REQUIRE(std::fabs(static_cast<double>(nu_x)) <= half_width);
+    }
+  }
+  CHECK(bounded > 3000);
+  CHECK(near_edge > 10000);
+}

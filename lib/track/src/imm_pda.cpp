@@ -72,6 +72,21 @@ void update_mode_probabilities(float mu[kModelCount], const float prior[kModelCo
     mu[j] = updated[j] < floor ? floor : updated[j];
   }
 }
+bool gate_half_width_x(const PositionInnovation& inn, float gate_threshold, double& half_width) noexcept {
+  // NIS = nu^T A nu with A = S^-1 = (a, b; b, c) is at least nu_x^2 (ac - b^2) / c whatever
+  // nu_y, so z gates only where nu_x^2 < gamma c / (ac - b^2).  The float NIS differs from
+  // that exact form by at most 4 ulp times (1 + |rho|) / (1 - |rho|) of it (rho = b / sqrt(ac)):
+  // with rho^2 <= 0.998 below 0.05 %, so a bound 1 % wider in NIS (and 0.1 % in x, for the
+  // rounding of nu_x) holds every z the NIS test can pass (tests/test_track_filter.cpp).
+  const double a = static_cast<double>(inn.inverse(0, 0));
+  const double c = static_cast<double>(inn.inverse(1, 1));
+  const double b = 0.5 * (static_cast<double>(inn.inverse(0, 1)) + static_cast<double>(inn.inverse(1, 0)));
+  const double det = a * c - b * b;
+  if (!(a > 0.0) || !(c > 0.0) || !std::isfinite(det) || !(det > 0.002 * a * c)) return false;
+  half_width = std::sqrt(1.01 * static_cast<double>(gate_threshold) * c / det) * 1.001;
+  return std::isfinite(half_width);
+}
+
 float gate_volume(float det_s, const PdaParams& params) noexcept {
   const float pi = static_cast<float>(kPi);
   if (params.reference_likelihood) return pi * std::sqrt(params.gate_threshold * det_s);

@@ -39,6 +39,11 @@ struct PdaParams {
   bool reference_likelihood = true;
 };
 
+/// Half-width in x of the region where inn.nis(z) < gate_threshold can hold: every such z has
+/// |z_x - predicted_x| <= half_width (the float NIS included).  false when no useful bound
+/// exists (S^-1 nearly degenerate or not finite): then any z may gate.
+bool gate_half_width_x(const PositionInnovation& inn, float gate_threshold, double& half_width) noexcept;
+
 /// Gate volume from the gating innovation's det S: pi sqrt(gamma det S) (reference) or
 /// pi gamma sqrt(det S) (the area of the 2-D gate ellipse).
 float gate_volume(float det_s, const PdaParams& params) noexcept;

@@ -411,19 +411,12 @@ void Tracker::gate(const PositionInnovation& inn, StaticVector<Gated, kMaxGated>
 void Tracker::gate_window(const PositionInnovation& inn, std::size_t& first, std::size_t& last) const noexcept {
   first = 0;
   last = by_x_.size();
-  // NIS = nu^T A nu with A = S^-1 (a, b; b, c) is at least nu_x^2 (ac - b^2) / c whatever
-  // nu_y, so a measurement gates only where nu_x^2 < gamma c / (ac - b^2).  The float NIS
-  // differs from that exact form by at most 4 ulp times (1 + |rho|) / (1 - |rho|) of it
-  // (rho = b / sqrt(ac)): with rho^2 <= 0.998 below 0.05 %, so a 1 % wider window holds every
-  // measurement the NIS test can pass.  Nearly degenerate S (or one not finite): the whole frame.
-  const double a = static_cast<double>(inn.inverse(0, 0));
-  const double c = static_cast<double>(inn.inverse(1, 1));
-  const double b = 0.5 * (static_cast<double>(inn.inverse(0, 1)) + static_cast<double>(inn.inverse(1, 0)));
-  const double det = a * c - b * b;
-  if (!(a > 0.0) || !(c > 0.0) || !std::isfinite(det) || !(det > 0.002 * a * c)) return;
-  const double half_width = std::sqrt(1.01 * static_cast<double>(config_.gate_threshold) * c / det) * 1.001;
+  // Only measurements within the gate's x extent can gate (detail::gate_half_width_x);
+  // without a bound, the whole frame.
+  double half_width = 0.0;
+  if (!detail::gate_half_width_x(inn, config_.gate_threshold, half_width)) return;
   const double centre = static_cast<double>(inn.predicted(kMx));
-  if (!std::isfinite(half_width) || !std::isfinite(centre)) return;
+  if (!std::isfinite(centre)) return;
   const double low = centre - half_width;
   const double high = centre + half_width;
   const ByX* begin = by_x_.begin();
