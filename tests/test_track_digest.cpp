@@ -1,8 +1,8 @@
 // Bit-identical tracks (issue 21 item 4): a CRC of every live track's whole state, the step
 // reports and the output set after every frame of fixed scenarios (tests/bench/
 // track_scenario.hpp: the bench's lanes and a mixed drive), against the values of the
-// tracker before its speed work (main at 396020e).  A change of any bit of any track
-// changes the digest: a speed change must leave these numbers alone; a change of behaviour
+// tracker before its speed work (main at 396020e), per architecture (see Expected).  A
+// change of any bit of any track changes the digest: a speed change must leave these numbers alone; a change of behaviour
 // moves them and says why next to the new value.
 #include <catch2/catch.hpp>
 
@@ -73,26 +73,46 @@ TrackerConfig flipped_config() {
   return c;
 }
 
-void check_digest(const char* name, std::uint32_t digest, std::uint32_t expected) {
+/// The digests before the speed work, per architecture: the tracks are not bit-identical
+/// between x86-64 and aarch64 (main at 396020e gives these same two sets; the tracker calls
+/// libm's sin, cos, atan2 and exp, whose last bits may differ between the two glibc builds),
+/// each is stable.  Elsewhere (armhf, ...) no value is recorded:
+/// the run is checked against a second run instead.
+struct Expected {
+  std::uint32_t x86_64;
+  std::uint32_t aarch64;
+};
+
+void check_digest(const char* name, const TrackerConfig& config, const std::vector<ScenarioFrame>& frames,
+                  Expected expected) {
+  const std::uint32_t digest = digest_run(config, frames);
   char text[64];
   std::snprintf(text, sizeof text, "%s: digest 0x%08x", name, digest);
   INFO(text);
-  CHECK(digest == expected);
+#if defined(__x86_64__)
+  CHECK(digest == expected.x86_64);
+#elif defined(__aarch64__)
+  CHECK(digest == expected.aarch64);
+#else
+  (void)expected;
+  WARN("no recorded digest for this architecture: checking a second run only");
+  CHECK(digest == digest_run(config, frames));
+#endif
 }
 
 }  // namespace
 
 TEST_CASE("tracker digest: the bench's 64 lanes x 200 measurements, 60 frames", "[track][digest]") {
   const std::vector<ScenarioFrame> frames = lane_frames(60);
-  check_digest("nearest", digest_run(lanes_config(), frames), 0x96b99d08U);
+  check_digest("nearest", lanes_config(), frames, {0x96b99d08U, 0x087c2bb0U});
   TrackerConfig all = lanes_config();
   all.association = Association::all_gated;
-  check_digest("all_gated", digest_run(all, frames), 0xfdd98781U);
-  check_digest("default caps", digest_run(TrackerConfig{}, frames), 0x8c3e96f3U);
+  check_digest("all_gated", all, frames, {0xfdd98781U, 0x7b7f6215U});
+  check_digest("default caps", TrackerConfig{}, frames, {0x8c3e96f3U, 0x867ccc15U});
 }
 
 TEST_CASE("tracker digest: mixed drive with ego pose, clock faults, gap, misses and clutter", "[track][digest]") {
   const std::vector<ScenarioFrame> frames = mixed_frames();
-  check_digest("default", digest_run(TrackerConfig{}, frames), 0xb01375e3U);
-  check_digest("flipped", digest_run(flipped_config(), frames), 0xcda65927U);
+  check_digest("default", TrackerConfig{}, frames, {0xb01375e3U, 0x8f8d8038U});
+  check_digest("flipped", flipped_config(), frames, {0xcda65927U, 0x12422f10U});
 }

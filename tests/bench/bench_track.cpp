@@ -1,8 +1,10 @@
 // Tracker hot path: one frame of 64 confirmed tracks x 200 measurements (64 target
-// detections 4 m apart
-// + 136 clutter points; max_tracks = 64 so the clutter's refused spawns keep the
-// table at 64 tracks).  Baseline in the same run: 64 plain 4-state constant-velocity Kalman
-// filters with nearest-neighbour gating over the same 200 measurements.
+// detections 4 m apart + 136 clutter points, track_scenario.hpp's lanes; max_tracks = 64 so
+// the clutter's refused spawns keep the table at 64 tracks).  Baseline in the same run: 64
+// plain 4-state constant-velocity Kalman filters with nearest-neighbour gating over the same
+// 200 measurements.  Each case prints the state digest of its last frame: a speed change
+// built from another commit with this file must print the same digests at the same --repeat
+// (docs/benchmarks.md "## track"; tests/test_track_digest.cpp checks fixed runs).
 #include <cmath>
 #include <cstdint>
 #include <vector>
