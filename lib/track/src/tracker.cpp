@@ -1,5 +1,6 @@
 #include "otl/track/tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "imm_pda.hpp"
@@ -83,6 +84,7 @@ Status Tracker::init(const TrackerConfig& config, Arena& arena) noexcept {
                           positions_.init(arena, config.max_measurements) == Status::ok &&
                           source_.init(arena, config.max_measurements) == Status::ok &&
                           used_.init(arena, config.max_measurements) == Status::ok &&
+                          by_x_.init(arena, config.max_measurements) == Status::ok &&
                           output_slots_.init(arena, config.max_tracks) == Status::ok &&
                           unique_positions_.init(arena, config.max_tracks) == Status::ok &&
                           redundant_.init(arena, config.max_tracks) == Status::ok;
@@ -142,6 +144,10 @@ Status Tracker::step(const FrameInput& input, FrameReport& report) noexcept {
   report = FrameReport{};
   report.faults = clock.faults;
   report.dt_s = clock.dt_s;
+  for (Track& t : tracks_) {  // this frame's association starts empty
+    t.frame_measurement = kNoMeasurement;
+    t.spawned = false;
+  }
   // The output warm-up (output_at_start) restarts with the clock: first frame, reset(), gap.
   const bool restart = !has_time_ || (clock.faults & kFaultTimeGap) != 0U;
   frames_since_start_ = restart ? 0U : (frames_since_start_ < 0xFFFFFFFFU ? frames_since_start_ + 1U : frames_since_start_);
@@ -212,6 +218,7 @@ void Tracker::bridge_gap(const ClockStep& clock, float step_dt, const FrameInput
   positions_.clear();  // the missed frames are empty: nothing gates, nothing spawns
   source_.clear();
   used_.clear();
+  by_x_.clear();
   for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
     if (!slot_alive(slot)) continue;
     Track& track = tracks_[slot];
@@ -264,6 +271,11 @@ void Tracker::accept_measurements(const FrameInput& input, FrameReport& report) 
     used_.push_back(0U);
   }
   report.measurements_used = positions_.size();
+  by_x_.clear();
+  for (std::size_t i = 0; i < positions_.size(); ++i) {
+    by_x_.push_back(ByX{positions_[i].x(), static_cast<std::uint32_t>(i)});
+  }
+  std::sort(by_x_.begin(), by_x_.end(), [](const ByX& a, const ByX& b) { return a.x < b.x; });
 }
 
 void Tracker::update_track(Track& track, float dt, const FrameInput& input, FrameReport& report) noexcept {
@@ -365,26 +377,54 @@ bool Tracker::innovations_for(Track& track, Innovations& inn, FrameReport& repor
 void Tracker::gate(const PositionInnovation& inn, StaticVector<Gated, kMaxGated>& gated, FrameReport& report) noexcept {
   const std::size_t cap = config_.max_gated_per_track;
   std::size_t overflow = 0;
-  for (std::size_t i = 0; i < positions_.size(); ++i) {
+  std::size_t first = 0;
+  std::size_t last = 0;
+  gate_window(inn, first, last);
+  // Smallest NIS first, equal NIS lower measurement index first (the order the window is
+  // visited in does not matter: the cap keeps the smallest by this order).
+  const auto before = [](const Gated& a, const Gated& b) {
+    return a.nis < b.nis || (a.nis == b.nis && a.measurement < b.measurement);
+  };
+  for (std::size_t k = first; k < last; ++k) {
+    const std::uint32_t i = by_x_[k].measurement;
     const float nis = inn.nis(positions_[i]);
     if (!(nis < config_.gate_threshold)) continue;
+    const Gated candidate{i, nis};
     if (gated.size() == cap) {
       ++overflow;
-      if (!(nis < gated.back().nis)) continue;
+      if (!before(candidate, gated.back())) continue;
       gated.pop_back();
     }
-    // Sorted insertion, smallest NIS first; equal NIS keeps the lower measurement index first.
-    gated.push_back(Gated{static_cast<std::uint32_t>(i), nis});
-    for (std::size_t k = gated.size() - 1; k > 0 && gated[k].nis < gated[k - 1].nis; --k) {
-      const Gated tmp = gated[k];
-      gated[k] = gated[k - 1];
-      gated[k - 1] = tmp;
+    gated.push_back(candidate);
+    for (std::size_t m = gated.size() - 1; m > 0 && before(gated[m], gated[m - 1]); --m) {
+      const Gated tmp = gated[m];
+      gated[m] = gated[m - 1];
+      gated[m - 1] = tmp;
     }
   }
   if (overflow > 0) {
     report.gated_overflow += overflow;
     report.faults |= kFaultGatedCap;
   }
+}
+
+void Tracker::gate_window(const PositionInnovation& inn, std::size_t& first, std::size_t& last) const noexcept {
+  first = 0;
+  last = by_x_.size();
+  // Only measurements within the gate's x extent can gate (detail::gate_half_width_x);
+  // without a bound, the whole frame.
+  double half_width = 0.0;
+  if (!detail::gate_half_width_x(inn, config_.gate_threshold, half_width)) return;
+  const double centre = static_cast<double>(inn.predicted(kMx));
+  if (!std::isfinite(centre)) return;
+  const double low = centre - half_width;
+  const double high = centre + half_width;
+  const ByX* begin = by_x_.begin();
+  const ByX* end = by_x_.end();
+  const ByX* from = std::lower_bound(begin, end, low, [](const ByX& m, double v) { return static_cast<double>(m.x) < v; });
+  const ByX* to = std::upper_bound(from, end, high, [](double v, const ByX& m) { return v < static_cast<double>(m.x); });
+  first = static_cast<std::size_t>(from - begin);
+  last = static_cast<std::size_t>(to - begin);
 }
 
 void Tracker::second_initialisation(Track& track, const Gated& best, float dt) noexcept {
@@ -457,6 +497,8 @@ void Tracker::associate(Track& track, const Gated& best, const FrameInput& input
   update_box(track, m, input, first);
   track.last_nis = best.nis;
   track.misses = 0;
+  track.frame_measurement = m.index;
+  track.last_update_s = input.timestamp_s;
   if (m.annotator_class != kUnknownClass) {
     track.label = m.annotator_class;
     track.label_score = m.annotator_score;
@@ -582,6 +624,7 @@ void Tracker::spawn(const FrameInput& input, std::uint32_t measurement) noexcept
   t.speeds.clear();
   t.first_position = z;
   t.frozen_noise_dt_s = 0.0F;
+  t.spawned = true;
   associate(t, Gated{measurement, 0.0F}, input);
   update_static_and_output(t);
 }
@@ -649,29 +692,43 @@ void Tracker::release_dead() noexcept {
   }
 }
 
-Status Tracker::collect_output(VectorRef<TrackOutput>& out) const noexcept {
+Status Tracker::collect_output(VectorRef<TrackOutput>& out) const noexcept { return collect(out, true); }
+
+Status Tracker::collect_live(VectorRef<TrackOutput>& out) const noexcept { return collect(out, false); }
+
+Status Tracker::collect(VectorRef<TrackOutput>& out, bool output_only) const noexcept {
   out.clear();
   Status status = Status::ok;
   for (std::size_t slot = 0; slot < tracks_.size(); ++slot) {
     const Track& t = tracks_[slot];
-    if (t.stage == kStageDead || !t.is_output) continue;
-    TrackOutput o;
-    o.id = t.id;
-    o.phase = t.phase;
-    o.position = t.output_position;
-    o.z_m = t.z_m;
-    o.size_m = t.size_m;
-    o.yaw_rad = t.output_yaw_rad;
-    o.speed_mps = t.x(kSpeed);
-    o.yaw_rate_radps = t.x(kYawRate);
-    o.is_static = t.is_static;
-    o.label = t.label;
-    o.label_score = t.label_score;
-    o.model = t.dominant_model();
-    o.track = &t;
-    if (out.push_back(o) != Status::ok) status = Status::capacity_exceeded;
+    if (t.stage == kStageDead || (output_only && !t.is_output)) continue;
+    if (out.push_back(output_of(slot)) != Status::ok) status = Status::capacity_exceeded;
   }
   return status;
+}
+
+TrackOutput Tracker::output_of(std::size_t slot) const noexcept {
+  const Track& t = tracks_[slot];
+  TrackOutput o;
+  o.id = t.id;
+  o.slot = static_cast<std::uint32_t>(slot);
+  o.measurement = t.frame_measurement;
+  o.spawned = t.spawned;
+  o.is_output = t.is_output;
+  o.last_update_s = t.last_update_s;
+  o.state = t.x;
+  o.phase = t.phase;
+  o.position = t.output_position;
+  o.z_m = t.z_m;
+  o.size_m = t.size_m;
+  o.yaw_rad = t.output_yaw_rad;
+  o.speed_mps = t.x(kSpeed);
+  o.yaw_rate_radps = t.x(kYawRate);
+  o.is_static = t.is_static;
+  o.label = t.label;
+  o.label_score = t.label_score;
+  o.model = t.dominant_model();
+  return o;
 }
 
 }  // namespace otl::track
