@@ -102,12 +102,13 @@ std::vector<Row> parse_rows(const std::string& text) {
 
 /// The rows otl dataset should write for frames first..last of a tracking-layout dir, built
 /// here from the same public steps (cluster step, extract_batch, match_clusters_to_labels).
-std::vector<Row> expected_rows(const std::string& dir, int first, int last) {
+/// The rows of frames first <= n < end, computed here frame by frame.
+std::vector<Row> expected_rows(const std::string& dir, int first, int end) {
   std::vector<Row> rows;
   auto sequence = otl::kitti::open_tracking_sequence(dir, "0000");
   REQUIRE(sequence.ok());
   for (const otl::kitti::Frame& f : sequence.value().frames) {
-    if (f.index < first || f.index > last) continue;
+    if (f.index < first || f.index >= end) continue;
     otl::cli::ClusterFrameOptions options;
     options.frame = f.cloud_path;
     otl::cli::ClusteredFrame c;
@@ -159,31 +160,38 @@ TEST_CASE("otl dataset: a generated drive end to end", "[cli][dataset]") {
   const std::string& drive = synth_drive();
   ScratchDir out;
   const std::string all = out.path() + "/all.libsvm";
-  REQUIRE(run_dataset({"--synth", drive, "--out", all}) == kExitOk);
+  REQUIRE(run_dataset({drive, "--out", all}) == kExitOk);
   const std::vector<Row> rows = parse_rows(read_text(all));
   CHECK(rows.size() >= 10);
   check_rows_equal(rows, expected_rows(drive, 0, 1000));
 
-  // --frames A:B is inclusive and the per-frame files concatenate to the whole.
+  // --frames A:B is half-open (A <= n < B, as everywhere in otl) and the per-frame files
+  // concatenate to the whole.
   std::string joined;
   for (int f = 0; f < 4; ++f) {
     const std::string one = out.path() + "/f" + std::to_string(f) + ".libsvm";
-    const std::string range = std::to_string(f) + ":" + std::to_string(f);
-    REQUIRE(run_dataset({"--tracking", drive, "--sequence", "0000", "--frames", range, "--out", one}) == kExitOk);
+    const std::string range = std::to_string(f) + ":" + std::to_string(f + 1);
+    REQUIRE(run_dataset({drive, "--sequence=0000", "--frames", range, "--out", one}) == kExitOk);
     joined += read_text(one);
   }
   CHECK(joined == read_text(all));
   const std::string middle = out.path() + "/middle.libsvm";
-  REQUIRE(run_dataset({"--synth", drive, "--frames", "1:2", "--out", middle}) == kExitOk);
-  check_rows_equal(parse_rows(read_text(middle)), expected_rows(drive, 1, 2));
+  REQUIRE(run_dataset({drive, "--frames", "1:3", "--out", middle}) == kExitOk);
+  check_rows_equal(parse_rows(read_text(middle)), expected_rows(drive, 1, 3));
+  // The old spellings (--synth DIR, --tracking DIR) still work and give the same rows.
+  const std::string old_spelling = out.path() + "/old.libsvm";
+  REQUIRE(run_dataset({"--synth", drive, "--frames", "1:3", "--out", old_spelling}) == kExitOk);
+  CHECK(read_text(old_spelling) == read_text(middle));
+  REQUIRE(run_dataset({"--tracking", drive, "--frames", "1:3", "--out", old_spelling}) == kExitOk);
+  CHECK(read_text(old_spelling) == read_text(middle));
 
   // The cluster flags reach the cluster step: a larger minimum size can only drop rows.
   const std::string big = out.path() + "/big.libsvm";
-  REQUIRE(run_dataset({"--synth", drive, "--min-points", "200", "--out", big}) == kExitOk);
+  REQUIRE(run_dataset({drive, "--min-points", "200", "--out", big}) == kExitOk);
   CHECK(parse_rows(read_text(big)).size() < rows.size());
   // The reference convention changes the descriptor, not which clusters are matched.
   const std::string reference = out.path() + "/reference.libsvm";
-  REQUIRE(run_dataset({"--synth", drive, "--convention", "reference", "--out", reference}) == kExitOk);
+  REQUIRE(run_dataset({drive, "--convention=reference", "--out", reference}) == kExitOk);
   const std::vector<Row> reference_rows = parse_rows(read_text(reference));
   REQUIRE(reference_rows.size() == rows.size());
   bool differs = false;
@@ -204,7 +212,7 @@ TEST_CASE("otl dataset: a bad label file is reported as file:line", "[cli][datas
   const std::string labels = dir.write("label_02/0000.txt", first_line + "1 7 Bus 0 0 0 1 2 3 4 1 1 1 0 0 9 0\n");
   const std::string out = dir.path() + "/rows.libsvm";
   StderrCapture capture(dir.path() + "/stderr.txt");
-  const int code = run_dataset({"--tracking", dir.path(), "--out", out});
+  const int code = run_dataset({dir.path(), "--out", out});
   const std::string message = capture.finish();
   CHECK(code == kExitFailure);
   INFO("stderr: " << message);
@@ -215,7 +223,7 @@ TEST_CASE("otl dataset: a bad label file is reported as file:line", "[cli][datas
   // No label file at all: the frames have no ground truth.
   std::filesystem::remove(labels);
   StderrCapture capture2(dir.path() + "/stderr2.txt");
-  CHECK(run_dataset({"--tracking", dir.path(), "--out", out}) == kExitFailure);
+  CHECK(run_dataset({dir.path(), "--out", out}) == kExitFailure);
   CHECK(capture2.finish().find("frame 0 has no ground-truth labels") != std::string::npos);
 }
 
@@ -225,7 +233,9 @@ TEST_CASE("otl dataset: usage errors and failures", "[cli][dataset]") {
   const std::string out = dir.path() + "/rows.libsvm";
   CHECK(run_dataset({}) == kExitUsage);
   CHECK(run_dataset({"--synth", drive}) == kExitUsage);                                   // no --out
-  CHECK(run_dataset({"--out", out}) == kExitUsage);                                       // no source
+  CHECK(run_dataset({"--out", out}) == kExitUsage);                                       // no input
+  CHECK(run_dataset({drive, drive, "--out", out}) == kExitUsage);                         // two inputs
+  CHECK(run_dataset({drive, "--out", out, "--layout", "raw"}) == kExitUsage);             // not a dataset layout
   CHECK(run_dataset({"--synth", drive, "--object", drive, "--out", out}) == kExitUsage);  // two sources
   CHECK(run_dataset({"--synth", drive, "--out", out, "frame.bin"}) == kExitUsage);        // positional
   CHECK(run_dataset({"--synth", drive, "--out", out, "--bogus"}) == kExitUsage);
@@ -236,6 +246,8 @@ TEST_CASE("otl dataset: usage errors and failures", "[cli][dataset]") {
   CHECK(run_dataset({"--synth", drive, "--out", out, "--tolerance", "0"}) == kExitUsage);
   CHECK(run_dataset({"--synth", drive, "--out", out, "--labels-out", "l.bin"}) == kExitUsage);  // cluster's only
   CHECK(run_dataset({"--synth", drive, "--out", out, "--frames", "50:60"}) == kExitFailure);    // no such frames
+  CHECK(run_dataset({drive, "--out", out, "--frames", "2:2"}) == kExitFailure);                 // empty range
+  CHECK(run_dataset({drive, "--out", out, "--sequence", "0001"}) == kExitFailure);              // no such sequence
   CHECK(run_dataset({"--synth", dir.path() + "/missing", "--out", out}) == kExitFailure);
   CHECK(run_dataset({"--object", drive, "--out", out}) == kExitFailure);  // not an object layout
   CHECK(run_dataset({"--synth", drive, "--out", dir.path() + "/no/such/dir/rows.libsvm"}) == kExitFailure);

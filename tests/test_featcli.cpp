@@ -142,9 +142,10 @@ void check_rows_follow_labels(const std::string& frame, const Args& flags, const
   const std::map<std::int32_t, std::size_t> counts = label_counts(labels);
   // The kept clusters of the shared step with the same flags.
   otl::cli::ClusterFrameOptions options;
-  const int no_own_options = 99;
-  REQUIRE(otl::cli::parse_command_line("features", with({frame}, flags), options,
-                                       [&](std::size_t&) { return no_own_options; }) == -1);
+  otl::cli::ParsedArgs parsed;
+  REQUIRE(otl::cli::parse_or_report(otl::cli::spec_of("features"), with({frame}, flags), parsed) == -1);
+  otl::cli::read_cluster_flags(parsed, options);
+  REQUIRE(otl::cli::check_cluster_flags("features", options) == -1);
   otl::cli::ClusteredFrame clustered;
   REQUIRE(otl::cli::cluster_frame("features", options, 1, clustered) == otl::cli::kExitOk);
   CHECK(clustered.labels == labels);

@@ -202,7 +202,7 @@ TEST_CASE("replay inputs: --frames parses A:B, an empty range exits 1, a malform
 TEST_CASE("replay inputs: unknown options exit 2, a directory that is not KITTI exits 1 naming it", "[replay]") {
   Captured r = replay_captured({drive_dir(), "--bogus"});
   CHECK(r.code == 2);
-  CHECK(r.err.find("unknown option --bogus") != std::string::npos);
+  CHECK(r.err.find("unknown flag --bogus") != std::string::npos);
   CHECK(replay({}) == 2);
   CHECK(replay({drive_dir(), "--wiring", "sideways"}) == 2);
   CHECK(replay({drive_dir(), "--checkpoint-every"}) == 2);

@@ -3,7 +3,7 @@
 add_library(otl_cli STATIC commands.cpp cmd_info.cpp cmd_write_sample.cpp cmd_orf.cpp libsvm.cpp cmd_track.cpp mot_eval.cpp
   ab3dmot_baseline.cpp
   cluster_frame.cpp cmd_cluster.cpp cmd_features.cpp cmd_synth.cpp cmd_replay.cpp
-  cmd_dataset.cpp cmd_view.cpp)
+  cmd_dataset.cpp cmd_view.cpp args.cpp)
 target_include_directories(otl_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(otl_cli PUBLIC otl::kitti otl::orf otl::track otl::cluster otl::features otl::synth otl::report otl::replay)
 otl_apply_flags(otl_cli)

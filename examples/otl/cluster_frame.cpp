@@ -127,12 +127,6 @@ void rank_clusters(const Prepared& p, const cluster::ClusterSet& set, ClusteredF
 
 }  // namespace
 
-bool take_value(const Args& args, std::size_t& i, std::string& value) {
-  if (i + 1 >= args.size()) return false;
-  value = args[++i];
-  return true;
-}
-
 bool parse_count(const std::string& text, long lo, long hi, long& out) {
   char* end = nullptr;
   const long v = std::strtol(text.c_str(), &end, 10);
@@ -141,69 +135,23 @@ bool parse_count(const std::string& text, long lo, long hi, long& out) {
   return true;
 }
 
-FlagParse parse_cluster_flag(const char* command_name, const Args& args, std::size_t& i, ClusterFrameOptions& o,
-                             int& exit_code) {
-  const std::string a = args[i];
-  if (a == "--rings") {
-    o.config.use_rings = true;
-    return FlagParse::taken;
-  }
-  if (a == "--no-crop") {
-    o.crop = false;
-    return FlagParse::taken;
-  }
-  if (a == "--volumetric") {
-    o.volumetric = true;
-    return FlagParse::taken;
-  }
-  if (a == "--strict") {
-    o.strict = true;
-    return FlagParse::taken;
-  }
-  if (a.size() <= 1 || a[0] != '-') {
-    if (!o.frame.empty()) {
-      exit_code = usage_error(command_name, "expected one FRAME.bin");
-      return FlagParse::bad_value;
-    }
-    o.frame = a;
-    return FlagParse::taken;
-  }
-  static const char* const kValueFlags[] = {"--method", "--tolerance", "--min-points", "--max-points",
-                                            "--z-min", "--max-range", "--preprocess"};
-  if (std::find_if(std::begin(kValueFlags), std::end(kValueFlags), [&](const char* f) { return a == f; }) ==
-      std::end(kValueFlags)) {
-    return FlagParse::not_mine;
-  }
-  std::string value;
-  bool ok = take_value(args, i, value);
-  long n = 0;
-  float f = 0.0F;
-  if (a == "--method") {
-    ok = ok && (value == "grid" || value == "kdtree");
-    o.config.method = value == "kdtree" ? cluster::Method::kdtree : cluster::Method::grid;
-  } else if (a == "--tolerance") {
-    ok = ok && parse_float(value, f);
-    o.config.tolerance_m = f;
-  } else if (a == "--min-points" || a == "--max-points") {
-    ok = ok && parse_count(value, 1, 0x7FFFFFFF, n);
-    (a == "--min-points" ? o.config.min_points : o.config.max_points) = static_cast<std::uint32_t>(n);
-  } else if (a == "--z-min") {
-    ok = ok && parse_float(value, f);
-    o.z_min_m = f;
-  } else if (a == "--max-range") {
-    ok = ok && parse_float(value, f) && f > 0.0F;
-    o.max_range_m = f;
-  } else {  // --preprocess
-    ok = ok && (value == "none" || value == "paper");
-    o.paper = value == "paper";
-  }
-  if (ok) return FlagParse::taken;
-  exit_code = usage_error(command_name, "bad or missing value for " + a);
-  return FlagParse::bad_value;
+void read_cluster_flags(const ParsedArgs& p, ClusterFrameOptions& o) {
+  if (!p.inputs.empty()) o.frame = p.inputs.front();
+  o.config.method = p.text("--method") == "kdtree" ? cluster::Method::kdtree : cluster::Method::grid;
+  o.config.use_rings = p.has("--rings");
+  o.config.min_points = static_cast<std::uint32_t>(p.integer("--min-points"));
+  o.config.max_points = static_cast<std::uint32_t>(p.integer("--max-points"));
+  // Read as floats from the text, exactly as before the table (the cluster fingerprints).
+  parse_float(p.text("--tolerance"), o.config.tolerance_m);
+  parse_float(p.text("--z-min"), o.z_min_m);
+  parse_float(p.text("--max-range"), o.max_range_m);
+  o.crop = !p.has("--no-crop");
+  o.paper = p.text("--preprocess") == "paper";
+  o.volumetric = p.has("--volumetric");
+  o.strict = p.has("--strict");
 }
 
 int check_cluster_flags(const char* command_name, const ClusterFrameOptions& o) {
-  if (o.frame.empty()) return usage_error(command_name, "expected one FRAME.bin");
   if (o.config.method == cluster::Method::kdtree && !cluster::kdtree_available()) {
     return usage_error(command_name, "--method kdtree: this build has no KD-tree (OTL_ENABLE_KDTREE=OFF)");
   }

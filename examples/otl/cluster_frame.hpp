@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "otl/cluster/cluster_set.hpp"
 #include "otl/cluster/config.hpp"
@@ -35,39 +36,13 @@ struct ClusterFrameOptions {
   bool strict = false;  ///< --strict: suspicious input (kitti::suspicious_cloud ...) exits 1
 };
 
-/// What parse_cluster_flag did with args[i].
-enum class FlagParse {
-  taken,      ///< a shared flag (i now points at its value if it has one) or FRAME.bin
-  not_mine,   ///< an option the caller must handle (or reject)
-  bad_value,  ///< usage error already reported; exit_code holds kExitUsage
-};
+/// Reads the shared crop / cluster flags (the cluster_flags() group of the command's table)
+/// and the one input FRAME.bin from p.
+void read_cluster_flags(const ParsedArgs& p, ClusterFrameOptions& o);
 
-/// Offers args[i] to the shared parser.  A non-option argument is FRAME.bin (a second one is
-/// a usage error).  Usage errors are reported as `otl <command_name>: ...`.
-FlagParse parse_cluster_flag(const char* command_name, const Args& args, std::size_t& i, ClusterFrameOptions& o,
-                             int& exit_code);
-
-/// After all arguments: FRAME.bin given, the KD-tree built in, the parameters valid.
-/// Returns -1 when the options are usable, else the exit code of the reported usage error.
+/// After all arguments: the KD-tree built in, the parameters valid.  Returns -1 when the
+/// options are usable, else the exit code of the reported usage error.
 int check_cluster_flags(const char* command_name, const ClusterFrameOptions& o);
-
-/// Parses a command line of FRAME.bin, the shared flags (into frame) and the command's own
-/// options: own(i) handles args[i] (advancing i past a value it takes) and returns -1, or the
-/// exit code of a usage error it reported (unknown options included).  Returns -1 when the
-/// command line is usable, else the exit code.
-template <class OwnOption>
-int parse_command_line(const char* command_name, const Args& args, ClusterFrameOptions& frame, OwnOption&& own) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    int exit_code = -1;
-    const FlagParse shared = parse_cluster_flag(command_name, args, i, frame, exit_code);
-    if (shared == FlagParse::not_mine) exit_code = own(i);
-    if (exit_code >= 0) return exit_code;
-  }
-  return check_cluster_flags(command_name, frame);
-}
-
-/// args[i + 1] as the value of option args[i]: true and i advanced on success.
-bool take_value(const Args& args, std::size_t& i, std::string& value);
 
 /// text as an integer in [lo, hi] (whole string, base 10).
 bool parse_count(const std::string& text, long lo, long hi, long& out);

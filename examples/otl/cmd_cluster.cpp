@@ -21,23 +21,13 @@ struct ClusterOptions {
 
 /// Parses args into options; returns -1 on success or the exit code of a usage error.
 int parse(const Args& args, ClusterOptions& o) {
-  return parse_command_line("cluster", args, o.frame, [&](std::size_t& i) {
-    const std::string a = args[i];
-    std::string value;
-    long n = 0;
-    if (a == "--labels-out") {
-      if (!take_value(args, i, value) || value.empty()) return usage_error("cluster", "bad or missing value for " + a);
-      o.labels_out = value;
-    } else if (a == "--repeat") {
-      if (!take_value(args, i, value) || !parse_count(value, 1, 100000, n)) {
-        return usage_error("cluster", "bad or missing value for " + a);
-      }
-      o.repeat = static_cast<int>(n);
-    } else {
-      return usage_error("cluster", "unknown option " + a);
-    }
-    return -1;
-  });
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of("cluster"), args, p);
+  if (usage >= 0) return usage;
+  read_cluster_flags(p, o.frame);
+  o.labels_out = p.text("--labels-out");
+  o.repeat = static_cast<int>(p.integer("--repeat"));
+  return check_cluster_flags("cluster", o.frame);
 }
 
 void print_histogram(const ClusteredFrame& frame) {

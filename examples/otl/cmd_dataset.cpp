@@ -4,6 +4,7 @@
 // each cluster matched to a car, pedestrian or cyclist box becomes one row "class 1:v .. 61:v".
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -21,69 +22,39 @@ namespace {
 
 constexpr const char* kName = "dataset";
 
-enum class Source { none, tracking, object, synth };
-
 struct DatasetOptions {
   ClusterFrameOptions frame;
   features::FeatureConfig features;
-  Source source = Source::none;
+  bool object = false;  ///< a KITTI object training dir (else the tracking layout: KITTI or otl synth)
   std::string dir;
   std::string sequence = "0000";
   std::string out;
-  long first_frame = 0;           ///< --frames A:B, inclusive
-  long last_frame = 0x7FFFFFFF;
+  bool has_frames = false;  ///< --frames A:B: frames A <= n < B
+  long long first_frame = 0;
+  long long end_frame = 0;
 };
 
-/// "A:B" with 0 <= A <= B.
-bool parse_range(const std::string& text, long& first, long& last) {
-  const std::size_t colon = text.find(':');
-  return colon != std::string::npos && parse_count(text.substr(0, colon), 0, 0x7FFFFFFF, first) &&
-         parse_count(text.substr(colon + 1), first, 0x7FFFFFFF, last);
-}
-
-/// One of the options of `otl dataset` itself at args[i]; -1 or the exit code of a usage error.
-int parse_own_option(const Args& args, std::size_t& i, DatasetOptions& o) {
-  const std::string a = args[i];
-  std::string value;
-  if (a == "--tracking" || a == "--object" || a == "--synth") {
-    if (o.source != Source::none) return usage_error(kName, "give one of --tracking, --object, --synth");
-    if (!take_value(args, i, value) || value.empty()) return usage_error(kName, "missing directory after " + a);
-    o.source = a == "--tracking" ? Source::tracking : a == "--object" ? Source::object : Source::synth;
-    o.dir = value;
-  } else if (a == "--sequence" || a == "--out") {
-    if (!take_value(args, i, value) || value.empty()) return usage_error(kName, "bad or missing value for " + a);
-    (a == "--out" ? o.out : o.sequence) = value;
-  } else if (a == "--convention") {
-    if (!take_value(args, i, value) || (value != "paper" && value != "reference")) {
-      return usage_error(kName, "bad or missing value for " + a);
-    }
-    o.features.convention = value == "paper" ? features::Convention::paper : features::Convention::reference;
-  } else if (a == "--frames") {
-    if (!take_value(args, i, value) || !parse_range(value, o.first_frame, o.last_frame)) {
-      return usage_error(kName, "--frames expects A:B with 0 <= A <= B");
-    }
-  } else {
-    return usage_error(kName, "unknown option " + a);
-  }
-  return -1;
+/// --layout auto: an object training dir has label_2/ (a tracking one label_02/).
+bool looks_like_object_dir(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(dir + "/label_2", ec) && !std::filesystem::is_directory(dir + "/label_02", ec);
 }
 
 /// Parses args into o; returns -1 when usable, else the exit code of the reported usage error.
 int parse(const Args& args, DatasetOptions& o) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    int exit_code = -1;
-    const FlagParse shared = parse_cluster_flag(kName, args, i, o.frame, exit_code);
-    if (shared == FlagParse::taken && !o.frame.frame.empty()) {
-      return usage_error(kName, "unexpected argument " + o.frame.frame);
-    }
-    if (shared == FlagParse::not_mine) exit_code = parse_own_option(args, i, o);
-    if (exit_code >= 0) return exit_code;
-  }
-  if (o.source == Source::none) return usage_error(kName, "expected --tracking DIR, --object DIR or --synth DIR");
-  if (o.out.empty()) return usage_error(kName, "expected --out FILE.libsvm");
-  ClusterFrameOptions shared = o.frame;
-  shared.frame = o.dir;  // the per-frame clouds come later; only the flags are checked here
-  return check_cluster_flags(kName, shared);
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of(kName), args, p);
+  if (usage >= 0) return usage;
+  read_cluster_flags(p, o.frame);
+  o.dir = p.inputs.front();
+  const std::string layout = p.text("--layout");
+  o.object = layout == "object" || (layout == "auto" && looks_like_object_dir(o.dir));
+  o.sequence = p.text("--sequence");
+  o.out = p.text("--out");
+  o.has_frames = p.range("--frames", o.first_frame, o.end_frame);
+  o.features.convention = p.text("--convention") == "paper" ? features::Convention::paper : features::Convention::reference;
+  if (o.out.empty()) return usage_error(kName, "missing --out FILE.libsvm");
+  return check_cluster_flags(kName, o.frame);
 }
 
 /// What the command did, per frame summed.
@@ -149,7 +120,9 @@ int add_frame(const DatasetOptions& o, const kitti::Frame& f, std::string& text,
 }
 
 kitti::Expected<kitti::Sequence> open_source(const DatasetOptions& o) {
-  if (o.source == Source::object) return kitti::open_object_benchmark(o.dir);
+  if (o.object) return kitti::open_object_benchmark(o.dir);
+  const std::string missing = missing_sequence(o.dir, o.sequence);
+  if (!missing.empty()) return kitti::Error{missing};
   return kitti::open_tracking_sequence(o.dir, o.sequence);  // synth drives use the tracking layout
 }
 
@@ -178,7 +151,7 @@ int run_dataset(const Args& args) {
   std::string text;
   Counts counts;
   for (const kitti::Frame& f : sequence.value().frames) {
-    if (f.index < o.first_frame || f.index > o.last_frame) continue;
+    if (o.has_frames && (f.index < o.first_frame || f.index >= o.end_frame)) continue;
     if (!f.has_labels) {
       std::fprintf(stderr, "%s: frame %d has no ground-truth labels\n", o.dir.c_str(), f.index);
       return kExitFailure;
@@ -190,7 +163,10 @@ int run_dataset(const Args& args) {
     return kExitFailure;
   }
   if (counts.frames == 0) {
-    std::fprintf(stderr, "%s: no frames in %ld:%ld\n", o.dir.c_str(), o.first_frame, o.last_frame);
+    const std::vector<kitti::Frame>& frames = sequence.value().frames;
+    std::fprintf(stderr, "%s: --frames %lld:%lld selects no frame; the frames present are %d..%d (--frames %d:%d)\n",
+                 o.dir.c_str(), o.first_frame, o.end_frame, frames.front().index, frames.back().index,
+                 frames.front().index, frames.back().index + 1);
     return kExitFailure;
   }
   std::string error;

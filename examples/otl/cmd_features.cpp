@@ -26,24 +26,17 @@ struct FeaturesOptions {
 
 /// Parses args into options; returns -1 on success or the exit code of a usage error.
 int parse(const Args& args, FeaturesOptions& o) {
-  return parse_command_line("features", args, o.frame, [&](std::size_t& i) {
-    const std::string a = args[i];
-    std::string value;
-    if (a == "--convention") {
-      if (!take_value(args, i, value) || (value != "paper" && value != "reference")) {
-        return usage_error("features", "bad or missing value for " + a);
-      }
-      o.config.convention = value == "paper" ? features::Convention::paper : features::Convention::reference;
-    } else if (a == "--csv" || a == "--libsvm") {
-      if (!take_value(args, i, value) || value.empty()) return usage_error("features", "bad or missing value for " + a);
-      if (o.format != Format::summary) return usage_error("features", "--csv and --libsvm exclude each other");
-      o.format = a == "--csv" ? Format::csv : Format::libsvm;
-      o.out = value;
-    } else {
-      return usage_error("features", "unknown option " + a);
-    }
-    return -1;
-  });
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of("features"), args, p);
+  if (usage >= 0) return usage;
+  read_cluster_flags(p, o.frame);
+  o.config.convention = p.text("--convention") == "paper" ? features::Convention::paper : features::Convention::reference;
+  if (p.has("--csv") && p.has("--libsvm")) return usage_error("features", "--csv and --libsvm exclude each other");
+  if (p.has("--csv") || p.has("--libsvm")) {
+    o.format = p.has("--csv") ? Format::csv : Format::libsvm;
+    o.out = p.text(p.has("--csv") ? "--csv" : "--libsvm");
+  }
+  return check_cluster_flags("features", o.frame);
 }
 
 /// Nine significant digits: the text reads back as the same float (-0 is written as 0).

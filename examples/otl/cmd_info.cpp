@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "otl/kitti/dataset.hpp"
 #include "otl/kitti/sequence.hpp"
@@ -187,18 +188,11 @@ bool print_group(const kitti::DatasetLayout& layout, const kitti::DatasetGroup& 
 }  // namespace
 
 int run_info(const Args& args) {
-  Args positional;
-  bool strict = false;
-  for (const std::string& a : args) {
-    if (a == "--strict") {
-      strict = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      return usage_error("info", "unknown option " + a);
-    } else {
-      positional.push_back(a);
-    }
-  }
-  if (positional.size() != 1) return usage_error("info", "expected one PATH");
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of("info"), args, p);
+  if (usage >= 0) return usage;
+  const Args& positional = p.inputs;
+  const bool strict = p.has("--strict");
   auto layout = kitti::discover_dataset(positional.front());
   if (!layout) {
     std::fprintf(stderr, "%s\n", layout.error().message.c_str());

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "libsvm.hpp"
 #include "otl/core/random.hpp"
@@ -76,27 +77,15 @@ struct Options {
   }
 };
 
-bool parse_options(const char* command, const Args& args, const std::vector<std::string>& known, Options& out,
-                   int& exit_code) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg.size() < 3 || arg.compare(0, 2, "--") != 0) {
-      out.positional.push_back(arg);
-      continue;
-    }
-    const std::string name = arg.substr(2);
-    bool is_known = false;
-    for (const std::string& k : known) is_known = is_known || k == name;
-    if (!is_known) {
-      exit_code = usage_error(command, "unknown option " + arg);
-      return false;
-    }
-    if (i + 1 >= args.size()) {
-      exit_code = usage_error(command, "option " + arg + " needs a value");
-      return false;
-    }
-    out.named.emplace_back(name, args[++i]);
-  }
+/// Reads args against the command's flag table (args.hpp: names, kinds and ranges are
+/// checked there); out holds the values given, by name without the leading "--".
+bool parse_options(const char* command, const Args& args, Options& out, int& exit_code) {
+  ParsedArgs p;
+  exit_code = parse_or_report(spec_of(command), args, p);
+  if (exit_code >= 0) return false;
+  out.positional = p.inputs;
+  for (const auto& [name, value] : p.given) out.named.emplace_back(name.substr(2), value);
+  exit_code = kExitOk;
   return true;
 }
 
@@ -113,16 +102,6 @@ bool number_option(const char* command, const Options& o, const std::string& nam
   }
   value = v;
   return true;
-}
-
-const std::vector<std::string> kForestOptions = {"trees",    "depth",  "tests", "projection", "counter", "epochs",
-                                                 "nodes",    "seed",   "score", "scaling",    "classes", "features",
-                                                 "min-gain", "memory-bytes", "warmup", "replace-interval",
-                                                 "replace-oob-error", "replay", "replay-updates"};
-
-std::vector<std::string> with_forest_options(std::vector<std::string> extra) {
-  extra.insert(extra.end(), kForestOptions.begin(), kForestOptions.end());
-  return extra;
 }
 
 bool forest_config(const char* command, const Options& o, ForestConfig& c, int& exit_code) {
@@ -268,7 +247,7 @@ Dataset synthesize(std::size_t n, std::uint32_t features, std::uint64_t seed) {
 int run_orf_synth_impl(const Args& args) {
   Options o;
   int exit_code = kExitOk;
-  if (!parse_options("orf-synth", args, {"train-samples", "test-samples", "seed", "features"}, o, exit_code)) {
+  if (!parse_options("orf-synth", args, o, exit_code)) {
     return exit_code;
   }
   if (o.positional.size() != 2) return usage_error("orf-synth", "expected TRAIN.libsvm TEST.libsvm");
@@ -341,9 +320,7 @@ std::string curve_json(const std::vector<CurveStep>& steps) {
 int run_orf_curve_impl(const Args& args) {
   Options o;
   int exit_code = kExitOk;
-  if (!parse_options("orf-curve", args,
-                     with_forest_options({"train", "test", "step", "steps", "seeds", "per-step-epochs", "epochs-over", "json"}), o,
-                     exit_code)) {
+  if (!parse_options("orf-curve", args, o, exit_code)) {
     return exit_code;
   }
   ForestConfig c;
@@ -357,17 +334,14 @@ int run_orf_curve_impl(const Args& args) {
       !number_option("orf-curve", o, "per-step-epochs", per_step_epochs, exit_code)) {
     return exit_code;
   }
-  if (o.find("train") == nullptr || o.find("test") == nullptr || !o.positional.empty()) {
-    return usage_error("orf-curve", "expected --train TRAIN.libsvm --test TEST.libsvm");
-  }
   if (step == 0 || seeds == 0) return usage_error("orf-curve", "--step and --seeds must be positive");
   const std::string epochs_over = o.text("epochs-over", "step");
   if (epochs_over != "step" && epochs_over != "all") return usage_error("orf-curve", "--epochs-over step|all");
   const bool over_all = epochs_over == "all" && per_step_epochs > 0;
   Dataset train;
   Dataset test;
-  if (!read_libsvm(*o.find("train"), c.num_features, c.num_classes, train) ||
-      !read_libsvm(*o.find("test"), c.num_features, c.num_classes, test)) {
+  if (!read_libsvm(o.positional[0], c.num_features, c.num_classes, train) ||
+      !read_libsvm(o.positional[1], c.num_features, c.num_classes, test)) {
     return kExitFailure;
   }
   std::vector<CurveStep> steps;
@@ -447,7 +421,7 @@ bool resume(const std::string& path, HostForest& host) {
 int run_orf_train_impl(const Args& args) {
   Options o;
   int exit_code = kExitOk;
-  if (!parse_options("orf-train", args, with_forest_options({"out", "checkpoint-out", "resume"}), o, exit_code)) {
+  if (!parse_options("orf-train", args, o, exit_code)) {
     return exit_code;
   }
   ForestConfig c;
@@ -526,7 +500,7 @@ bool open_model(const std::string& path, std::vector<std::uint8_t>& bytes, orf::
 int run_orf_predict_impl(const Args& args) {
   Options o;
   int exit_code = kExitOk;
-  if (!parse_options("orf-predict", args, {"model", "predictions"}, o, exit_code)) return exit_code;
+  if (!parse_options("orf-predict", args, o, exit_code)) return exit_code;
   if (o.positional.size() != 1 || o.find("model") == nullptr) {
     return usage_error("orf-predict", "expected --model MODEL TEST.libsvm");
   }
@@ -654,13 +628,9 @@ void print_merge_problem(const Args& inputs, const std::vector<std::vector<std::
   }
 }
 
-int run_model_merge(const Args& args) {
-  Options o;
+/// o: the parsed `otl model merge ...` with "merge" taken off the inputs.
+int run_model_merge(const Options& o) {
   int exit_code = kExitOk;
-  if (!parse_options("model", args, {"out", "model-out", "trees", "memory-bytes", "min-age", "ranking"}, o,
-                     exit_code)) {
-    return exit_code;
-  }
   const std::string ranking = o.text("ranking", "relative");
   if (ranking != "relative" && ranking != "absolute") return usage_error("model", "--ranking wants relative or absolute");
   if (o.positional.empty() || o.find("out") == nullptr) {
@@ -744,11 +714,21 @@ int run_model_merge(const Args& args) {
   return kExitOk;
 }
 
-int run_model_impl(const Args& args) {
-  if (!args.empty() && args[0] == "merge") return run_model_merge(Args(args.begin() + 1, args.end()));
-  if (args.size() != 2 || (args[0] != "info" && args[0] != "verify")) {
-    return usage_error("model", "expected info FILE, verify FILE or merge A.ckpt ... --out M.ckpt");
+int run_model_impl(const Args& all_args) {
+  Options o;
+  int exit_code = kExitOk;
+  if (!parse_options("model", all_args, o, exit_code)) return exit_code;
+  const std::string sub = o.positional.front();
+  o.positional.erase(o.positional.begin());
+  if (sub == "merge") return run_model_merge(o);
+  if (sub != "info" && sub != "verify") {
+    const std::string near = closest_name({"info", "verify", "merge"}, sub);
+    return usage_error("model", "unknown subcommand '" + sub + "': expected info, verify or merge" +
+                                    (near.empty() ? std::string() : "; did you mean " + near + "?"));
   }
+  if (o.positional.size() != 1) return usage_error("model", sub + " takes one FILE");
+  if (!o.named.empty()) return usage_error("model", "--" + o.named.front().first + " is a flag of merge, not of " + sub);
+  const Args args = {sub, o.positional.front()};
   std::vector<std::uint8_t> bytes;
   if (!read_bytes(args[1], bytes)) return kExitFailure;
   const bool is_checkpoint = bytes.size() >= 4 && bytes[0] == 'O' && bytes[1] == 'T' && bytes[2] == 'L' && bytes[3] == 'C';

@@ -5,7 +5,9 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "otl/synth/options.hpp"
 #include "otl/synth/writers.hpp"
@@ -27,16 +29,16 @@ void draw_progress(int done, int total) {
 
 /// Entry of the `synth` command (args: what follows `otl synth`).
 int run_synth(const Args& args) {
+  // The table (commands.cpp) checks the grammar, names, kinds and ranges; otl::synth applies
+  // the canonical flags to its SynthConfig and checks what only the whole drive can tell.
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of("synth"), args, p);
+  if (usage >= 0) return usage;
+  std::vector<std::string> canonical = p.canonical();
+  if (p.quiet()) canonical.emplace_back("--quiet");
   otl::synth::CommandOptions options;
-  const std::string error = otl::synth::parse_options(args, options);
-  if (options.help) {
-    std::fputs(otl::synth::usage(), stdout);
-    return kExitOk;
-  }
-  if (!error.empty()) {
-    std::fprintf(stderr, "otl synth: %s (see 'otl synth --help')\n", error.c_str());
-    return kExitUsage;
-  }
+  const std::string error = otl::synth::parse_options(canonical, options);
+  if (!error.empty()) return usage_error("synth", error);
   const bool show_progress = !options.quiet && isatty(fileno(stderr)) == 1;
   otl::synth::ProgressFn progress;
   if (show_progress) progress = draw_progress;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ab3dmot_baseline.hpp"
+#include "args.hpp"
 #include "command.hpp"
 #include "mot_eval.hpp"
 #include "otl/kitti/suspicious.hpp"
@@ -119,48 +120,36 @@ bool parse_iou_list(const std::string& v, Options& o) {
 }
 
 bool parse_options(const Args& args, Options& o, int& exit_code) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    std::string v;
-    const auto value = [&](std::string& into) {
-      if (i + 1 >= args.size()) return false;
-      into = args[++i];
-      return true;
-    };
-    bool ok = true;
-    if (a == "--kitti-tracking") ok = value(o.dir);
-    else if (a == "--sequence") ok = value(o.sequence);
-    else if (a == "--measurements") ok = value(o.measurements);
-    else if (a == "--detections") ok = value(v) && (o.detections.push_back(v), true);
-    else if (a == "--format") ok = value(o.format);
-    else if (a == "--tracker") ok = value(o.tracker) && (o.tracker == "otl" || o.tracker == "ab3dmot");
-    else if (a == "--out") ok = value(o.out);
-    else if (a == "--evaluate") ok = value(o.evaluate);
-    else if (a == "--ego") ok = value(o.ego) && (o.ego == "oxts" || o.ego == "none" || o.ego == "auto");
-    else if (a == "--min-score") ok = value(v) && parse_min_score(v, o);
-    else if (a == "--eval-classes") ok = value(v) && parse_eval_classes(v, o);
-    else if (a == "--eval-iou") ok = value(v) && parse_iou_list(v, o);
-    else if (a == "--eval-distance") ok = value(v) && parse_double(v, o.eval_distance_m) && o.eval_distance_m > 0.0;
-    else if (a == "--eval-dontcare") {
-      ok = value(v) && (v == "on" || v == "off");
-      o.eval_dont_care = v == "on";
-    } else if (a == "--no-sweep") {
-      o.sweep = false;
-    } else if (a == "--strict") {
-      o.strict = true;
-    } else if (a == "--eval-list-fp") {
-      o.list_false_positives = true;
-    } else {
-      exit_code = usage_error(kName, "unknown argument " + a);
-      return false;
-    }
-    if (!ok) {
-      exit_code = usage_error(kName, "bad or missing value for " + a);
+  ParsedArgs p;
+  exit_code = parse_or_report(spec_of(kName), args, p);
+  if (exit_code >= 0) return false;
+  o.dir = p.inputs.front();
+  o.sequence = p.text("--sequence");
+  o.measurements = p.text("--measurements");
+  o.detections = p.all("--detections");
+  o.format = p.text("--format");
+  o.tracker = p.text("--tracker");
+  o.out = p.text("--out");
+  o.evaluate = p.text("--evaluate");
+  o.ego = p.text("--ego");
+  o.eval_distance_m = p.number("--eval-distance");
+  o.eval_dont_care = p.text("--eval-dontcare") == "on";
+  o.sweep = !p.has("--no-sweep");
+  o.strict = p.has("--strict");
+  o.list_false_positives = p.has("--eval-list-fp");
+  for (const std::string& v : p.all("--min-score")) {
+    if (!parse_min_score(v, o)) {
+      exit_code = usage_error(kName, "--min-score '" + v + "': expected CLASS=S with CLASS car, pedestrian or cyclist");
       return false;
     }
   }
-  if (o.dir.empty()) {
-    exit_code = usage_error(kName, "--kitti-tracking DIR is required");
+  if (!parse_eval_classes(p.text("--eval-classes"), o)) {
+    exit_code = usage_error(kName, "--eval-classes '" + p.text("--eval-classes") +
+                                       "': expected a comma-separated list of car, pedestrian, cyclist");
+    return false;
+  }
+  if (!parse_iou_list(p.text("--eval-iou"), o)) {
+    exit_code = usage_error(kName, "--eval-iou '" + p.text("--eval-iou") + "': expected numbers in (0, 1], comma-separated");
     return false;
   }
   if (o.measurements != "gt-centres" && o.measurements != "detections") {
@@ -466,6 +455,11 @@ int run_track(const Args& args) {
   Options o;
   int exit_code = kExitOk;
   if (!parse_options(args, o, exit_code)) return exit_code;
+  const std::string missing = missing_sequence(o.dir, o.sequence);
+  if (!missing.empty()) {
+    std::fprintf(stderr, "%s\n", missing.c_str());
+    return kExitFailure;
+  }
   auto opened = kitti::open_tracking_sequence(o.dir, o.sequence);
   if (!opened) {
     std::fprintf(stderr, "%s\n", opened.error().message.c_str());

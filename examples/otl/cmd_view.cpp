@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cluster_frame.hpp"
+#include "args.hpp"
 #include "command.hpp"
 #include "otl/kitti/calibration.hpp"
 #include "otl/kitti/ground_truth.hpp"
@@ -34,39 +35,16 @@ struct ViewOptions {
 
 /// Parses args into options; returns -1 on success or the exit code of a usage error.
 int parse(const Args& args, ViewOptions& o) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    std::string value;
-    if (a.size() > 1 && a[0] == '-') {
-      if (!take_value(args, i, value) || value.empty()) return usage_error(kName, "bad or missing value for " + a);
-      if (a == "--out") {
-        o.out = value;
-      } else if (a == "--calib") {
-        o.calib = value;
-      } else if (a == "--labels") {
-        o.labels = value;
-      } else if (a == "--predictions") {
-        o.predictions = value;
-      } else if (a == "--frame") {
-        if (!parse_count(value, 0, 999999, o.frame)) return usage_error(kName, "--frame: '" + value + "' is not a frame number 0..999999");
-      } else if (a == "--shade") {
-        if (value == "intensity") {
-          o.shade = report::PointShade::intensity;
-        } else if (value == "height") {
-          o.shade = report::PointShade::height;
-        } else {
-          return usage_error(kName, "--shade: '" + value + "' (expected intensity or height)");
-        }
-      } else {
-        return usage_error(kName, "unknown option " + a);
-      }
-    } else if (o.frame_path.empty()) {
-      o.frame_path = a;
-    } else {
-      return usage_error(kName, "expected one FRAME.bin, got '" + o.frame_path + "' and '" + a + "'");
-    }
-  }
-  if (o.frame_path.empty()) return usage_error(kName, "no FRAME.bin given");
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of(kName), args, p);
+  if (usage >= 0) return usage;
+  o.frame_path = p.inputs.front();
+  o.out = p.text("--out");
+  o.calib = p.text("--calib");
+  o.labels = p.text("--labels");
+  o.predictions = p.text("--predictions");
+  if (p.has("--frame")) o.frame = static_cast<long>(p.integer("--frame"));
+  o.shade = p.text("--shade") == "height" ? report::PointShade::height : report::PointShade::intensity;
   if ((!o.labels.empty() || !o.predictions.empty()) && o.calib.empty()) {
     return usage_error(kName, "--labels and --predictions need --calib (their boxes are in the camera frame)");
   }

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "otl/core/random.hpp"
 #include "otl/kitti/calibration.hpp"
@@ -172,10 +173,10 @@ bool write_sample(const std::string& dir, std::string& error) {
 }  // namespace
 
 int run_write_sample(const Args& args) {
-  Args positional;
-  int exit_code = kExitOk;
-  if (!positional_only("write-sample", args, positional, exit_code)) return exit_code;
-  if (positional.size() != 1) return usage_error("write-sample", "expected one DIR");
+  ParsedArgs p;
+  const int usage = parse_or_report(spec_of("write-sample"), args, p);
+  if (usage >= 0) return usage;
+  const Args& positional = p.inputs;
   std::string error;
   if (!write_sample(positional.front(), error)) {
     std::fprintf(stderr, "%s\n", error.c_str());

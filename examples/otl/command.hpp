@@ -1,7 +1,8 @@
 #pragma once
-// The otl command registry: a command is one table entry (commands.cpp) plus one function.
-// main() handles `otl --help`, `otl <command> --help` and unknown commands; a command parses
-// only its own arguments and reports misuse through usage_error().
+// The otl command registry: a command is one table entry (commands.cpp: its name, summary
+// and flag table) plus one function.  main() handles `otl --help`, `otl --version`,
+// `otl <command> --help|-h|--version` and unknown commands; a command reads its arguments
+// with parse_or_report() (args.hpp) against its table and reports misuse through usage_error().
 
 #include <string>
 #include <vector>
@@ -14,10 +15,12 @@ constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;  ///< bad data, unreadable file
 constexpr int kExitUsage = 2;    ///< unknown command or flag, wrong argument count
 
+struct CommandSpec;
+
 struct Command {
   const char* name;
   const char* summary;  ///< one line for `otl --help`
-  const char* usage;    ///< full text for `otl <command> --help`
+  const CommandSpec& (*spec)();  ///< the flag table: parsing, `otl <command> --help` and errors
   int (*run)(const Args& args);
   bool hidden;  ///< left out of `otl --help` (documented in its own --help and the docs)
 };
@@ -25,11 +28,15 @@ struct Command {
 /// Every command, in --help order.
 const std::vector<Command>& commands();
 
-/// Prints "otl <name>: message" and the command's usage on stderr; returns kExitUsage.
+/// The flag table of a command (by name).
+const CommandSpec& spec_of(const char* name);
+
+/// Prints the one line "otl <name>: message; see 'otl <name> --help'" on stderr; returns kExitUsage.
 int usage_error(const char* command_name, const std::string& message);
 
-/// The positional arguments of args; usage_error for any "-flag" (commands without options).
-bool positional_only(const char* command_name, const Args& args, Args& positional, int& exit_code);
+/// "" when training_dir holds tracking sequence `sequence` (velodyne/<sequence>/) or holds no
+/// tracking sequences at all; else "DIR: no tracking sequence S; present: 0000, 0001".
+std::string missing_sequence(const std::string& training_dir, const std::string& sequence);
 
 int run_info(const Args& args);
 int run_write_sample(const Args& args);

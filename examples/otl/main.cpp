@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
+#include "args.hpp"
 #include "command.hpp"
 #include "otl/core/version.hpp"
 #include "otl/host/build_commit.hpp"
@@ -15,11 +17,26 @@ using otl::cli::Command;
 bool is_help(const std::string& arg) { return arg == "--help" || arg == "-h"; }
 
 void print_overview(std::FILE* out) {
-  std::fputs("usage: otl <command> [arguments]   (otl <command> --help for details; otl --version)\n\ncommands:\n",
+  std::fputs("usage: otl <command> [INPUT ...] [--flag VALUE | --flag=VALUE] ...\n"
+             "       otl <command> --help (-h) for its flags, defaults and examples; otl --version\n\ncommands:\n",
              out);
   for (const Command& command : otl::cli::commands()) {
     if (!command.hidden) std::fprintf(out, "  %-14s %s\n", command.name, command.summary);
   }
+  std::fputs("\nEvery command: the input (file or directory) is positional; --out is the output directory when the\n"
+             "command writes several files (replay, synth) and the output file when it writes one (dataset,\n"
+             "orf-train, track, view, model merge); A:B is a frame range A <= n < B; --quiet, --verbose,\n"
+             "--help and --version exist everywhere.  Usage errors exit 2, bad input data 1 (docs/cli.md).\n",
+             out);
+}
+
+void print_version() { std::printf("otl %s (commit %s)\n", otl::kVersion, otl::host::kBuildCommit); }
+
+/// The command closest to a mistyped name; "" when none is close.
+std::string closest_command(const std::string& typo) {
+  std::vector<std::string> names;
+  for (const Command& command : otl::cli::commands()) names.emplace_back(command.name);
+  return otl::cli::closest_name(names, typo);
 }
 
 int dispatch(int argc, char* argv[]) {
@@ -33,7 +50,7 @@ int dispatch(int argc, char* argv[]) {
     return otl::cli::kExitOk;
   }
   if (name == "--version") {
-    std::printf("otl %s (commit %s)\n", otl::kVersion, otl::host::kBuildCommit);
+    print_version();
     return otl::cli::kExitOk;
   }
   for (const Command& command : otl::cli::commands()) {
@@ -41,14 +58,19 @@ int dispatch(int argc, char* argv[]) {
     otl::cli::Args args(argv + 2, argv + argc);
     for (const std::string& arg : args) {
       if (is_help(arg)) {
-        std::fputs(command.usage, stdout);
+        std::fputs(otl::cli::help_text(command.spec()).c_str(), stdout);
+        return otl::cli::kExitOk;
+      }
+      if (arg == "--version") {
+        print_version();
         return otl::cli::kExitOk;
       }
     }
     return command.run(args);
   }
-  std::fprintf(stderr, "otl: unknown command '%s'\n", name.c_str());
-  print_overview(stderr);
+  const std::string near = closest_command(name);
+  std::fprintf(stderr, "otl: unknown command '%s'%s; see 'otl --help'\n", name.c_str(),
+               near.empty() ? "" : (" (did you mean " + near + "?)").c_str());
   return otl::cli::kExitUsage;
 }
 

@@ -21,7 +21,7 @@ if(TARGET otl AND NOT CMAKE_CROSSCOMPILING)
            --epochs 2 --out ${_orf_dir}/model2.otlm)
   add_test(NAME otl_cli_orf_predict COMMAND otl orf-predict --model ${_orf_dir}/model2.otlm ${_orf_dir}/test.libsvm
            --predictions ${_orf_dir}/predictions.txt)
-  add_test(NAME otl_cli_orf_curve COMMAND otl orf-curve --train ${_orf_dir}/train.libsvm --test ${_orf_dir}/test.libsvm
+  add_test(NAME otl_cli_orf_curve COMMAND otl orf-curve ${_orf_dir}/train.libsvm ${_orf_dir}/test.libsvm
            --step 100 --steps 3 --seeds 2 ${_orf_forest} --json ${_orf_dir}/curve.json)
   add_test(NAME otl_cli_model_info COMMAND otl model info ${_orf_dir}/model.otlm)
   add_test(NAME otl_cli_model_verify COMMAND otl model verify ${_orf_dir}/model.otlm)

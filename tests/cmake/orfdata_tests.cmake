@@ -14,7 +14,7 @@ if(TARGET otl_cli)
   set_tests_properties(otl_cli_dataset_no_source PROPERTIES WILL_FAIL TRUE)
   # The write-sample drive (3 frames, one labelled car each): three car rows.
   add_test(NAME otl_cli_dataset_sample
-           COMMAND otl dataset --tracking ${CMAKE_BINARY_DIR}/examples/otl/otl-sample --out ${_dataset_out}/sample.libsvm)
+           COMMAND otl dataset ${CMAKE_BINARY_DIR}/examples/otl/otl-sample --out ${_dataset_out}/sample.libsvm)
   set_tests_properties(otl_cli_dataset_sample PROPERTIES FIXTURES_REQUIRED otl_sample
                        PASS_REGULAR_EXPRESSION "RESULT frames=3 rows=3 car=3 pedestrian=0 cyclist=0")
 endif()

@@ -3,9 +3,12 @@
 if(TARGET otl_synth)
   set(_synth_sources
     test_synth_trig.cpp test_synth_geometry.cpp test_synth_scene.cpp test_synth_camera.cpp
-    test_synth_detector.cpp test_synth_output.cpp test_synth_cli.cpp test_synth_domain.cpp
-    ${PROJECT_SOURCE_DIR}/examples/otl/cmd_synth.cpp)
+    test_synth_detector.cpp test_synth_output.cpp test_synth_domain.cpp)
   set(_synth_libs otl::synth)
+  if(TARGET otl_cli)  # run_synth and its flag table (examples/otl)
+    list(APPEND _synth_sources test_synth_cli.cpp)
+    list(APPEND _synth_libs otl_cli)
+  endif()
   if(TARGET otl_kitti)
     list(APPEND _synth_sources test_synth_kitti.cpp)
     list(APPEND _synth_libs otl::kitti)
@@ -25,7 +28,7 @@ if(TARGET otl_synth)
                          PASS_REGULAR_EXPRESSION "wrote 3 frames of sequence 0000")
     set_tests_properties(otl_cli_synth_info PROPERTIES FIXTURES_REQUIRED otl_synth_drive
                          PASS_REGULAR_EXPRESSION "boxes without points")
-    set_tests_properties(otl_cli_synth_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--frames 'zero' must be an integer")
+    set_tests_properties(otl_cli_synth_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "--frames 'zero': expected a whole number in \\[1, 1000000\\]; see 'otl synth --help'")
   endif()
 
   # The bench programs are globbed in tests/bench (read after this file): link otl::synth

@@ -661,13 +661,13 @@ int Run::execute(RunSummary& summary) {
       std::fflush(nullptr);
       ::_exit(kExitKilled);
     }
-    if (main_) {
+    if (main_ && !o_.quiet) {
       progress.update(report::ProgressState{frames_done_, n, pipeline_->p.forest().stats().samples_learned,
                                             pipeline_->p.tracks().size()},
                       posix::monotonic_time_us());
     }
   }
-  if (main_) progress.finish(posix::monotonic_time_us());
+  if (main_ && !o_.quiet) progress.finish(posix::monotonic_time_us());
   if (!eval_rows_.empty() && (s_.curve.empty() || s_.curve.back().frames != frames_done_)) {
     s_.curve.push_back(curve_point());
   }
@@ -757,10 +757,20 @@ bool resume_options(const ReplayOptions& given, ReplayOptions& out, bool& finish
     }
     saved.push_back(args->at(i).as_string());
   }
-  if (!parse_replay_options(saved, out, error)) {
+  ReplayOptions saved_options;  // fresh: `otl replay DIR --resume OUT` gives DIR a second time
+  if (!parse_replay_options(saved, saved_options, error)) {
     error = path + ": saved arguments: " + error;
     return false;
   }
+  std::error_code same_ec;
+  if (!given.dir.empty() && given.dir != saved_options.dir &&
+      !std::filesystem::equivalent(given.dir, saved_options.dir, same_ec)) {
+    error = given.out + " is a run of '" + saved_options.dir + "', not of '" + given.dir + "' (otl replay --resume " +
+            given.out + " continues it)";
+    return false;
+  }
+  out = saved_options;
+  out.quiet = given.quiet;
   out.out = dir;
   out.commit_to = commit_to->as_string();
   out.resume = true;

@@ -26,12 +26,16 @@ bool parse_format(const std::string& name, kitti::DetectionFormat& out) {
 const kitti::DatasetGroup* pick_group(const kitti::DatasetLayout& layout, const SourceOptions& o) {
   const kitti::DatasetGroup* raw = nullptr;
   const kitti::DatasetGroup* object = nullptr;
+  bool tracking = false;
   for (const kitti::DatasetGroup& g : layout.groups) {
     if (g.kind == kitti::SequenceKind::tracking && g.sequence == o.sequence && o.layout != "raw") return &g;
     if (g.kind == kitti::SequenceKind::raw && raw == nullptr) raw = &g;
     if (g.kind == kitti::SequenceKind::object && object == nullptr) object = &g;
+    tracking = tracking || g.kind == kitti::SequenceKind::tracking;
   }
-  if (o.layout == "tracking") return nullptr;
+  // A --sequence the tracking data does not hold is an error listing those present, never
+  // a silent switch to a raw drive.
+  if (o.layout == "tracking" || (o.layout == "auto" && tracking)) return nullptr;
   if (o.layout == "object") return object;
   return raw != nullptr ? raw : o.layout == "auto" ? object : nullptr;
 }
@@ -271,10 +275,15 @@ kitti::Expected<Source> open_source(const std::string& dir, const SourceOptions&
   if (!layout) return layout.error();
   const kitti::DatasetGroup* group = pick_group(layout.value(), o);
   if (group == nullptr) {
+    std::string present;  // what the directory does hold, so the user can pick
+    for (const kitti::DatasetGroup& g : layout.value().groups) {
+      present += (present.empty() ? "" : ", ") + std::string(kitti::to_string(g.kind)) +
+                 (g.sequence.empty() ? std::string() : " --sequence " + g.sequence);
+    }
     return kitti::Error{dir + ": no " + (o.layout == "auto" ? std::string("tracking sequence ") + o.sequence +
                                                                   " or raw drive"
                                                             : o.layout + " data") +
-                        " found"};
+                        " found" + (present.empty() ? std::string() : "; present: " + present)};
   }
   Source out;
   auto sequence = group->kind == kitti::SequenceKind::tracking ? kitti::open_tracking_sequence(group->path, group->sequence)

@@ -44,6 +44,7 @@ struct ReplayOptions {
   bool ablation = false;               ///< also run the other two wirings, side by side
   std::uint32_t pictures = 6;          ///< bird's-eye views of evenly spaced frames
   bool resume = false;                 ///< continue `out` from its last checkpoint
+  bool quiet = false;                  ///< --quiet (otl's common flag): no progress lines
   bool force = false;                  ///< --force: replace a previous run in `out` (once the new one has finished)
   /// Set by run_replay: the directory a --force run is moved to when it has finished (out is
   /// then OUT.partial); saved in resume.state so a resumed one still lands there.
