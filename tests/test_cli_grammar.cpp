@@ -19,6 +19,7 @@
 #include "args.hpp"
 #include "command.hpp"
 #include "otl/core/version.hpp"
+#include "otl/report/json.hpp"
 
 namespace {
 
@@ -288,4 +289,36 @@ TEST_CASE("README.md and docs/: every `otl CMD --flag` written there is a flag o
   INFO(report);
   CHECK(checked > 100);  // the scan found the docs' commands
   CHECK(unknown.empty());
+}
+
+TEST_CASE("otl orf-curve --json: the one JSON writer's output reads back, one entry a step", "[cli][json]") {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("otl_cli_grammar_json_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string train = (dir / "train.libsvm").string(), test = (dir / "test.libsvm").string();
+  const std::string json_path = (dir / "curve.json").string();
+  REQUIRE(run_otl({"orf-synth", train, test, "--train-samples", "200", "--test-samples", "100"}).code == 0);
+  REQUIRE(run_otl({"orf-curve", train, test, "--step=100", "--steps", "2", "--seeds", "2", "--trees", "5",
+                   "--json", json_path, "--quiet"})
+              .code == 0);
+  otl::report::Json root;
+  std::string error;
+  REQUIRE(otl::report::parse_json(read_all(json_path), root, error));
+  const otl::report::Json* steps = root.find("steps");
+  REQUIRE(steps != nullptr);
+  REQUIRE(steps->size() == 2);
+  CHECK(steps->at(0).find("samples")->as_int() == 100);
+  CHECK(steps->at(1).find("samples")->as_int() == 200);
+  const double f1 = steps->at(1).find("macro_f1_mean")->as_double();
+  CHECK(f1 > 0.0);
+  CHECK(f1 <= 1.0);
+  const otl::report::Json* confusion = steps->at(1).find("confusion");
+  REQUIRE(confusion != nullptr);
+  REQUIRE(confusion->size() == 3);
+  std::int64_t total = 0;  // summed over the 2 seeds: 2 x 100 test samples
+  for (std::size_t r = 0; r < 3; ++r) {
+    for (std::size_t c = 0; c < confusion->at(r).size(); ++c) total += confusion->at(r).at(c).as_int();
+  }
+  CHECK(total == 200);
+  std::filesystem::remove_all(dir);
 }

@@ -406,7 +406,15 @@ std::string help_text(const CommandSpec& spec) {
       if (c.help != nullptr) out += indent + "  " + c.value + ": " + c.help + "\n";
     }
   };
-  for (const FlagSpec& f : spec.flags) add(f);
+  const char* section = nullptr;
+  for (const FlagSpec& f : spec.flags) {
+    if (f.section != nullptr && (section == nullptr || std::string(section) != f.section)) {
+      out += std::string("\n") + f.section + ":\n";
+      section = f.section;
+    }
+    add(f);
+  }
+  out += "\nevery command:\n";
   for (const FlagSpec& f : common_flags()) add(f);
   if (!spec.aliases.empty()) {
     out += "old spellings, still accepted (a note on stderr says the new one):";

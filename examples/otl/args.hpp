@@ -49,6 +49,7 @@ struct FlagSpec {
   bool max_exclusive = false;
   bool repeatable = false;    ///< may be given several times (values kept in order)
   bool also_count = false;    ///< range: a plain N is accepted too (a drive length)
+  const char* section = nullptr;  ///< the help groups flags under this heading (from here on)
 };
 
 /// An old spelling still accepted: it is rewritten, with a note on stderr (once a process).

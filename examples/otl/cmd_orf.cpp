@@ -20,6 +20,7 @@
 #include "otl/orf/forest_merge.hpp"
 #include "otl/orf/format_version.hpp"
 #include "otl/posix/file.hpp"
+#include "otl/report/json.hpp"
 #include "otl/report/metrics.hpp"
 
 namespace otl::cli {
@@ -297,24 +298,24 @@ void learn_step(orf::Forest& forest, const Dataset& train, std::size_t begin, st
                      static_cast<std::uint32_t>(per_step_epochs));
 }
 
+/// The learning curve as metrics.json writes its numbers (report::Json, the one JSON writer).
 std::string curve_json(const std::vector<CurveStep>& steps) {
-  std::ostringstream j;
-  j << "{\"steps\":[";
-  for (std::size_t s = 0; s < steps.size(); ++s) {
-    const CurveStep& st = steps[s];
-    j << (s > 0 ? "," : "") << "{\"samples\":" << st.samples << ",\"acc_mean\":" << mean(st.accuracy)
-      << ",\"acc_std\":" << stddev(st.accuracy) << ",\"macro_f1_mean\":" << mean(st.macro_f1)
-      << ",\"macro_f1_std\":" << stddev(st.macro_f1) << ",\"confusion\":[";
-    const std::vector<std::vector<std::uint64_t>> confusion = st.confusion.rows();
-    for (std::size_t r = 0; r < confusion.size(); ++r) {
-      j << (r > 0 ? "," : "") << "[";
-      for (std::size_t c = 0; c < confusion[r].size(); ++c) j << (c > 0 ? "," : "") << confusion[r][c];
-      j << "]";
-    }
-    j << "]}";
+  report::Json list = report::Json::array();
+  for (const CurveStep& st : steps) {
+    report::Json confusion = report::Json::array();
+    for (const std::vector<std::uint64_t>& row : st.confusion.rows()) confusion.push(report::Json::array_of(row));
+    report::Json step = report::Json::object();
+    step.set("samples", st.samples)
+        .set("acc_mean", mean(st.accuracy))
+        .set("acc_std", stddev(st.accuracy))
+        .set("macro_f1_mean", mean(st.macro_f1))
+        .set("macro_f1_std", stddev(st.macro_f1))
+        .set("confusion", std::move(confusion));
+    list.push(std::move(step));
   }
-  j << "]}\n";
-  return j.str();
+  report::Json root = report::Json::object();
+  root.set("steps", std::move(list));
+  return report::to_json(root);  // ends in a newline
 }
 
 int run_orf_curve_impl(const Args& args) {

@@ -247,7 +247,7 @@ CommandSpec make_track() {
 std::vector<FlagSpec> drive_flags(bool with_detector) {
   std::vector<FlagSpec> flags = {
       {"--agents", K::text, "LIST", "cars=12,pedestrians=8,cyclists=4,parked=6",
-       "class mix (any subset, any order; counts 0..1000)"},
+       "class mix (any subset, any order)"},
       {"--ego-speed", K::number, "MPS", "6", "ego speed, 0 for a parked sensor", {}, 0, 40},
       {"--range-noise", K::number, "M", "0.02", "LiDAR range noise sigma", {}, 0, 1},
       {"--dropout", K::number, "P", "0.03", "random return dropout", {}, 0, 1},
@@ -262,11 +262,13 @@ std::vector<FlagSpec> drive_flags(bool with_detector) {
       {"--no-gait", K::none, "", nullptr, "pedestrians without leg motion"},
       {"--no-plaza", K::none, "", nullptr, "no open square (no circling agents)"},
   };
+  for (FlagSpec& f : flags) f.section = with_detector ? "drive flags" : "drive flags (with --synth only; otl synth --help)";
   if (with_detector) {
     flags.insert(flags.begin() + 1, FlagSpec{"--detector", K::choice, "", "paper", "the simulated camera",
                                              {{"paper", "the paper's detector model: misses, false alarms, box noise"},
                                               {"perfect", "every visible object, exact boxes"},
                                               {"none", "no detections"}}});
+    flags[1].section = flags[0].section;
   }
   return flags;
 }

@@ -83,7 +83,7 @@ def main():
         run([otl, "replay", j("base"), "--out", j("base-run"), "--no-comparators", "--force"], log)
         base_ckpt = j("base-run", "checkpoint.otl")
         run([otl, "synth", "--out", j("eval"), "--frames", str(a.frames), "--seed", str(EVAL_SEED), "--quiet"], log)
-        run([otl, "dataset", "--synth", j("eval"), "--out", j("eval.libsvm")], log)
+        run([otl, "dataset", j("eval"), "--out", j("eval.libsvm")], log)
         checkpoints, train_labels, union = [], [], []
         for name, seed, agents in VEHICLES:
             run([otl, "synth", "--out", j(name), "--frames", str(a.frames), "--seed", str(seed), "--agents", agents,

@@ -47,7 +47,7 @@ def load(path):
 
 def one_pass_f1(otl, train, test, forest_seed, flags, work, tag):
     out = os.path.join(work, f"curve_{tag}.json")
-    run([otl, "orf-curve", "--train", train, "--test", test, "--step", "1000", "--steps", "1", "--seeds", "1",
+    run([otl, "orf-curve", train, test, "--step", "1000", "--steps", "1", "--seeds", "1",
          "--seed", str(forest_seed), "--json", out] + flags)
     with open(out) as f:
         steps = json.load(f)["steps"]
