@@ -196,7 +196,13 @@ TEST_CASE("replay inputs: --frames parses A:B, an empty range exits 1, a malform
     const Captured r = replay_captured({drive_dir(), "--out", tmp / "out", "--frames", empty});
     CHECK(r.code == 1);
     CHECK(r.err.find("no frames to learn from (--frames " + std::string(empty) + ")") != std::string::npos);
+    CHECK(r.err.find("the frames present are 0..") != std::string::npos);  // what would have worked
   }
+  // A held-out block outside the drive is an error naming the frames present, not a run
+  // scored on nothing.
+  const Captured held = replay_captured({drive_dir(), "--out", tmp / "held", "--eval-frames", "1000:2000"});
+  CHECK(held.code == 1);
+  CHECK(held.err.find("--eval-frames 1000:2000 holds no frame; the frames present are 0..") != std::string::npos);
 }
 
 TEST_CASE("replay inputs: unknown options exit 2, a directory that is not KITTI exits 1 naming it", "[replay]") {

@@ -103,8 +103,16 @@ TEST_CASE("replay resume: runs killed then resumed end with the uninterrupted mo
   REQUIRE(WIFSIGNALED(status));  // killed mid-run (27 frames were still to go)
   CHECK(WTERMSIG(status) == SIGKILL);
   CHECK_FALSE(fs::exists(killed + "/metrics.json"));
-  REQUIRE(replay({"--resume", killed}) == 0);
+  // The form the help shows, DIR given again (issue 19: it used to fail with "expected one DIR").
+  REQUIRE(replay({drive_dir(), "--resume", killed}) == 0);
   check_same_as_uninterrupted(reference, killed);
+  // Another DIR than the run's is refused, naming the run's; a finished run changes nothing.
+  const std::string model_bytes = read_text(killed + "/model.otl");
+  const Captured other = replay_captured({tmp.str(), "--resume", killed});
+  CHECK(other.code == 1);
+  CHECK(other.err.find("is a run of '" + drive_dir() + "'") != std::string::npos);
+  CHECK(replay({drive_dir(), "--resume", killed}) == 0);  // "the run has finished; nothing to resume"
+  CHECK(read_text(killed + "/model.otl") == model_bytes);
 }
 
 TEST_CASE("replay resume: a missing or damaged resume state is a clear error", "[replay]") {

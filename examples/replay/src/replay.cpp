@@ -848,6 +848,15 @@ pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::ui
 
 namespace {
 
+/// "the frames present are A..Z (--frames A:Z+1)": what a wrong frame range could have said.
+std::string frames_present(const Source& source) {
+  const std::size_t n = frame_count(source);
+  if (n == 0) return "the drive has no frames";
+  const int first = frame_index(source, 0), last = frame_index(source, n - 1);
+  return "the frames present are " + std::to_string(first) + ".." + std::to_string(last) + " (A:B means A <= n < B: " +
+         std::to_string(first) + ":" + std::to_string(last + 1) + " is all)";
+}
+
 /// Which frames teach and which are held out: another drive (--eval), a time block of this
 /// one (--eval-frames A:B: the frames A <= n < B, whatever --frames says), or the last
 /// eval_split of the training frames.
@@ -877,6 +886,11 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
       if (held(i)) split.eval.push_back(i);
     }
     split.train.erase(std::remove_if(split.train.begin(), split.train.end(), held), split.train.end());
+    if (split.eval.empty()) {
+      error = o.dir + ": --eval-frames " + std::to_string(o.eval_first_frame) + ":" + std::to_string(o.eval_end_frame) +
+              " holds no frame; " + frames_present(train);
+      return false;
+    }
   } else if (train.has_labels) {
     const auto held = static_cast<std::size_t>(std::floor(static_cast<double>(split.train.size()) * o.eval_split + 0.5));
     split.eval.assign(split.train.end() - static_cast<std::ptrdiff_t>(held), split.train.end());
@@ -885,7 +899,8 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
   if (split.train.empty()) {
     error = o.dir + ": no frames to learn from (--frames " + std::to_string(o.first_frame) + ":" +
             std::to_string(o.end_frame) + ")" +
-            (split.eval.empty() ? std::string() : "; " + std::to_string(split.eval.size()) + " frames are held out");
+            (split.eval.empty() ? std::string() : "; " + std::to_string(split.eval.size()) + " frames are held out") +
+            "; " + frames_present(train);
     return false;
   }
   return true;
