@@ -322,3 +322,44 @@ TEST_CASE("otl orf-curve --json: the one JSON writer's output reads back, one en
   CHECK(total == 200);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("README.md and docs/: every build/PRESET/ path names a preset of CMakePresets.json", "[cli][docs]") {
+  // The presets build into build/${presetName} (CMakePresets.json "binaryDir"); a doc that
+  // says build/rel/bin/otl sends the reader to a directory no preset makes.
+  const std::filesystem::path root = OTL_SOURCE_DIR;
+  const std::string presets = read_all((root / "CMakePresets.json").string());
+  REQUIRE(presets.find("\"binaryDir\": \"${sourceDir}/build/${presetName}\"") != std::string::npos);
+  std::vector<std::filesystem::path> files = {root / "README.md"};
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root / "docs")) {
+    if (entry.path().extension() == ".md") files.push_back(entry.path());
+  }
+  std::vector<std::string> wrong;
+  std::size_t checked = 0;
+  for (const std::filesystem::path& file : files) {
+    std::ifstream in(file);
+    std::string line;
+    for (std::size_t number = 1; std::getline(in, line); ++number) {
+      for (std::size_t at = line.find("build/"); at != std::string::npos; at = line.find("build/", at + 6)) {
+        if (at > 0 && (is_word_char(line[at - 1]) || line[at - 1] == '/' || line[at - 1] == '.')) continue;
+        const std::size_t slash = line.find('/', at + 6);
+        if (slash == std::string::npos || line.compare(slash, 5, "/bin/") != 0) continue;  // only build/X/bin/...
+        const std::string preset = line.substr(at + 6, slash - at - 6);
+        ++checked;
+        const bool placeholder = !preset.empty() && std::all_of(preset.begin(), preset.end(), [](char c) {
+          return (c >= 'A' && c <= 'Z') || c == '_';
+        });  // build/NAME/bin: a metavariable
+        if (placeholder || preset.find('$') != std::string::npos || preset.find('<') != std::string::npos ||
+            presets.find("\"name\": \"" + preset + "\"") != std::string::npos) {
+          continue;
+        }
+        wrong.push_back(std::filesystem::relative(file, root).string() + ":" + std::to_string(number) + ": build/" +
+                        preset + "/bin: no preset '" + preset + "' in CMakePresets.json");
+      }
+    }
+  }
+  std::string report;
+  for (const std::string& w : wrong) report += w + "\n";
+  INFO(report);
+  CHECK(checked > 10);
+  CHECK(wrong.empty());
+}
