@@ -49,11 +49,7 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-std::string format_number(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.15g", v);
-  return buffer;
-}
+
 
 bool parse_whole(const std::string& text, long long& out) {
   if (text.empty() || text.find_first_not_of("0123456789-+") != std::string::npos) return false;
@@ -72,6 +68,34 @@ bool parse_real(const std::string& text, double& out) {
   const double v = std::strtod(text.c_str(), &end);
   if (errno != 0 || *end != '\0' || !std::isfinite(v)) return false;
   out = v;
+  return true;
+}
+
+std::string format_number(double v) {
+  if (v >= 1.8e19) return "2^64-1";
+  char buffer[32];
+  if (v == std::floor(v) && std::fabs(v) < 1e16) {
+    std::snprintf(buffer, sizeof buffer, "%.0f", v);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.15g", v);
+  }
+  return buffer;
+}
+
+/// A whole number that may exceed long long (unsigned 64-bit seeds), as a double for the
+/// range check.
+bool parse_whole_value(const std::string& text, double& out) {
+  long long v = 0;
+  if (parse_whole(text, v)) {
+    out = static_cast<double>(v);
+    return true;
+  }
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long u = std::strtoull(text.c_str(), &end, 10);
+  if (errno != 0 || *end != '\0') return false;
+  out = static_cast<double>(u);
   return true;
 }
 
@@ -103,8 +127,8 @@ std::string check_value(const FlagSpec& f, const std::string& value) {
     case ValueKind::text:
       return value.empty() ? std::string(f.name) + " needs a non-empty value" : std::string();
     case ValueKind::integer: {
-      long long v = 0;
-      if (!parse_whole(value, v) || static_cast<double>(v) < f.min || static_cast<double>(v) > f.max) {
+      double v = 0.0;
+      if (!parse_whole_value(value, v) || v < f.min || v > f.max) {
         return head + ": expected a whole number in " + interval(f);
       }
       return {};
@@ -403,7 +427,9 @@ std::string help_text(const CommandSpec& spec) {
     }
     append_wrapped(out, indent, help.c_str());
     for (const Choice& c : f.choices) {
-      if (c.help != nullptr) out += indent + "  " + c.value + ": " + c.help + "\n";
+      if (c.help == nullptr) continue;
+      out += indent + "  " + c.value + ": ";
+      append_wrapped(out, indent + "    ", c.help);
     }
   };
   const char* section = nullptr;
