@@ -369,6 +369,8 @@ bool parse_args(const CommandSpec& spec, const Args& args, ParsedArgs& out, std:
   return true;
 }
 
+void print_version() { std::printf("otl %s (commit %s)\n", otl::kVersion, otl::host::kBuildCommit); }
+
 int parse_or_report(const CommandSpec& spec, const Args& args, ParsedArgs& out) {
   std::string error;
   // -h / --help / --version anywhere answer at once (before the checks: `otl track --help`
@@ -379,7 +381,7 @@ int parse_or_report(const CommandSpec& spec, const Args& args, ParsedArgs& out) 
       return kExitOk;
     }
     if (arg == "--version") {
-      std::printf("otl %s (commit %s)\n", otl::kVersion, otl::host::kBuildCommit);
+      print_version();
       return kExitOk;
     }
   }

@@ -104,6 +104,9 @@ bool parse_args(const CommandSpec& spec, const Args& args, ParsedArgs& out, std:
 /// does.  Returns -1 when usable, else the exit code.
 int parse_or_report(const CommandSpec& spec, const Args& args, ParsedArgs& out);
 
+/// "otl VERSION (commit HASH)" on stdout (otl --version, otl CMD --version).
+void print_version();
+
 /// The full help text of a command, generated from its table.
 std::string help_text(const CommandSpec& spec);
 

@@ -7,8 +7,6 @@
 
 #include "args.hpp"
 #include "command.hpp"
-#include "otl/core/version.hpp"
-#include "otl/host/build_commit.hpp"
 
 namespace {
 
@@ -30,8 +28,6 @@ void print_overview(std::FILE* out) {
              out);
 }
 
-void print_version() { std::printf("otl %s (commit %s)\n", otl::kVersion, otl::host::kBuildCommit); }
-
 /// The command closest to a mistyped name; "" when none is close.
 std::string closest_command(const std::string& typo) {
   std::vector<std::string> names;
@@ -50,23 +46,14 @@ int dispatch(int argc, char* argv[]) {
     return otl::cli::kExitOk;
   }
   if (name == "--version") {
-    print_version();
+    otl::cli::print_version();
     return otl::cli::kExitOk;
   }
   for (const Command& command : otl::cli::commands()) {
     if (name != command.name) continue;
-    otl::cli::Args args(argv + 2, argv + argc);
-    for (const std::string& arg : args) {
-      if (is_help(arg)) {
-        std::fputs(otl::cli::help_text(command.spec()).c_str(), stdout);
-        return otl::cli::kExitOk;
-      }
-      if (arg == "--version") {
-        print_version();
-        return otl::cli::kExitOk;
-      }
-    }
-    return command.run(args);
+    // Every command reads its arguments with parse_or_report(), which answers --help, -h and
+    // --version itself (so in-process callers get the same).
+    return command.run(otl::cli::Args(argv + 2, argv + argc));
   }
   const std::string near = closest_command(name);
   std::fprintf(stderr, "otl: unknown command '%s'%s; see 'otl --help'\n", name.c_str(),
