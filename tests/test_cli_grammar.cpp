@@ -218,7 +218,8 @@ std::vector<Use> uses_on_line(const std::string& line) {
     const std::string name = line.substr(name_at, end - name_at);
     const bool known = std::any_of(otl::cli::commands().begin(), otl::cli::commands().end(),
                                    [&](const otl::cli::Command& c) { return name == c.name; });
-    if (!known || (end < line.size() && line[end] == ':')) continue;  // "otl track: ..." is a message
+    // "otl track: ..." is a message, "[flags of otl cluster]" a reference: no command line.
+    if (!known || (end < line.size() && (line[end] == ':' || line[end] == ']' || line[end] == ')'))) continue;
     const bool in_span = std::count(line.begin(), line.begin() + static_cast<std::ptrdiff_t>(at), '`') % 2 == 1;
     Use use{name, {}};
     std::size_t i = end;
@@ -226,7 +227,10 @@ std::vector<Use> uses_on_line(const std::string& line) {
       while (i < line.size() && line[i] == ' ') ++i;
       std::size_t j = i;
       while (j < line.size() && line[j] != ' ' && line[j] != '`') ++j;
-      const std::string token = line.substr(i, j - i);
+      std::string token = line.substr(i, j - i);
+      while (!token.empty() && (token[0] == '[' || token[0] == '(' || token[0] == '"' || token[0] == '\'')) {
+        token.erase(0, 1);  // "[--frames" in a usage line
+      }
       if (token == "|" || token == "&&" || token == ";" || token == "#" || token == ">" || token == "otl" ||
           token == "$OTL" || (j < line.size() && line[j] == '`' && in_span)) {
         if (token.rfind("--", 0) == 0) use.flags.push_back(token);
