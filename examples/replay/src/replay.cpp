@@ -705,13 +705,13 @@ int Run::execute(RunSummary& summary) {
       std::fflush(nullptr);
       ::_exit(kExitKilled);
     }
-    if (main_) {
+    if (main_ && !o_.quiet) {
       progress.update(report::ProgressState{frames_done_, n, pipeline_->p.forest().stats().samples_learned,
                                             pipeline_->p.tracks().size()},
                       posix::monotonic_time_us());
     }
   }
-  if (main_) progress.finish(posix::monotonic_time_us());
+  if (main_ && !o_.quiet) progress.finish(posix::monotonic_time_us());
   if (!eval_rows_.empty() && (s_.curve.empty() || s_.curve.back().frames != frames_done_)) {
     s_.curve.push_back(curve_point());
   }
@@ -801,10 +801,20 @@ bool resume_options(const ReplayOptions& given, ReplayOptions& out, bool& finish
     }
     saved.push_back(args->at(i).as_string());
   }
-  if (!parse_replay_options(saved, out, error)) {
+  ReplayOptions saved_options;  // fresh: `otl replay DIR --resume OUT` gives DIR a second time
+  if (!parse_replay_options(saved, saved_options, error)) {
     error = path + ": saved arguments: " + error;
     return false;
   }
+  std::error_code same_ec;
+  if (!given.dir.empty() && given.dir != saved_options.dir &&
+      !std::filesystem::equivalent(given.dir, saved_options.dir, same_ec)) {
+    error = given.out + " is a run of '" + saved_options.dir + "', not of '" + given.dir + "' (otl replay --resume " +
+            given.out + " continues it)";
+    return false;
+  }
+  out = saved_options;
+  out.quiet = given.quiet;
   out.out = dir;
   out.commit_to = commit_to->as_string();
   out.resume = true;
@@ -874,6 +884,15 @@ pipeline::PipelineConfig replay_pipeline_config(pipeline::Wiring wiring, std::ui
 
 namespace {
 
+/// "the frames present are A..Z (--frames A:Z+1)": what a wrong frame range could have said.
+std::string frames_present(const Source& source) {
+  const std::size_t n = frame_count(source);
+  if (n == 0) return "the drive has no frames";
+  const int first = frame_index(source, 0), last = frame_index(source, n - 1);
+  return "the frames present are " + std::to_string(first) + ".." + std::to_string(last) + " (A:B means A <= n < B: " +
+         std::to_string(first) + ":" + std::to_string(last + 1) + " is all)";
+}
+
 /// Which frames teach and which are held out: another drive (--eval), a time block of this
 /// one (--eval-frames A:B: the frames A <= n < B, whatever --frames says), or the last
 /// eval_split of the training frames.
@@ -903,6 +922,11 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
       if (held(i)) split.eval.push_back(i);
     }
     split.train.erase(std::remove_if(split.train.begin(), split.train.end(), held), split.train.end());
+    if (split.eval.empty()) {
+      error = o.dir + ": --eval-frames " + std::to_string(o.eval_first_frame) + ":" + std::to_string(o.eval_end_frame) +
+              " holds no frame; " + frames_present(train);
+      return false;
+    }
   } else if (train.has_labels) {
     const auto held = static_cast<std::size_t>(std::floor(static_cast<double>(split.train.size()) * o.eval_split + 0.5));
     split.eval.assign(split.train.end() - static_cast<std::ptrdiff_t>(held), split.train.end());
@@ -911,7 +935,8 @@ bool make_split(const ReplayOptions& o, const Source& train, Source& eval_source
   if (split.train.empty()) {
     error = o.dir + ": no frames to learn from (--frames " + std::to_string(o.first_frame) + ":" +
             std::to_string(o.end_frame) + ")" +
-            (split.eval.empty() ? std::string() : "; " + std::to_string(split.eval.size()) + " frames are held out");
+            (split.eval.empty() ? std::string() : "; " + std::to_string(split.eval.size()) + " frames are held out") +
+            "; " + frames_present(train);
     return false;
   }
   return true;
