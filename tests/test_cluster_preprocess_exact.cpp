@@ -309,7 +309,7 @@ struct ReferenceChain {
   std::uint32_t ground = 0;
 };
 
-/// The refit as algorithms.md states it: centred least squares z = alpha x + beta y + gamma
+/// The refit as docs/design/cluster.md (Preprocessing) states it: centred least squares z = alpha x + beta y + gamma
 /// over the points with |plane . p| < distance, visiting only those, in order.
 void reference_refit(const std::vector<PointXYZI>& points, Vec4f& plane, float distance) {
   const auto inlier = [&](const PointXYZI& p) {

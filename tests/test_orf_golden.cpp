@@ -162,7 +162,7 @@ TEST_CASE("golden compact model (format 2, current): CRC, header, the writer's r
   CHECK(otl::orf::kCompactModelVersion == 2U);
 }
 
-TEST_CASE("golden compact model (format 1, otl 0.1.0 to 0.3.0): still read; the same forest as the format-2 golden") {
+TEST_CASE("golden compact model (format 1, otl 0.1.0 to 0.3.0): still read, the same forest as the format-2 golden") {
   const Bytes bytes = read_golden("model-v1.otlm");
   check_golden_model(bytes, 1);
   otl::orf::CompactModel model;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages otl needs, only those that are missing.
-#   toolchains/install-packages.sh host   compilers, CMake, Ninja, Eigen, nanoflann, Catch2, stb (replay pictures)
+#   toolchains/install-packages.sh host   compilers, CMake, Ninja, Eigen, nanoflann, Catch2, stb (replay pictures),
+#                                         headless Chromium (the report's 600 px rendering test)
 #   toolchains/install-packages.sh all    host + clang/libFuzzer + ARM cross compilers + qemu
 # Runs apt-get update first (a fresh machine's package lists are empty).  Needs root.
 set -euo pipefail
@@ -9,12 +10,14 @@ HOST_PACKAGES=(cmake ninja-build g++ ccache libeigen3-dev libnanoflann-dev catch
 ALL_PACKAGES=("${HOST_PACKAGES[@]}" clang-14 libclang-rt-14-dev
   crossbuild-essential-arm64 crossbuild-essential-armhf qemu-user
   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib picolibc-arm-none-eabi)
-# qemu-system-arm's recommends pull a GUI stack; the bare-metal runs need none of it.
-NO_RECOMMENDS_PACKAGES=(qemu-system-arm)
+# qemu-system-arm's and chromium's recommends pull a GUI stack; the bare-metal runs and the
+# headless screenshot need none of it (chromium alone installs in ~25 s).
+HOST_NO_RECOMMENDS_PACKAGES=(chromium)
+NO_RECOMMENDS_PACKAGES=("${HOST_NO_RECOMMENDS_PACKAGES[@]}" qemu-system-arm)
 
 group="${1:-host}"
 case "$group" in
-  host) wanted=("${HOST_PACKAGES[@]}"); wanted_norec=() ;;
+  host) wanted=("${HOST_PACKAGES[@]}"); wanted_norec=("${HOST_NO_RECOMMENDS_PACKAGES[@]}") ;;
   all) wanted=("${ALL_PACKAGES[@]}"); wanted_norec=("${NO_RECOMMENDS_PACKAGES[@]}") ;;
   *) echo "usage: $0 host|all" >&2; exit 2 ;;
 esac
