@@ -1,4 +1,5 @@
-// Deterministic trigonometry and the normal table of otl synth, against libm.
+// The generator's angle wrap and normal table (its trigonometry is core's, tested in
+// test_det_math.cpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -7,33 +8,6 @@
 #include "otl/synth/lidar.hpp"
 
 using namespace otl::synth;
-
-TEST_CASE("det_sin, det_cos, det_atan2 agree with libm to a few ulp", "[synth][trig]") {
-  double worst = 0.0;
-  for (int i = -20000; i <= 20000; ++i) {
-    const double x = static_cast<double>(i) * 0.00731;  // about +-146 rad
-    worst = std::max(worst, std::fabs(det_sin(x) - std::sin(x)));
-    worst = std::max(worst, std::fabs(det_cos(x) - std::cos(x)));
-    const double y = std::sin(static_cast<double>(i) * 0.37) * 50.0;
-    const double z = std::cos(static_cast<double>(i) * 0.11) * 30.0;
-    worst = std::max(worst, std::fabs(det_atan2(y, z) - std::atan2(y, z)));
-    worst = std::max(worst, std::fabs(det_atan(y) - std::atan(y)));
-  }
-  CHECK(worst < 1e-14);
-}
-
-TEST_CASE("det trig special values", "[synth][trig]") {
-  CHECK(det_sin(0.0) == 0.0);
-  CHECK(det_cos(0.0) == 1.0);
-  CHECK(det_atan2(0.0, 0.0) == 0.0);
-  CHECK(det_atan2(1.0, 0.0) == Approx(kPi / 2));
-  CHECK(det_atan2(-1.0, 0.0) == Approx(-kPi / 2));
-  CHECK(det_atan2(0.0, -1.0) == Approx(kPi));
-  CHECK(det_atan2(-1e-300, -1.0) == Approx(-kPi));
-  CHECK(std::isnan(det_sin(std::nan(""))));
-  CHECK(std::isnan(det_cos(INFINITY)));
-  CHECK(det_atan(INFINITY) == Approx(kPi / 2));
-}
 
 TEST_CASE("wrap_angle maps every angle into -pi exclusive to pi inclusive", "[synth][trig]") {
   CHECK(wrap_angle(kPi) == Approx(kPi));

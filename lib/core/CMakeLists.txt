@@ -7,6 +7,7 @@ otl_add_module(core
     src/byte_io.cpp
     src/random.cpp
     src/det_math.cpp
+    src/det_trig.cpp
     src/arena.cpp
     src/index_pool.cpp
     src/geometry.cpp

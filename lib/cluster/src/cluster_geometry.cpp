@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "otl/core/det_math.hpp"
+
 namespace otl::cluster::detail {
 namespace {
 
@@ -72,7 +74,7 @@ void finish(const Rectangle& r, Vec2f& center, float& length, float& width, floa
   const Vec2f& long_axis = side_u >= side_v ? r.axis : normal;
   length = std::max(side_u, side_v);
   width = std::min(side_u, side_v);
-  yaw_rad = wrap_half_turn(std::atan2(long_axis.y(), long_axis.x()));
+  yaw_rad = wrap_half_turn(det_atan2f(long_axis.y(), long_axis.x()));
 }
 
 // Akl-Toussaint prefilter.  The octagon's vertices are the first points (in input order)

@@ -1,20 +1,19 @@
 #pragma once
-// Deterministic trigonometry for the generator: the same bits on every platform, because
-// only IEEE-754 + - * / and floor are used (with -ffp-contract=off).  libm's sin/cos/atan
-// may differ in the last bit between glibc versions and architectures, and every value
-// the generator writes (poses, rays, oxts) goes through these, so same seed -> same bytes
-// on x86-64 and aarch64.  Accuracy: a few ulp in double for |x| < 1e5.
+// Deterministic trigonometry for the generator: every value it writes (poses, rays, oxts)
+// goes through otl/core/det_math.hpp's det_sin/det_cos/det_atan/det_atan2 (the same bits on
+// every platform), so same seed -> same bytes on x86-64 and aarch64.
+
+#include "otl/core/det_math.hpp"
 
 namespace otl::synth {
 
+using otl::det_atan;
+using otl::det_atan2;
+using otl::det_cos;
+using otl::det_sin;
+
 constexpr double kPi = 3.14159265358979323846;
 
-double det_sin(double x) noexcept;
-double det_cos(double x) noexcept;
-/// atan(x) in (-pi/2, pi/2).
-double det_atan(double x) noexcept;
-/// atan2(y, x) in (-pi, pi]; 0 for (0, 0).
-double det_atan2(double y, double x) noexcept;
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double a) noexcept;
 /// Degrees to radians.
