@@ -66,7 +66,7 @@ TEST_CASE("det trig special values", "[core][det_math]") {
   CHECK(otl::det_atan(INFINITY) == Approx(pi / 2));
 }
 
-TEST_CASE("det_atan2f gives the same bits on every target (digest pinned on x86-64; the aarch64 and armhf presets run it)",
+TEST_CASE("det_atan2f gives the same bits on every target (digest pinned on x86-64, the aarch64 and armhf presets run it)",
           "[core][det_math]") {
   // The float yaws of boxes go through det_atan2f; glibc's atan2f differs between x86-64 and
   // aarch64, which is why this exists.  The digest below was computed on x86-64; the aarch64
