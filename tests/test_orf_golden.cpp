@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "golden_run.hpp"
 #include "otl/core/crc32.hpp"
 #include "otl/core/version.hpp"
 #include "otl/orf/compact_model.hpp"
@@ -47,13 +48,13 @@ orf_test::Samples read_probes() {
   std::ifstream in(golden_path("probes.libsvm"));
   REQUIRE(in.good());
   orf_test::Samples s;
-  s.num_features = 61;
+  s.num_features = golden_run::kFeatures;
   std::string line;
   while (std::getline(in, line)) {
     std::istringstream fields(line);
     std::uint32_t label = 0;
     fields >> label;
-    std::vector<float> x(61, 0.0F);
+    std::vector<float> x(golden_run::kFeatures, 0.0F);
     std::string token;
     while (fields >> token) {
       const std::size_t colon = token.find(':');
@@ -119,8 +120,7 @@ Bytes with_writer(const Bytes& b, otl::orf::Release r) {
   return patched;
 }
 
-/// The release that made the stamped goldens (make_golden.sh, run with otl 0.3.0).
-constexpr otl::orf::Release kGoldenWriter{0, 3, 0};
+constexpr otl::orf::Release kGoldenWriter = golden_run::kWriter;
 
 /// Opens a golden compact model and checks it against the stored predictions.
 void check_golden_model(const Bytes& bytes, std::uint16_t version) {
@@ -128,12 +128,12 @@ void check_golden_model(const Bytes& bytes, std::uint16_t version) {
   otl::orf::CompactModel model;
   REQUIRE(model.open(orf_test::view(bytes)) == Status::ok);
   CHECK(model.format_version() == version);
-  CHECK(model.num_classes() == 3U);
-  CHECK(model.num_features() == 61U);
-  CHECK(model.num_trees() == 6U);
+  CHECK(model.num_classes() == golden_run::kClasses);
+  CHECK(model.num_features() == golden_run::kFeatures);
+  CHECK(model.num_trees() == golden_run::kTrees);
   const orf_test::Samples probes = read_probes();
   const std::vector<Expected> expected = read_expected();
-  REQUIRE(probes.size() == 12U);
+  REQUIRE(probes.size() == golden_run::kProbes);
   REQUIRE(expected.size() == probes.size());
   bool classes_vary = false;
   for (std::size_t i = 0; i < probes.size(); ++i) {
@@ -142,8 +142,8 @@ void check_golden_model(const Bytes& bytes, std::uint16_t version) {
     REQUIRE(model.predict(probes.row(i), otl::Span<float>(distribution, 3), label) == Status::ok);
     INFO("probe " << i);
     CHECK(label == expected[i].label);
-    // Stored with 6 decimals (orf-predict --predictions).
-    CHECK(std::fabs(static_cast<double>(distribution[label]) - expected[i].confidence) <= 5.1e-7);
+    CHECK(std::fabs(static_cast<double>(distribution[label]) - expected[i].confidence) <=
+          golden_run::kConfidenceTolerance);
     classes_vary = classes_vary || expected[i].label != expected[0].label;
   }
   CHECK(classes_vary);  // the probes exercise more than one class
@@ -184,13 +184,13 @@ std::unique_ptr<orf_test::OwnedForest> check_golden_checkpoint(const Bytes& byte
   CHECK(otl::crc32(ConstByteSpan(bytes.data(), bytes.size() - 4)) == stored_crc(bytes));
   otl::orf::ForestConfig config;
   REQUIRE(otl::orf::Forest::read_checkpoint_config(orf_test::view(bytes), config) == Status::ok);
-  CHECK(config.num_trees == 6U);
-  CHECK(config.num_random_tests == 6U);
-  CHECK(config.seed == 2021U);
+  CHECK(config.num_trees == golden_run::kTrees);
+  CHECK(config.num_random_tests == golden_run::kRandomTests);
+  CHECK(config.seed == golden_run::kSeed);
   auto owned = std::make_unique<orf_test::OwnedForest>(config);
   orf_test::OwnedForest& forest = *owned;
   REQUIRE(forest.forest.restore_checkpoint(orf_test::view(bytes)) == Status::ok);
-  CHECK(forest.forest.stats().samples_learned == 1000U);
+  CHECK(forest.forest.stats().samples_learned == golden_run::kSamplesLearned);
   // The model and the checkpoint come from one training run: decoding the one and encoding
   // the other reproduces it exactly (feature map, every node, every quantized leaf), with this
   // build's release in the stamp.

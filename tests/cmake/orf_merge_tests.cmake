@@ -5,6 +5,7 @@ otl_add_test(otl_orf_fleet_tests
   SOURCES test_orf_merge.cpp test_orf_golden.cpp
   LIBS otl::orf otl::alloc_counter)
 target_compile_definitions(otl_orf_fleet_tests PRIVATE OTL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/data/golden")
+target_include_directories(otl_orf_fleet_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/data/golden")  # golden_run.hpp
 
 # `otl model merge` end to end on the golden checkpoints (host builds with the otl tool):
 # a merge (the v2 copy of the same run is a duplicate of every v3 tree) and its read-back,
