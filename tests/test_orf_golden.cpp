@@ -1,7 +1,8 @@
 // Model format stability (issue 20): the golden compact models and checkpoints of the current
 // and every earlier readable format (tests/data/golden, made by make_golden.sh) must keep
-// reading, on every target, with the predictions stored beside them; the writer's release is
-// read from the stamp of the newer formats; a file of another format version is refused with
+// reading, on every target, with the predictions stored beside them (the Cortex-M7 image runs
+// the checks that need no file system: ports/baremetal/golden_check.cpp); the writer's release
+// is read from the stamp of the newer formats; a file of another format version is refused with
 // a sentence naming the writer's and this build's releases (docs/model-format.md).
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,8 @@
 # Cortex-M7 self-test image (reached only for CMAKE_SYSTEM_NAME Generic: the
 # arm-none-eabi toolchain, where tests/ and examples/ are off and enable_testing() is on).
 #
-#   otl_m7_selftest      runs every module's self-test under qemu-system-arm (ctest)
+#   otl_m7_selftest      runs every module's self-test and reads the golden model files
+#                        (tests/data/golden, embedded) under qemu-system-arm (ctest)
 #   check_no_heap.cmake  fails the build when the image links malloc, new or throw
 #   otl_m7_heap_canary   links malloc + new on purpose; ctest proves the check sees them
 
@@ -30,7 +31,14 @@ function(otl_m7_check_no_heap_command out_var target)
       "-DMAP=$<TARGET_FILE:${target}>.map" -P "${OTL_M7_CHECK_NO_HEAP}" PARENT_SCOPE)
 endfunction()
 
-otl_m7_image(otl_m7_selftest SOURCES selftest_main.cpp LIBS otl::otl)
+# The golden model files (tests/data/golden) embedded as const arrays (embed_golden.cmake,
+# at configure time) and read by the "golden" self-test (golden_check.cpp), through the C++
+# readers and through otl.h: the image has no file system.
+include(embed_golden.cmake)
+otl_m7_embed_golden(_otl_golden_source "${PROJECT_SOURCE_DIR}/tests/data/golden")
+otl_m7_image(otl_m7_selftest SOURCES selftest_main.cpp golden_check.cpp "${_otl_golden_source}"
+  LIBS otl::otl otl::capi)
+target_include_directories(otl_m7_selftest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/data/golden)
 otl_m7_check_no_heap_command(_otl_selftest_check otl_m7_selftest)
 add_custom_command(TARGET otl_m7_selftest POST_BUILD
   COMMAND ${_otl_selftest_check}

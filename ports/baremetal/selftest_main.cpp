@@ -4,11 +4,13 @@
 // main()'s return value becomes qemu's exit status (picolibc --crt0=semihost), so ctest
 // sees PASS only when every check passed and no OTL_ASSERT fired on the way.
 //
-// A module adds its self-test with one line in kModuleSelfTests below.
+// A module adds its self-test with one line in kModuleSelfTests below.  The last row reads
+// the golden model files, embedded at configure time (golden_check.hpp).
 
 #include <cstdint>
 #include <cstdio>
 
+#include "golden_check.hpp"
 #include "otl/cluster/self_test.hpp"
 #include "otl/core/assert.hpp"
 #include "otl/core/self_test.hpp"
@@ -92,6 +94,19 @@ const CheckName kPipelineChecks[] = {
     {otl::pipeline::kPipelineSelfTestModel, "compact model written"},
 };
 
+const CheckName kGoldenChecks[] = {
+    {otl_m7_golden::kGoldenFiles, "five golden files embedded, CRCs hold"},
+    {otl_m7_golden::kGoldenModelHeader, "compact models 1 and 2 open"},
+    {otl_m7_golden::kGoldenModelWriter, "writer 0.3.0 stamped, none in format 1"},
+    {otl_m7_golden::kGoldenFingerprint, "fingerprints equal across formats"},
+    {otl_m7_golden::kGoldenModelPredictions, "both models give probes.expected"},
+    {otl_m7_golden::kGoldenCheckpointFormat, "checkpoints 2, 3, 4 identified"},
+    {otl_m7_golden::kGoldenCheckpointRestore, "checkpoints 2, 3, 4 restored"},
+    {otl_m7_golden::kGoldenCheckpointRewrite, "restored forests write v2 and v4 again"},
+    {otl_m7_golden::kGoldenForestPredictions, "restored forests predict the classes"},
+    {otl_m7_golden::kGoldenCapi, "the same through otl.h"},
+};
+
 const ModuleSelfTest kModuleSelfTests[] = {
     {"core", &otl::core_self_test, kCoreChecks},
     {"orf", &otl::orf::self_test, kOrfChecks},
@@ -100,6 +115,8 @@ const ModuleSelfTest kModuleSelfTests[] = {
     {"features", &otl::features::self_test, kFeaturesChecks},
     {"label", &otl::label::self_test, kLabelChecks},
     {"pipeline", &otl::pipeline::self_test, kPipelineChecks},
+    // Not a library self-test: the golden model files, read as the host tests read them.
+    {"golden", &otl_m7_golden::self_test, kGoldenChecks},
 };
 
 int g_assert_failures = 0;

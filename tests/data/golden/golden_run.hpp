@@ -1,8 +1,8 @@
 #pragma once
 // What make_golden.sh's training run put into the golden files beside it (its options and
-// the otl release it ran with: change them together), for the golden tests:
-// tests/test_orf_golden.cpp on the host and under qemu-user.  The probes and their
-// predictions are read from the files themselves.
+// the otl release it ran with: change them together), for the golden tests on every target:
+// tests/test_orf_golden.cpp on the host and under qemu-user, ports/baremetal/golden_check.cpp
+// in the Cortex-M7 image.  The probes and their predictions are read from the files themselves.
 #include <cstdint>
 
 #include "otl/orf/format_version.hpp"

@@ -8,7 +8,9 @@
 # ONLY when a format version changes, and keep the files of the previous versions: the tests
 # prove that the new build still reads them (or clearly refuses them).  Kept from earlier
 # formats, the same run: model-v1.otlm (compact model 1), checkpoint-v3.otlc (checkpoint 3)
-# and checkpoint-v2.otlc (checkpoint 2, as otl 0.2.0 wrote it).
+# and checkpoint-v2.otlc (checkpoint 2, as otl 0.2.0 wrote it).  golden_run.hpp states this
+# run's options and the release it ran with, for the tests: change it with them.  The host
+# tests read the files from here; the Cortex-M7 image embeds them at configure time.
 # usage: tests/data/golden/make_golden.sh [path/to/otl]   (default build/release/bin/otl)
 set -eu
 otl=${1:-build/release/bin/otl}
