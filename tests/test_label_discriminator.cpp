@@ -206,6 +206,40 @@ TEST_CASE("a track first seen outside the camera and labelled later emits its ea
   CHECK(fx.discriminator.stats().emitted_delayed == 3);
 }
 
+TEST_CASE("oldest_pending_frame: the earliest frame a later sample can come from", "[label][discriminator]") {
+  DiscriminatorConfig config = small_config();
+  config.max_pending_per_track = 3;
+  DiscriminatorFixture fx(config);
+  std::uint32_t oldest = 12345;
+  CHECK_FALSE(fx.discriminator.oldest_pending_frame(oldest));
+  CHECK(oldest == 12345);  // untouched when nothing waits
+  observe(fx, 1, 2, kUnknown);
+  observe(fx, 2, 4, kUnknown);
+  REQUIRE(fx.discriminator.oldest_pending_frame(oldest));
+  CHECK(oldest == 2);
+  // Track 1's buffer slides (3 samples): its oldest is then frame 6 and track 2's frame 4 leads.
+  for (std::uint32_t f = 5; f < 8; ++f) observe(fx, 1, f, kUnknown);
+  REQUIRE(fx.discriminator.oldest_pending_frame(oldest));
+  CHECK(oldest == 4);
+  // Track 2 accepted: its samples go out; track 1's frames 5..7 remain.
+  fx.batch.clear();
+  observe(fx, 2, 8, annotation(kCarClass, 0.9F));
+  REQUIRE(fx.discriminator.oldest_pending_frame(oldest));
+  CHECK(oldest == 5);
+  const std::uint32_t live[] = {2};
+  fx.discriminator.retire_absent(live);
+  CHECK_FALSE(fx.discriminator.oldest_pending_frame(oldest));
+  // Every sample emitted afterwards is of a frame >= the oldest pending one (or the new one).
+  observe(fx, 3, 9, kUnknown);
+  REQUIRE(fx.discriminator.oldest_pending_frame(oldest));
+  CHECK(oldest == 9);
+  fx.batch.clear();
+  observe(fx, 3, 10, annotation(kCarClass, 0.9F));
+  for (const auto& row : rows(fx.batch)) CHECK(row.first >= 9);
+  CHECK(fx.batch.size() == 2);
+  CHECK_FALSE(fx.discriminator.oldest_pending_frame(oldest));
+}
+
 TEST_CASE("conflicting classes: the larger log-odds sum wins, ties go to the lower id", "[label][discriminator]") {
   DiscriminatorFixture fx(small_config());
   // Equal weak evidence for pedestrian and car: tie -> car, P = 0.6: not accepted.

@@ -262,4 +262,18 @@ std::size_t Discriminator::pending(std::uint32_t track_id) const noexcept {
   return t == nullptr ? 0 : t->pending_count;
 }
 
+bool Discriminator::oldest_pending_frame(std::uint32_t& frame) const noexcept {
+  bool any = false;
+  for (const TrackState& t : tracks_) {
+    if (!t.in_use) continue;
+    const std::size_t row = slot_of(t) * config_.max_pending_per_track;
+    for (std::uint32_t k = 0; k < t.pending_count; ++k) {
+      const std::uint32_t f = pending_[row + (t.pending_head + k) % config_.max_pending_per_track].frame;
+      if (!any || f < frame) frame = f;
+      any = true;
+    }
+  }
+  return any;
+}
+
 }  // namespace otl::label

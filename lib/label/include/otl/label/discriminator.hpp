@@ -185,6 +185,11 @@ class Discriminator {
   std::int32_t track_class(std::uint32_t track_id) const noexcept;
   /// Samples waiting in a track's pending buffer (0 for an unknown track).
   std::size_t pending(std::uint32_t track_id) const noexcept;
+  /// The smallest frame (observe()'s frame) of the samples waiting in any pending buffer;
+  /// false when none waits.  A later observe() emits only pending samples and the one it is
+  /// given, so a caller that gives frames in order knows no sample of an earlier frame can
+  /// come any more.  O(max_tracks * max_pending_per_track).
+  bool oldest_pending_frame(std::uint32_t& frame) const noexcept;
   /// Tracks currently followed.
   std::size_t tracked() const noexcept { return tracked_; }
 

@@ -217,6 +217,10 @@ class Pipeline {
   const track::FrameReport& track_report() const noexcept { return track_report_; }
   /// The discriminator's counters since init() (pending windows, accepted tracks...).
   const label::DiscriminatorStats& discriminator_stats() const noexcept { return discriminator_.stats(); }
+  /// The earliest frame a later step can still emit a sample of: the discriminator's oldest
+  /// pending sample (Discriminator::oldest_pending_frame); false when none waits, and then a
+  /// later step emits samples of its own frame only (also in the wirings without tracker).
+  bool oldest_pending_frame(std::uint32_t& frame) const noexcept { return discriminator_.oldest_pending_frame(frame); }
   /// The annotator's counters of this frame (matches, detections used or refused...).
   const label::AnnotatorStats& annotator_stats() const noexcept { return annotator_.stats(); }
   const RunCounters& counters() const noexcept { return counters_; }
