@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -39,6 +40,8 @@ Run run_sequence(const otl::replay::Source& source, const otl::pipeline::Pipelin
   otl::pipeline::Pipeline p;
   REQUIRE(p.init(config, arena) == otl::Status::ok);
   otl::replay::PseudoLabelScorer scorer;
+  otl::replay::PseudoLabelScorer settled;  // as `otl replay` keeps it: frames settled once no sample can name them
+  std::size_t most_open = 0;
   Run run;
   for (std::size_t i = 0; i < source.sequence.frames.size(); ++i) {
     const otl::kitti::Frame& f = source.sequence.frames[i];
@@ -58,6 +61,12 @@ Run run_sequence(const otl::replay::Source& source, const otl::pipeline::Pipelin
     const auto truths = otl::replay::truth_of_step(p, f);
     scorer.add_frame(frame.index, truths);
     scorer.add_samples(p.emitted_samples());
+    settled.add_frame(frame.index, truths);
+    settled.add_samples(p.emitted_samples());
+    std::uint32_t open_from = frame.index + 1;
+    if (p.oldest_pending_frame(open_from)) open_from = std::min(open_from, frame.index + 1);
+    settled.settle_before(open_from);
+    most_open = std::max(most_open, settled.open_clusters());
     for (std::size_t k = 0; k < p.emitted_samples().size(); ++k) {
       const auto& info = p.emitted_samples().info(k);
       if (info.label != 0 || info.frame != frame.index || info.cluster >= truths.size()) continue;
@@ -71,6 +80,13 @@ Run run_sequence(const otl::replay::Source& source, const otl::pipeline::Pipelin
     }
   }
   run.quality = scorer.quality();
+  // Settling loses nothing: the same quality, no late sample, and fewer clusters held than
+  // the drive's (the oldest pending sample bounds the frames kept open).
+  CHECK(settled.late_samples() == 0);
+  CHECK(settled.quality().matrix().rows() == run.quality.matrix().rows());
+  CHECK(most_open < scorer.open_clusters());
+  std::printf("pseudo-label scorer: at most %zu clusters open, %zu kept without settling\n", most_open,
+              scorer.open_clusters());
   run.learned = p.forest().stats().samples_learned;
   run.frames = p.counters().frames;
   return run;

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 
 #include "otl/report/summary.hpp"
 #include "test_report_support.hpp"
@@ -39,20 +40,45 @@ TEST_CASE("pseudo_label_json: per-class precision and recall", "[report][summary
   CHECK(j.find("confusion")->size() == 4);
 }
 
-TEST_CASE("percentiles by nearest rank and the timing summary", "[report][summary]") {
-  std::vector<double> v;
-  for (int i = 100; i >= 1; --i) v.push_back(i);
-  CHECK(percentile(v, 0.5) == 50.0);
-  CHECK(percentile(v, 0.99) == 99.0);
-  CHECK(percentile(v, 1.0) == 100.0);
-  CHECK(percentile(v, 0.0) == 1.0);
-  CHECK(percentile({3.0, NAN, 1.0}, 0.5) == 1.0);
-  CHECK(std::isnan(percentile({}, 0.5)));
-  CHECK(std::isnan(percentile(v, 1.5)));
-  CHECK(to_json(timing_json({})) == "{\n  \"count\": 0,\n  \"median\": null,\n  \"p99\": null,\n  \"max\": null\n}\n");
-  const Json t = timing_json({2.0, 4.0, 3.0});
-  CHECK(t.find("median")->as_double() == 3.0);
-  CHECK(t.find("max")->as_double() == 4.0);
+TEST_CASE("duration histogram: nearest-rank quantiles, exact below 128 us, within 0.4 % above", "[report][summary]") {
+  DurationHistogram h;
+  CHECK(std::isnan(h.quantile_ms(0.5)));
+  CHECK(std::isnan(h.max_ms()));
+  CHECK(to_json(timing_json(h)) == "{\n  \"count\": 0,\n  \"median\": null,\n  \"p99\": null,\n  \"max\": null\n}\n");
+  for (std::uint32_t us = 100; us >= 1; --us) h.add(us);
+  CHECK(h.count() == 100);
+  CHECK(h.quantile_ms(0.5) == 0.050);
+  CHECK(h.quantile_ms(0.99) == 0.099);
+  CHECK(h.quantile_ms(1.0) == 0.100);
+  CHECK(h.quantile_ms(0.0) == 0.001);
+  CHECK(std::isnan(h.quantile_ms(1.5)));
+  const Json t = timing_json(h);
+  CHECK(t.find("count")->as_uint() == 100);
+  CHECK(t.find("median")->as_double() == 0.050);
+  CHECK(t.find("max")->as_double() == 0.100);
+
+  // Above 128 us: every duration falls in its bucket, buckets are narrower than 1/128 of their
+  // lower edge, and the quantile (the bucket's middle) is within 0.4 % of the duration.
+  for (std::uint32_t us : {128U, 129U, 255U, 256U, 1000U, 12345U, 999999U, 4000000000U, 0xFFFFFFFFU}) {
+    INFO(us);
+    const std::size_t b = DurationHistogram::bucket_of(us);
+    REQUIRE(b < DurationHistogram::kBuckets);
+    CHECK(DurationHistogram::lower_edge_us(b) <= us);
+    CHECK(us - DurationHistogram::lower_edge_us(b) < DurationHistogram::width_us(b));
+    CHECK(DurationHistogram::width_us(b) * 128.0 <= DurationHistogram::lower_edge_us(b));
+    DurationHistogram one;
+    one.add(us);
+    CHECK(one.quantile_ms(0.5) == us / 1000.0);  // clamped to [min, max]: one value is exact
+  }
+  DurationHistogram big;
+  for (std::uint32_t us = 20000; us < 40000; us += 7) big.add(us);
+  big.add(5);  // min and max bound the quantiles, max is exact
+  big.add(123457);
+  const double truth_median_ms = 29.996;  // the 1 430th of the 2 860 durations
+  CHECK(big.quantile_ms(0.5) == Approx(truth_median_ms).epsilon(0.004));
+  CHECK(big.max_ms() == 123.457);
+  CHECK(big.quantile_ms(1.0) == 123.457);
+  CHECK(big.quantile_ms(0.0) == 0.005);
 }
 
 TEST_CASE("comparator_json: macro-F1 over the classes present, the absent ones named", "[report][summary]") {

@@ -5,7 +5,7 @@
 if(TARGET otl_cli AND TARGET otl::replay)
   otl_add_test(otl_replay_tests
     SOURCES test_replay_end_to_end.cpp test_replay_resume.cpp test_replay_inputs.cpp test_replay_teachers.cpp test_replay_outputs.cpp
-            test_replay_synth.cpp
+            test_replay_synth.cpp test_replay_scorer.cpp
             test_outputs_faults.cpp
     LIBS otl_cli)
   set(_replay_drive "${CMAKE_CURRENT_BINARY_DIR}/otl-replay-drive")

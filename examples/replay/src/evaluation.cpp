@@ -100,11 +100,28 @@ void PseudoLabelScorer::add_samples(const label::SampleBatch& samples) {
     const label::SampleInfo& info = samples.info(i);
     const auto it = entries_.find(Key{info.frame, info.cluster});
     if (it == entries_.end()) {
-      ++samples_without_truth_;  // frame without labels, or an ignored object
+      if (info.frame < settled_before_) {
+        ++late_samples_;  // its cluster may have had ground truth: it cannot be told any more
+      } else {
+        ++samples_without_truth_;  // frame without labels, or an ignored object
+      }
       continue;
     }
     it->second.pseudo_label = static_cast<std::uint32_t>(info.label);
   }
+}
+
+void PseudoLabelScorer::score(const Entry& entry, report::PseudoLabelQuality& into) {
+  if (entry.truth == report::kUnlabelled && entry.pseudo_label == report::kUnlabelled) return;  // background
+  into.add(entry.truth, entry.pseudo_label);
+}
+
+void PseudoLabelScorer::settle_before(std::uint32_t frame) {
+  // Entries are ordered by frame: the settled ones are a prefix.
+  auto it = entries_.begin();
+  for (; it != entries_.end() && it->first.first < frame; ++it) score(it->second, settled_);
+  entries_.erase(entries_.begin(), it);
+  settled_before_ = std::max(settled_before_, frame);
 }
 
 bool PseudoLabelScorer::truth(std::uint32_t frame, std::uint32_t cluster, std::uint32_t& class_id) const {
@@ -115,11 +132,8 @@ bool PseudoLabelScorer::truth(std::uint32_t frame, std::uint32_t cluster, std::u
 }
 
 report::PseudoLabelQuality PseudoLabelScorer::quality() const {
-  report::PseudoLabelQuality q;
-  for (const auto& [key, entry] : entries_) {
-    if (entry.truth == report::kUnlabelled && entry.pseudo_label == report::kUnlabelled) continue;  // background
-    q.add(entry.truth, entry.pseudo_label);
-  }
+  report::PseudoLabelQuality q = settled_;
+  for (const auto& [key, entry] : entries_) score(entry, q);
   return q;
 }
 

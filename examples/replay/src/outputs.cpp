@@ -30,7 +30,7 @@ const std::vector<std::string>& class_names() {
 report::Json timing_json(const RunSummary& s) {
   report::Json j = report::Json::object();
   for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
-    j.set(pipeline::stage_name(st), report::timing_json(s.stage_ms[st]));
+    j.set(pipeline::stage_name(st), report::timing_json(s.stage_times[st]));
   }
   return j;
 }
@@ -463,7 +463,7 @@ bool write_report(const std::string& out, const std::string& title, const report
   std::vector<std::string> stages;
   for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
     stages.push_back(pipeline::stage_name(st));
-    timing.push_back({fixed(report::percentile(main.stage_ms[st], 0.5)), fixed(report::percentile(main.stage_ms[st], 0.99))});
+    timing.push_back({fixed(main.stage_times[st].quantile_ms(0.5)), fixed(main.stage_times[st].quantile_ms(0.99))});
   }
   html.add_matrix("Time per frame, ms (file reading excluded)", "stage", {"median", "p99"}, stages, timing);
   for (const std::string& picture : bev_pictures(out, main.pictures)) {

@@ -138,6 +138,7 @@ class Run {
   void append_tracks(const kitti::Frame& f);
   void stream(detail::TextStream& to, const std::string& text);
   void export_objects(const kitti::Frame& f);
+  void settle_scores(std::uint32_t frame);
   void update_trails();
   void draw(const LoadedFrame& lf, std::string& error);
   CurvePoint curve_point() const;
@@ -156,7 +157,9 @@ class Run {
   std::unique_ptr<GroundTruthTeacher> teacher_;
   std::vector<LabelledRow> eval_rows_;
   PseudoLabelScorer scorer_;
-  std::map<std::uint32_t, std::deque<Vec2f>> trails_;  // track id -> tracking-frame positions
+  /// Live track id -> its last kTrailLength tracking-frame positions (update_trails() drops
+  /// the tracks that died).
+  std::map<std::uint32_t, std::deque<Vec2f>> trails_;
   /// samples.libsvm and tracks.txt, streamed to disk as the frames run (text_stream.hpp).
   detail::TextStream samples_;
   detail::TextStream tracks_;
@@ -584,9 +587,7 @@ void Run::process(LoadedFrame& lf, bool replaying) {
     std::fprintf(stderr, "warning: %s: frame refused (%s)\n", f.cloud_path.c_str(), to_string(status));
     return;
   }
-  for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) {
-    s_.stage_ms[st].push_back(static_cast<double>(p.times().us[st]) / 1000.0);
-  }
+  for (std::size_t st = 0; st < pipeline::StageTimes::kCount; ++st) s_.stage_times[st].add(p.times().us[st]);
   const label::AnnotatorStats& a = p.annotator_stats();
   s_.status_counts["detections_used"] += a.detections_used;
   s_.status_counts["detections_below_score"] += a.detections_below_score;
@@ -601,7 +602,18 @@ void Run::process(LoadedFrame& lf, bool replaying) {
     append_tracks(f);
     if (main_) export_objects(f);
   }
+  settle_scores(lf.frame.index);
   update_trails();
+}
+
+/// After frame `frame` (its samples scored and written): no later step can emit a sample of
+/// an earlier frame than the discriminator's oldest pending one, nor of this frame once the
+/// next has begun (training frames are in increasing order), so the scorer forgets the rest.
+void Run::settle_scores(std::uint32_t frame) {
+  std::uint32_t open_from = frame + 1;
+  std::uint32_t oldest_pending = 0;
+  if (pipeline_->p.oldest_pending_frame(oldest_pending)) open_from = std::min(open_from, oldest_pending);
+  scorer_.settle_before(open_from);
 }
 
 /// A frame number between the previous training frame and this one has no cloud file (the
@@ -645,6 +657,7 @@ void Run::finish() {
   s_.status_counts["pending_discarded"] = d.pending_discarded;
   s_.status_counts["discriminator_table_full"] = d.track_table_full;
   s_.pseudo_labels = scorer_.quality();
+  if (scorer_.late_samples() > 0) s_.status_counts["pseudo_label_samples_late"] = scorer_.late_samples();
   s_.learned = score_forest(p.forest(), eval_rows_);
   s_.teacher = score_forest(teacher_->forest(), eval_rows_);
   const auto most = std::max_element(s_.train_truth.begin(), s_.train_truth.end());
@@ -977,6 +990,11 @@ std::vector<std::string> run_warnings(const Source& train, const RunSummary& mai
   } else if (used == main.status_counts.end() || used->second == 0) {
     out.push_back("no camera detection was used (all below the score threshold, of other classes, or for other "
                   "frames): the camera taught nothing");
+  }
+  const auto late = main.status_counts.find("pseudo_label_samples_late");
+  if (late != main.status_counts.end()) {
+    out.push_back(std::to_string(late->second) + " samples named a frame the pseudo-label scorer had settled: they " +
+                  "are missing from pseudo_labels and their samples.libsvm truth says unknown (a bug)");
   }
   if (total(main.samples_learned) == 0) {
     const auto accepted = main.status_counts.find("tracks_accepted");

@@ -15,6 +15,7 @@
 #include "otl/replay/evaluation.hpp"
 #include "otl/report/json.hpp"
 #include "otl/report/metrics.hpp"
+#include "otl/report/summary.hpp"
 
 namespace otl::replay::detail {
 
@@ -78,7 +79,8 @@ struct RunSummary {
   std::vector<PrequentialWindow> prequential_windows;  ///< finished windows (the last may be short)
   std::vector<CurvePoint> curve;
   std::map<std::string, std::uint64_t> status_counts;
-  std::array<std::vector<double>, pipeline::StageTimes::kCount> stage_ms;
+  /// Per pipeline stage, the step's durations (fixed memory whatever the drive's length).
+  std::array<report::DurationHistogram, pipeline::StageTimes::kCount> stage_times;
   std::vector<std::string> pictures;  ///< BEV PNGs, relative to the output directory
   bool interrupted = false;
   std::uint64_t train_frames = 0;  ///< training frames the run was to process

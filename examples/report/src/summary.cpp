@@ -81,22 +81,58 @@ Json pseudo_label_json(const PseudoLabelQuality& q) {
       .set("confusion", confusion_rows(q.matrix()));
 }
 
-double percentile(std::vector<double> values, double q) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }), values.end());
-  if (values.empty() || !(q >= 0.0 && q <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(values.begin(), values.end());
-  // Nearest rank: the smallest value with at least q of the values at or below it.
-  const double rank = std::ceil(q * static_cast<double>(values.size()));
-  const std::size_t index = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
-  return values[std::min(index, values.size() - 1)];
+std::size_t DurationHistogram::bucket_of(std::uint32_t us) noexcept {
+  if (us < kExactBelowUs) return us;
+  std::uint32_t octave = 7;  // us >= 2^7: the octave [2^octave, 2^(octave + 1))
+  while (octave < 31 && (us >> (octave + 1)) != 0) ++octave;
+  const std::uint32_t sub = (us >> (octave - 7)) - kExactBelowUs;  // 0 .. 127
+  return kExactBelowUs + static_cast<std::size_t>(octave - 7) * kExactBelowUs + sub;
 }
 
-Json timing_json(const std::vector<double>& durations_ms) {
+std::uint32_t DurationHistogram::lower_edge_us(std::size_t bucket) noexcept {
+  if (bucket < kExactBelowUs) return static_cast<std::uint32_t>(bucket);
+  const auto shift = static_cast<std::uint32_t>((bucket - kExactBelowUs) / kExactBelowUs);
+  const auto sub = static_cast<std::uint32_t>((bucket - kExactBelowUs) % kExactBelowUs);
+  return (kExactBelowUs + sub) << shift;
+}
+
+std::uint32_t DurationHistogram::width_us(std::size_t bucket) noexcept {
+  if (bucket < kExactBelowUs) return 1;
+  return 1U << static_cast<std::uint32_t>((bucket - kExactBelowUs) / kExactBelowUs);
+}
+
+void DurationHistogram::add(std::uint32_t us) {
+  if (counts_.empty()) counts_.assign(kBuckets, 0);
+  ++counts_[bucket_of(us)];
+  min_us_ = count_ == 0 ? us : std::min(min_us_, us);
+  max_us_ = count_ == 0 ? us : std::max(max_us_, us);
+  ++count_;
+}
+
+double DurationHistogram::quantile_ms(double q) const noexcept {
+  if (count_ == 0 || !(q >= 0.0 && q <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
+  // Nearest rank: the smallest duration with at least q of the durations at or below it.
+  const double rank = std::max(1.0, std::ceil(q * static_cast<double>(count_)));
+  std::uint64_t below = 0;
+  std::size_t b = 0;
+  for (; b + 1 < counts_.size(); ++b) {
+    below += counts_[b];
+    if (static_cast<double>(below) >= rank) break;
+  }
+  const double middle = lower_edge_us(b) + 0.5 * static_cast<double>(width_us(b) - 1);
+  return std::min(std::max(middle, static_cast<double>(min_us_)), static_cast<double>(max_us_)) / 1000.0;
+}
+
+double DurationHistogram::max_ms() const noexcept {
+  return count_ == 0 ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(max_us_) / 1000.0;
+}
+
+Json timing_json(const DurationHistogram& durations) {
   return Json::object()
-      .set("count", durations_ms.size())
-      .set("median", percentile(durations_ms, 0.5))
-      .set("p99", percentile(durations_ms, 0.99))
-      .set("max", percentile(durations_ms, 1.0));
+      .set("count", durations.count())
+      .set("median", durations.quantile_ms(0.5))
+      .set("p99", durations.quantile_ms(0.99))
+      .set("max", durations.max_ms());
 }
 
 void add_confusion_table(HtmlReport& report, const std::string& caption, const ConfusionMatrix& m) {

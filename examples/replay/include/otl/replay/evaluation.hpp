@@ -37,18 +37,30 @@ bool truth_class(const kitti::ClusterTruth& truth, std::uint32_t& class_id) noex
 
 /// Quality of the Label Generator's output.  Every (frame, cluster) with ground truth counts
 /// once; a sample emitted for it (possibly frames later, from a track's pending buffer) is
-/// its pseudo-label; a cluster of a learned class that never got one is a miss.
+/// its pseudo-label; a cluster of a learned class that never got one is a miss.  The clusters
+/// of frames no sample can name any more are folded into totals (settle_before()), so its
+/// memory is that of the frames still open, not of the drive.
 class PseudoLabelScorer {
  public:
   /// The truths of one frame's clusters (call once per frame, before its samples).
   void add_frame(std::uint32_t frame, const std::vector<kitti::ClusterTruth>& truths);
   /// Samples the label source emitted (before the class balance).
   void add_samples(const label::SampleBatch& samples);
+  /// Scores the clusters of every frame before `frame` for good and forgets them: the caller
+  /// knows that no later sample names those frames (the replay passes
+  /// Pipeline::oldest_pending_frame(), or the next frame when nothing is pending).  A
+  /// sample that names a settled frame all the same is counted in late_samples(), not scored.
+  void settle_before(std::uint32_t frame);
   /// The quality so far (clusters without a sample yet count as unlabelled).
   report::PseudoLabelQuality quality() const;
   std::uint64_t samples_without_truth() const noexcept { return samples_without_truth_; }
+  /// Samples of a frame already settled (0 unless settle_before() was told a wrong frame).
+  std::uint64_t late_samples() const noexcept { return late_samples_; }
+  /// Clusters of the frames not settled yet (what the scorer holds).
+  std::size_t open_clusters() const noexcept { return entries_.size(); }
   /// The ground-truth class of a cluster given to add_frame (report::kUnlabelled for
-  /// background); false when it has none (no labels, ignored object, never added).
+  /// background); false when it has none (no labels, ignored object, never added) or its
+  /// frame is settled.
   bool truth(std::uint32_t frame, std::uint32_t cluster, std::uint32_t& class_id) const;
 
  private:
@@ -57,8 +69,13 @@ class PseudoLabelScorer {
     std::uint32_t truth = report::kUnlabelled;
     std::uint32_t pseudo_label = report::kUnlabelled;
   };
+  /// The entry's count in quality() (a background cluster without a label counts nowhere).
+  static void score(const Entry& entry, report::PseudoLabelQuality& into);
   std::map<Key, Entry> entries_;
+  report::PseudoLabelQuality settled_;  ///< the entries of the settled frames
+  std::uint32_t settled_before_ = 0;    ///< frames before this are settled
   std::uint64_t samples_without_truth_ = 0;
+  std::uint64_t late_samples_ = 0;
 };
 
 /// A labelled descriptor (a held-out cluster, or a training cluster for the teacher).
