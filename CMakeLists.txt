@@ -65,6 +65,18 @@ include(OtlFlags)
 include(OtlModule)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# x86 = ARM: Eigen's NEON code for 32-bit ARM divides and takes square roots through
+# reciprocal estimates (ARMv7 NEON has no IEEE divide) and NEON flushes float denormals, so
+# vectorised results differ from x86-64's and aarch64's (the cluster digests did).  On 32-bit
+# ARM, Eigen runs its scalar code (IEEE, the same bits as the other targets).  lib/core makes
+# the definition PUBLIC, so every otl target and every consumer of the installed package
+# compiles Eigen the same way (vectorised and scalar Eigen in one program would break the
+# one-definition rule).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm($|v[4-7])")
+  set(OTL_EIGEN_SCALAR ON)
+else()
+  set(OTL_EIGEN_SCALAR OFF)
+endif()
 
 # Before any add_subdirectory(): a directory added while testing is still off gets no
 # CTestTestfile, so its add_test()s (ports/baremetal) would silently vanish.

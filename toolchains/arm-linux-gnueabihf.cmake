@@ -1,6 +1,7 @@
-# Cross build for 32-bit ARM Linux ECUs (ARMv7-A, NEON, hard float).  -mfpu=neon is
-# explicit: Debian's armhf default (vfpv3-d16) leaves Eigen unvectorised.  Tests run
-# under qemu-arm through CMAKE_CROSSCOMPILING_EMULATOR (no binfmt here).
+# Cross build for 32-bit ARM Linux ECUs (ARMv7-A, NEON, hard float).  -mfpu=neon lets GCC
+# use NEON for integer loops; Eigen runs its scalar (IEEE) code on 32-bit ARM, because its
+# NEON float division is a reciprocal estimate (top-level CMakeLists.txt, OTL_EIGEN_SCALAR).
+# Tests run under qemu-arm through CMAKE_CROSSCOMPILING_EMULATOR (no binfmt here).
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-linux-gnueabihf-gcc)

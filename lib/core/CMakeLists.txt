@@ -13,6 +13,9 @@ otl_add_module(core
     src/geometry.cpp
     src/self_test.cpp
   DEPENDS Eigen3::Eigen)
+if(OTL_EIGEN_SCALAR)  # 32-bit ARM: see the top-level CMakeLists.txt
+  target_compile_definitions(otl_core PUBLIC EIGEN_DONT_VECTORIZE)
+endif()
 
 # otl/core/version.hpp from project(otl VERSION ...): generated into the build tree, installed
 # beside the other core headers.
