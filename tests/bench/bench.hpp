@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,20 @@ inline Options parse_options(int argc, char** argv) {
     }
   }
   return options;
+}
+
+/// Thread CPU time in microseconds (the shared machine preempts us; wall time would count
+/// other processes' slices).
+inline double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
+}
+
+/// The upper median (the element at size / 2 after sorting); 0 for none.
+inline double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 struct Timing {

@@ -31,6 +31,8 @@
 
 using namespace otl;
 using namespace otl::cluster;
+using otl::bench::median_of;
+using otl::bench::thread_cpu_us;
 
 namespace {
 
@@ -390,19 +392,6 @@ class GridProbe {
   std::vector<float> xy_;
   std::vector<Box> box_;
 };
-
-/// Thread CPU time in microseconds (the shared machine preempts us; wall times would include
-/// other processes' slices).
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
-}
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 /// The clusterer (GridClusterer, the bench's `otl cluster` config) against the grid probe on
 /// the probe frames: both outputs compared frame by frame (digest), then per repetition the

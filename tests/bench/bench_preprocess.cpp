@@ -28,6 +28,8 @@
 
 using namespace otl;
 using namespace otl::cluster;
+using otl::bench::median_of;
+using otl::bench::thread_cpu_us;
 
 namespace {
 
@@ -123,19 +125,6 @@ void bench_frames(const std::string& name, const Frames& frames, const bench::Op
         per_frame(bench::time_runs(options.repeat, [&] { for (const auto& f : frames) r.run(f); }), frames.size());
     bench::report(name + step.name, t, &baseline);
   }
-}
-
-/// Thread CPU time in microseconds (the shared machine preempts us; wall time would count
-/// other processes' slices).
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
-}
-
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 /// The voxel grid alone on the cloud the paper chain hands it (after drops and range crop):
