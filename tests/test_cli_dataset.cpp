@@ -288,3 +288,33 @@ TEST_CASE("otl dataset, info, cluster, features, track: suspicious input warns, 
   run(otl::cli::run_info, {drive, "--strict"}, kExitOk, "");
   run(otl::cli::run_cluster, {drive + "/velodyne/0000/000000.bin", "--strict"}, kExitOk, "");
 }
+
+// Issue 19 item 1: track and dataset take the directories replay takes (a KITTI root too), and a
+// sequence that is not there is answered with the ones that are.
+TEST_CASE("otl dataset and otl track: a KITTI root as input, a missing sequence names those present", "[cli][dataset]") {
+  const std::string& drive = synth_drive();
+  ScratchDir dir;
+  const std::string root = dir.path() + "/kitti";
+  std::filesystem::create_directories(root + "/tracking");
+  std::filesystem::copy(drive, root + "/tracking/training", std::filesystem::copy_options::recursive);
+  const std::string out = dir.path() + "/rows.libsvm";
+  const auto run = [&](int (*command)(const otl::cli::Args&), const otl::cli::Args& args, int want, const char* said) {
+    StderrCapture capture(dir.path() + "/stderr.txt");
+    const int code = command(args);
+    const std::string message = capture.finish();
+    INFO("stderr: " << message);
+    CHECK(code == want);
+    CHECK(message.find(said) != std::string::npos);
+  };
+  run(run_dataset, {root, "--out", out, "--quiet"}, kExitOk, "");
+  CHECK(read_text(out) == [&] {
+    const std::string direct = dir.path() + "/direct.libsvm";
+    REQUIRE(run_dataset({drive, "--out", direct, "--quiet"}) == kExitOk);
+    return read_text(direct);
+  }());
+  const std::string present = ": no tracking sequence 0001 found; present: tracking --sequence 0000";
+  run(run_dataset, {root, "--out", dir.path() + "/none.libsvm", "--sequence", "0001"}, kExitFailure, present.c_str());
+  run(otl::cli::run_track, {root, "--sequence", "0001"}, kExitFailure, present.c_str());
+  run(otl::cli::run_track, {root, "--out", dir.path() + "/tracks.txt", "--quiet"}, kExitOk, "");
+  CHECK(std::filesystem::file_size(dir.path() + "/tracks.txt") > 0);
+}

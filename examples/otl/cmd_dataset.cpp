@@ -14,6 +14,7 @@
 #include "otl/features/feature_layout.hpp"
 #include "otl/kitti/ground_truth.hpp"
 #include "otl/kitti/suspicious.hpp"
+#include "otl/kitti/dataset.hpp"
 #include "otl/kitti/sequence.hpp"
 #include "otl/posix/file.hpp"
 
@@ -121,9 +122,9 @@ int add_frame(const DatasetOptions& o, const kitti::Frame& f, std::string& text,
 
 kitti::Expected<kitti::Sequence> open_source(const DatasetOptions& o) {
   if (o.object) return kitti::open_object_benchmark(o.dir);
-  const std::string missing = missing_sequence(o.dir, o.sequence);
-  if (!missing.empty()) return kitti::Error{missing};
-  return kitti::open_tracking_sequence(o.dir, o.sequence);  // synth drives use the tracking layout
+  auto training = kitti::find_tracking_sequence(o.dir, o.sequence);  // a KITTI root too, as replay
+  if (!training) return training.error();
+  return kitti::open_tracking_sequence(training.value(), o.sequence);  // synth drives use the tracking layout
 }
 
 void print_counts(const DatasetOptions& o, const Counts& c) {

@@ -33,6 +33,7 @@
 #include "otl/kitti/label_input.hpp"
 #include "otl/kitti/labels.hpp"
 #include "otl/kitti/oxts.hpp"
+#include "otl/kitti/dataset.hpp"
 #include "otl/kitti/sequence.hpp"
 #include "otl/posix/file.hpp"
 #include "otl/track/tracker.hpp"
@@ -455,12 +456,12 @@ int run_track(const Args& args) {
   Options o;
   int exit_code = kExitOk;
   if (!parse_options(args, o, exit_code)) return exit_code;
-  const std::string missing = missing_sequence(o.dir, o.sequence);
-  if (!missing.empty()) {
-    std::fprintf(stderr, "%s\n", missing.c_str());
+  auto training = kitti::find_tracking_sequence(o.dir, o.sequence);  // a KITTI root too, as replay
+  if (!training) {
+    std::fprintf(stderr, "%s\n", training.error().message.c_str());
     return kExitFailure;
   }
-  auto opened = kitti::open_tracking_sequence(o.dir, o.sequence);
+  auto opened = kitti::open_tracking_sequence(training.value(), o.sequence);
   if (!opened) {
     std::fprintf(stderr, "%s\n", opened.error().message.c_str());
     return kExitFailure;

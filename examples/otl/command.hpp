@@ -34,9 +34,6 @@ const CommandSpec& spec_of(const char* name);
 /// Prints the one line "otl <name>: message; see 'otl <name> --help'" on stderr; returns kExitUsage.
 int usage_error(const char* command_name, const std::string& message);
 
-/// "" when training_dir holds tracking sequence `sequence` (velodyne/<sequence>/) or holds no
-/// tracking sequences at all; else "DIR: no tracking sequence S; present: 0000, 0001".
-std::string missing_sequence(const std::string& training_dir, const std::string& sequence);
 
 int run_info(const Args& args);
 int run_write_sample(const Args& args);

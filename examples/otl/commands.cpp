@@ -199,7 +199,7 @@ CommandSpec make_model() {
 
 CommandSpec make_track() {
   return {"track", "DIR [flags]",
-          "DIR: a KITTI tracking training dir (.../tracking/training, or one written by otl synth).", 1, 1,
+          "DIR: a KITTI root, a tracking training dir (.../tracking/training) or one written by otl synth.", 1, 1,
           "Runs otl::track (default config) over the sequence and prints, per class with ground truth, the\n"
           "KITTI-style 3D MOT evaluation (CLEAR MOT with the devkit's rules: Hungarian matching by 3D IoU >=\n"
           "each --eval-iou and by bird's-eye centre distance <= --eval-distance m, DontCare areas, Van /\n"
@@ -406,7 +406,7 @@ CommandSpec make_features() {
 
 CommandSpec make_dataset() {
   return {"dataset", "DIR --out FILE.libsvm [flags]",
-          "DIR: a KITTI tracking training dir, a drive written by otl synth (tracking layout), or a KITTI\n"
+          "DIR: a KITTI root, a tracking training dir, a drive written by otl synth (tracking layout), or a KITTI\n"
           "object training dir (--layout object, or found by its label_2 folder).", 1, 1,
           "For every frame (with --frames A:B, those numbered A <= n < B): clusters it as otl cluster does,\n"
           "describes every kept cluster (otl features), matches the clusters to the frame's ground-truth boxes\n"
@@ -510,20 +510,6 @@ const std::vector<Command>& commands() {
   return table;
 }
 
-std::string missing_sequence(const std::string& training_dir, const std::string& sequence) {
-  std::error_code ec;
-  const std::filesystem::path velodyne = std::filesystem::path(training_dir) / "velodyne";
-  if (std::filesystem::is_directory(velodyne / sequence, ec) || !std::filesystem::is_directory(velodyne, ec)) return {};
-  std::vector<std::string> present;
-  for (const auto& entry : std::filesystem::directory_iterator(velodyne, ec)) {
-    if (entry.is_directory(ec)) present.push_back(entry.path().filename().string());
-  }
-  if (present.empty()) return {};
-  std::sort(present.begin(), present.end());
-  std::string list;
-  for (const std::string& p : present) list += (list.empty() ? "" : ", ") + p;
-  return training_dir + ": no tracking sequence " + sequence + "; present: " + list + " (--sequence)";
-}
 
 int usage_error(const char* command_name, const std::string& message) {
   std::fprintf(stderr, "otl %s: %s; see 'otl %s --help'\n", command_name, message.c_str(), command_name);

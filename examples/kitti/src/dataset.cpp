@@ -86,4 +86,23 @@ Expected<DatasetLayout> discover_dataset(const std::string& path) {
   return layout;
 }
 
+std::string describe_groups(const DatasetLayout& layout) {
+  std::string present;
+  for (const DatasetGroup& g : layout.groups) {
+    present += (present.empty() ? "" : ", ") + std::string(to_string(g.kind)) +
+               (g.sequence.empty() ? std::string() : " --sequence " + g.sequence);
+  }
+  return present;
+}
+
+Expected<std::string> find_tracking_sequence(const std::string& path, const std::string& sequence) {
+  auto layout = discover_dataset(path);
+  if (!layout) return layout.error();
+  for (const DatasetGroup& g : layout.value().groups) {
+    if (g.kind == SequenceKind::tracking && g.sequence == sequence) return g.path;
+  }
+  const std::string present = describe_groups(layout.value());
+  return Error{path + ": no tracking sequence " + sequence + " found" + (present.empty() ? "" : "; present: " + present)};
+}
+
 }  // namespace otl::kitti

@@ -275,11 +275,7 @@ kitti::Expected<Source> open_source(const std::string& dir, const SourceOptions&
   if (!layout) return layout.error();
   const kitti::DatasetGroup* group = pick_group(layout.value(), o);
   if (group == nullptr) {
-    std::string present;  // what the directory does hold, so the user can pick
-    for (const kitti::DatasetGroup& g : layout.value().groups) {
-      present += (present.empty() ? "" : ", ") + std::string(kitti::to_string(g.kind)) +
-                 (g.sequence.empty() ? std::string() : " --sequence " + g.sequence);
-    }
+    const std::string present = kitti::describe_groups(layout.value());  // so the user can pick
     return kitti::Error{dir + ": no " + (o.layout == "auto" ? std::string("tracking sequence ") + o.sequence +
                                                                   " or raw drive"
                                                             : o.layout + " data") +

@@ -37,4 +37,12 @@ struct DatasetLayout {
 /// Error "path: not a KITTI tracking, object or raw directory (...)" when nothing matches.
 Expected<DatasetLayout> discover_dataset(const std::string& path);
 
+/// What a layout holds, for an error that lets the user pick: "tracking --sequence 0000, object, raw".
+std::string describe_groups(const DatasetLayout& layout);
+
+/// The training directory of tracking sequence `sequence` under `path` (a KITTI root, a
+/// tracking training directory or a synth drive: what discover_dataset takes); else the error
+/// "path: no tracking sequence S found; present: ...".
+Expected<std::string> find_tracking_sequence(const std::string& path, const std::string& sequence);
+
 }  // namespace otl::kitti
