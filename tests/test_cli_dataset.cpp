@@ -154,6 +154,19 @@ void check_rows_equal(const std::vector<Row>& got, const std::vector<Row>& want)
   }
 }
 
+using Command = int (*)(const otl::cli::Args&);
+
+/// Runs an otl command in-process and checks its exit code and that its stderr contains `said`.
+void check_run(const std::string& stderr_path, Command command, const otl::cli::Args& args, int want,
+               const char* said) {
+  StderrCapture capture(stderr_path);
+  const int code = command(args);
+  const std::string message = capture.finish();
+  INFO("stderr: " << message);
+  CHECK(code == want);
+  CHECK(message.find(said) != std::string::npos);
+}
+
 }  // namespace
 
 TEST_CASE("otl dataset: a generated drive end to end", "[cli][dataset]") {
@@ -265,13 +278,8 @@ TEST_CASE("otl dataset, info, cluster, features, track: suspicious input warns, 
   std::filesystem::remove(empty_frame);
   dir.write("velodyne/0000/000002.bin", "");
   const std::string out = dir.path() + "/rows.libsvm";
-  const auto run = [&](int (*command)(const otl::cli::Args&), const otl::cli::Args& args, int want, const char* said) {
-    StderrCapture capture(dir.path() + "/stderr.txt");
-    const int code = command(args);
-    const std::string message = capture.finish();
-    INFO("stderr: " << message);
-    CHECK(code == want);
-    CHECK(message.find(said) != std::string::npos);
+  const auto run = [&](Command command, const otl::cli::Args& args, int want, const char* said) {
+    check_run(dir.path() + "/stderr.txt", command, args, want, said);
   };
   run(run_dataset, {"--tracking", dir.path(), "--out", out}, kExitOk, "cloud files are empty (0 points)");
   std::filesystem::remove(out);
@@ -298,13 +306,8 @@ TEST_CASE("otl dataset and otl track: a KITTI root as input, a missing sequence 
   std::filesystem::create_directories(root + "/tracking");
   std::filesystem::copy(drive, root + "/tracking/training", std::filesystem::copy_options::recursive);
   const std::string out = dir.path() + "/rows.libsvm";
-  const auto run = [&](int (*command)(const otl::cli::Args&), const otl::cli::Args& args, int want, const char* said) {
-    StderrCapture capture(dir.path() + "/stderr.txt");
-    const int code = command(args);
-    const std::string message = capture.finish();
-    INFO("stderr: " << message);
-    CHECK(code == want);
-    CHECK(message.find(said) != std::string::npos);
+  const auto run = [&](Command command, const otl::cli::Args& args, int want, const char* said) {
+    check_run(dir.path() + "/stderr.txt", command, args, want, said);
   };
   run(run_dataset, {root, "--out", out, "--quiet"}, kExitOk, "");
   CHECK(read_text(out) == [&] {
